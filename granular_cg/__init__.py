@@ -1,0 +1,20 @@
+"""granflow: dense granular chute flows from DEM to continuum.
+
+The data path, top to bottom:
+
+- :mod:`granular_cg.dem`: chute parameters, deck rendering, engine runners, manifest;
+- :mod:`granular_cg.io`: streaming readers yielding one :class:`~granular_cg.io.snapshot.Snapshot`
+  at a time, NetCDF writing;
+- :mod:`granular_cg.cg`: kernels, grids, accumulators of additive sums, derived fields;
+- :mod:`granular_cg.closures` and :mod:`granular_cg.continuum`: fits and solvers on xarray Datasets;
+- :mod:`granular_cg.cli`: the ``granflow`` command line.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("granflow")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0.1.0+unknown"
+
+__all__ = ["__version__"]

@@ -1,0 +1,3 @@
+from granular_cg.cli.main import cli
+
+cli()

@@ -1,0 +1,57 @@
+"""The ``granflow`` command group.
+
+Subcommands live in their own modules and are imported only when used, so that
+``granflow --help`` is fast and a command's heavy imports do not slow the others.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+
+import click
+
+from granular_cg import __version__
+
+#: command name -> "module:attribute" of its click command
+COMMANDS: dict[str, str] = {
+    "run-chute": "granular_cg.cli.run_chute:run_chute",
+    "coarse-grain": "granular_cg.cli.coarse_grain:coarse_grain",
+    "fit-closure": "granular_cg.cli.fit_closure:fit_closure",
+    "solve": "granular_cg.cli.solve:solve",
+    "info": "granular_cg.cli.info:info",
+}
+
+
+class LazyGroup(click.Group):
+    """A click group whose subcommands are imported on first use."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(name for name in COMMANDS if self._available(name))
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        target = COMMANDS.get(name)
+        if target is None:
+            return None
+        module, attr = target.split(":")
+        return getattr(importlib.import_module(module), attr)
+
+    @staticmethod
+    def _available(name: str) -> bool:
+        module = COMMANDS[name].split(":")[0]
+        return importlib.util.find_spec(module) is not None
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="granflow")
+def cli() -> None:
+    """granflow: inclined-chute DEM, coarse-graining, closure fits and continuum solvers.
+
+    \b
+    Exit codes: 0 success, 2 bad input (the message names the file and what was
+    expected), 1 internal or engine error.
+    """
+
+
+if __name__ == "__main__":  # pragma: no cover
+    cli()

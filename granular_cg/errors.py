@@ -1,0 +1,34 @@
+"""Errors that granflow reports to users.
+
+Exit codes (documented in README): 0 success, 2 bad input, 1 internal error.
+"""
+
+from __future__ import annotations
+
+import click
+
+
+class GranflowError(click.ClickException):
+    """A problem with the user's input: files, parameters, data. Exit code 2.
+
+    The message names the file, the snapshot or line, and what was expected.
+    """
+
+    exit_code = 2
+
+    def __init__(self, message: str, *, path: str | None = None, where: str | None = None):
+        parts = [p for p in (path, where) if p]
+        prefix = ": ".join(parts)
+        super().__init__(f"{prefix}: {message}" if prefix else message)
+        self.path = path
+        self.where = where
+
+
+class InputError(GranflowError):
+    """Malformed or inconsistent input data (dump, contact file, manifest, NetCDF)."""
+
+
+class EngineError(GranflowError):
+    """The DEM engine failed; the message carries the engine's own error text."""
+
+    exit_code = 1
