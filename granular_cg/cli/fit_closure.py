@@ -1,0 +1,403 @@
+"""``granflow fit-closure``: closure laws from coarse-grained fields (thesis Ch. 2, 4, 5)."""
+
+from __future__ import annotations
+
+import csv
+import glob
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from granular_cg import __version__
+from granular_cg.errors import InputError
+from granular_cg.io.atomic import atomic_path
+
+
+def _write_json(data: dict[str, Any], path: str | os.PathLike) -> None:
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
+        json.dump(_clean(data), fh, indent=2)
+        fh.write("\n")
+
+
+def _clean(obj: Any) -> Any:
+    """JSON-safe copy: numpy scalars to Python, NaN/inf to null."""
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def _command_line() -> str:
+    return " ".join(["granflow", *sys.argv[1:]])
+
+
+def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
+    out = {}
+    for item in values:
+        name, sep, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise click.BadParameter(f"expected NAME=VALUE, got '{item}'", param_hint="--fix")
+    return out
+
+
+def _read_hstop_table(path: str) -> list:
+    from granular_cg.closures.friction_fit import HStopPoint
+
+    rows = []
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        if not reader.fieldnames or not {"theta", "h_stop"} <= set(reader.fieldnames):
+            raise InputError("expected a CSV header with columns 'theta' (degrees) and "
+                             "'h_stop'", path=path)
+        for line, row in enumerate(reader, start=2):
+            try:
+                rows.append(HStopPoint(float(row["theta"]), float(row["h_stop"]), path))
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"expected numbers in 'theta' and 'h_stop' ({exc})",
+                                 path=path, where=f"line {line}") from exc
+    if not rows:
+        raise InputError("no h_stop rows", path=path)
+    return rows
+
+
+@click.group("fit-closure", context_settings={"help_option_names": ["-h", "--help"]})
+def fit_closure() -> None:
+    """Fit closure laws to the fields that ``granflow coarse-grain`` writes.
+
+    \b
+    friction          Pouliquen/Weinhart law mu(h, F) from runs at several angles and heights
+    segregation       stress fractions, B^nu and D_com of one bidisperse run
+    segregation-map   D_com over (s, r) from many runs and the exponent a of s^a = r
+    """
+
+
+_time_window = [
+    click.option("--tmin", type=float, default=None,
+                 help="Average only snapshots at or after this time (steady part)."),
+    click.option("--tmax", type=float, default=None,
+                 help="Average only snapshots at or before this time."),
+]
+
+
+def _with_time_window(f: Any) -> Any:
+    for opt in reversed(_time_window):
+        f = opt(f)
+    return f
+
+
+@fit_closure.command("friction")
+@click.argument("fields", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="Friction-law JSON to write (read by 'granflow solve shallow').")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None,
+              help="Figure of F against h/h_stop and of h_stop(theta) (.png, .pdf, .svg).")
+@_with_time_window
+@click.option("--z-base", type=float, default=0.0, show_default=True,
+              help="Height of the top of the rough base (the basal friction is read there).")
+@click.option("--surface-fraction", type=float, default=0.5, show_default=True,
+              help="The free surface is where the volume fraction drops below this fraction "
+                   "of its maximum (second flow-height estimate).")
+@click.option("--arrest-froude", type=float, default=0.02, show_default=True,
+              help="Runs with F below this are arrested: the thickest one at each angle "
+                   "gives h_stop there.")
+@click.option("--hstop", "hstop_csv", type=click.Path(exists=True, dir_okay=False),
+              default=None, help="CSV table of h_stop points, columns theta (deg), h_stop.")
+@click.option("--fix", multiple=True, metavar="NAME=VALUE",
+              help="Hold a parameter (delta1, delta2, A, beta, gamma) fixed. Repeatable.")
+@click.option("--d", "grain_d", type=float, default=None,
+              help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
+                   "coordinate of the first file, else 1].")
+def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
+             tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
+             hstop_csv: str | None, fix: tuple[str, ...], grain_d: float | None) -> None:
+    """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
+
+    Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
+    hold-up over the mass-weighted mean density), the depth-averaged velocity, F, K, alpha,
+    the basal friction and the Bagnold exponent are measured; then (delta1, delta2, A, beta,
+    gamma) are fitted jointly by nonlinear least squares, with standard errors.
+
+    \b
+    Example:
+        granflow fit-closure friction runs/theta*/steady.nc -o friction.json --plot f.png
+    """
+    from granular_cg.closures.fields import open_fields, steady_profile
+    from granular_cg.closures.friction_fit import (
+        FlowPoint,
+        fit_friction_law,
+        friction_report,
+        split_arrested,
+    )
+    from granular_cg.closures.profiles import depth_averages
+    from granular_cg.continuum.friction import save_friction_law
+
+    fixed = _parse_fixed(fix)
+    points = []
+    d = grain_d
+    for path in fields:
+        ds = open_fields(path)
+        prof = steady_profile(ds, tmin, tmax)
+        avg = depth_averages(prof, z_base=z_base, surface_fraction=surface_fraction)
+        if d is None and "diameter" in ds.coords:
+            d = float(ds["diameter"].sel(species="bulk"))
+        extra = {k: v for k, v in avg.to_dict().items() if k not in ("theta_deg", "h", "F",
+                                                                      "source")}
+        points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
+    d = d if d and d > 0 else 1.0
+    flow, hstop = split_arrested(points, arrest_froude)
+    if hstop_csv:
+        hstop = hstop + _read_hstop_table(hstop_csv)
+    fit = fit_friction_law(flow, hstop, d=d, fixed=fixed)
+    law = friction_report(fit, flow, hstop, list(fields), fixed)
+    law.extra.update({"granflow_version": __version__, "command_line": _command_line(),
+                      "definitions": {"h": "mass hold-up / mass-weighted mean density",
+                                      "F": "u / sqrt(g cos(theta) h)",
+                                      "u": "mass flux / mass hold-up"}})
+    save_friction_law(law, output)
+    if plot:
+        from granular_cg.closures.plots import plot_friction
+
+        plot_friction(law, flow, hstop, plot)
+    u = law.uncertainty
+    click.echo(" ".join(f"{k}={getattr(law, k):.6g}+-{_fmt(u.get(k))}"
+                        for k in ("delta1", "delta2", "A", "beta", "gamma"))
+               + f" rms={fit.rms:.3g} ({len(flow)} flowing, {len(hstop)} h_stop points)")
+
+
+def _fmt(v: float | None) -> str:
+    return "nan" if v is None else f"{v:.2g}"
+
+
+def type_map_from_manifest(man: dict[str, Any]):  # -> TypeMap
+    """The TypeMap of a run from its manifest (docs/formats.md: species, boundary)."""
+    from granular_cg.io.snapshot import TypeMap
+
+    species = man.get("species")
+    if not species:
+        return None
+    return TypeMap(species={str(s["label"]): tuple(int(t) for t in s["types"]) for s in species},
+                   boundary=tuple(int(t) for t in man.get("boundary", {}).get("types", [])),
+                   intrinsic_density={str(s["label"]): float(s["density"]) for s in species
+                                      if "density" in s})
+
+
+def _dump_paths(pattern: str) -> list[str]:
+    paths = sorted(glob.glob(pattern), key=_natural_key)
+    if not paths:
+        raise InputError("no file matches this pattern", path=pattern, where="--dumps")
+    return paths
+
+
+def _natural_key(p: str) -> tuple:
+    import re
+
+    return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", p))
+
+
+def com_from_dumps(pattern: str, manifest: str, fallback_type_map: Any, z_origin: float,
+                   quiet: bool):
+    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed)."""
+    from granular_cg.closures.segregation_fit import com_series
+    from granular_cg.io.stream import open_source
+    from granular_cg.progress import progress_bar
+
+    paths = _dump_paths(pattern)
+    source = open_source(paths, manifest=manifest)
+    tm = getattr(source, "type_map", None) or fallback_type_map
+
+    def snaps():
+        with progress_bar(quiet=quiet, desc="snapshots", unit="snap") as bar:
+            for snap in source:
+                bar.update(1)
+                yield snap
+
+    return com_series(snaps(), tm, z_origin=z_origin)
+
+
+@fit_closure.command("segregation")
+@click.argument("fields", type=click.Path(exists=True, dir_okay=False))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="Segregation JSON to write.")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None,
+              help="Figure of the stress fractions and the centre-of-mass series.")
+@_with_time_window
+@click.option("--z-base", type=float, default=0.0, show_default=True,
+              help="Height of the top of the base: fractions are taken above it and centres "
+                   "of mass are measured from it.")
+@click.option("--vf-fraction", type=float, default=0.5, show_default=True,
+              help="Use depths where the bulk volume fraction is at least this fraction of "
+                   "its maximum (the dense layer; the dilute surface is noisy).")
+@click.option("--dumps", default=None, metavar="PATTERN",
+              help="Particle dumps (glob, quote it) for D_com and the centre-of-mass series.")
+@click.option("--manifest", default="auto", show_default=True,
+              help="manifest.json of the dumps ('auto': found beside them).")
+@click.option("--com-output", type=click.Path(dir_okay=False), default=None,
+              help="NetCDF file for the centre-of-mass time series (from --dumps).")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
+                tmax: float | None, z_base: float, vf_fraction: float, dumps: str | None,
+                manifest: str, com_output: str | None, quiet: bool) -> None:
+    """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com (Sec. 4.3.2) of one run.
+
+    FIELDS is a steady profile (stattype Z) with contact_stress and kinetic_stress. B is
+    fitted for the contact, kinetic and total stress of every species. With --dumps the
+    particle snapshots give D_com = (COM2 - COMB)/COMB and its time series (to judge
+    steadiness: its drift over [tmin, tmax] is reported); without, D_com_fields comes from
+    the partial density profiles.
+
+    \b
+    Example:
+        granflow fit-closure segregation runs/s1.4/steady.nc -o seg.json --plot fr.png \\
+            --dumps 'runs/s1.4/dump.*' --tmin 500
+    """
+    from granular_cg.closures.fields import (
+        manifest as ds_manifest,
+    )
+    from granular_cg.closures.fields import (
+        open_fields,
+        species_labels,
+        species_ratios,
+        steady_profile,
+        theta_deg,
+    )
+    from granular_cg.closures.segregation_fit import (
+        ESTIMATOR,
+        STRESS_PARTS,
+        com_from_fields,
+        d_com_summary,
+        fit_stress_fractions,
+        stress_fractions,
+    )
+
+    ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
+    labels = species_labels(ds)
+    if len(labels) < 2:
+        raise InputError(f"segregation needs at least two species, found {labels}",
+                         path=fields)
+    prof = steady_profile(ds, tmin, tmax)
+    kw = {"z_base": z_base, "vf_fraction": vf_fraction}
+    fits = {part: fit_stress_fractions(prof, part, **kw) for part in STRESS_PARTS}
+    s, r = species_ratios(ds)
+    com_f = com_from_fields(steady_profile(ds, tmin, tmax), z_base)
+    result: dict[str, Any] = {
+        "closure": "sigma^nu_zz/sigma_zz = phi^nu (1 + B^nu (1 - phi^nu)) (Eq. 5.7-5.16)",
+        "estimator": ESTIMATOR,
+        **{f"B_{part}": {lab: f.B for lab, f in fits[part].items()} for part in STRESS_PARTS},
+        "uncertainty": {f"B_{part}": {lab: f.sigma for lab, f in fits[part].items()}
+                        for part in STRESS_PARTS},
+        "B_integral": {f"B_{part}": {lab: f.B_integral for lab, f in fits[part].items()}
+                       for part in STRESS_PARTS},
+        "n_points": {part: next(iter(fits[part].values())).n for part in STRESS_PARTS},
+        "species": labels,
+        "size_ratio": s,
+        "density_ratio": r,
+        "theta_deg": theta_deg(ds),
+        "D_com_fields": float(com_f["d_com"].sel(species=labels[1]).mean()),
+        "com_fields": {str(k): float(com_f["com"].sel(species=k).mean())
+                       for k in com_f["species"].values},
+        "selection": {**kw, "tmin": tmin, "tmax": tmax},
+        "inputs": {"fields": fields, "dumps": dumps},
+        "granflow_version": __version__,
+        "command_line": _command_line(),
+        "conventions": "stress compression-positive; phi^nu = nu^nu/nu (share of the solids "
+                       "volume); heights from z_base; D_com > 0: species 2 near the surface",
+    }
+    series = None
+    if dumps:
+        series = com_from_dumps(dumps, manifest, type_map_from_manifest(ds_manifest(ds)),
+                                z_base, quiet)
+        summary = d_com_summary(series, tmin, tmax)
+        result["D_com"] = summary[labels[1]]["mean"]
+        result["D_com_species"] = summary
+        result["com"] = {str(k): float(series["com"].sel(species=k).where(
+            (series["time"] >= (tmin if tmin is not None else -np.inf))
+            & (series["time"] <= (tmax if tmax is not None else np.inf))).mean())
+            for k in series["species"].values}
+        if com_output:
+            out = series.copy()
+            out.attrs.update({"source": dumps, "granflow_version": __version__,
+                              "command_line": _command_line()})
+            with atomic_path(com_output) as tmp:
+                out.to_netcdf(tmp, format="NETCDF4")
+    elif com_output:
+        raise click.UsageError("--com-output needs --dumps")
+    _write_json(result, output)
+    if plot:
+        from granular_cg.closures.plots import plot_segregation
+
+        fr = {part: stress_fractions(prof, part, **kw) for part in STRESS_PARTS}
+        plot_segregation(fr, {p: result[f"B_{p}"] for p in STRESS_PARTS}, series, plot)
+    line = " ".join(f"B_{p}[{labels[0]}]={result[f'B_{p}'][labels[0]]:.4g}"
+                    for p in STRESS_PARTS)
+    if "D_com" in result:
+        line += f" D_com={result['D_com']:.4g}"
+    click.echo(line + f" D_com_fields={result['D_com_fields']:.4g}")
+
+
+@fit_closure.command("segregation-map")
+@click.argument("runs", nargs=-1, required=True, type=click.Path(exists=True))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="The map: NetCDF (.nc) or JSON (.json).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
+              help="Also write the fit (a, its uncertainty, the points) as JSON.")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None,
+              help="Figure of D_com over (s, r) with the line s^a = r.")
+@click.option("--method", type=click.Choice(["tanh", "linear"]), default="tanh",
+              show_default=True, help="Model of D_com(s, r) whose zero set is s^a = r.")
+@_with_time_window
+@click.option("--z-base", type=float, default=0.0, show_default=True,
+              help="Height of the top of the base (origin of the centres of mass).")
+def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
+                    plot: str | None, method: str, tmin: float | None, tmax: float | None,
+                    z_base: float) -> None:
+    """D_com over (s, r) from many runs and the exponent a of the line s^a = r (Fig. 4.4).
+
+    Each RUNS item is a segregation JSON, a fields NetCDF or a run directory holding one
+    of these (its segregation JSON preferred: D_com from particles).
+
+    \b
+    Example:
+        granflow fit-closure segregation-map runs/*/ -o phase.nc --plot phase.png
+    """
+    from granular_cg.closures.segregation_map import collect_points, fit_exponent, map_dataset
+
+    points = collect_points(list(runs), tmin, tmax, z_base)
+    fit = fit_exponent(points, method)
+    ds = map_dataset(points, fit)
+    ds.attrs.update({"granflow_version": __version__, "command_line": _command_line(),
+                     "inputs": json.dumps(list(runs))})
+    report = {"a": fit.a, "uncertainty": {"a": fit.sigma}, "method": fit.method,
+              "model": "D_com = D_max tanh((a ln s - ln r)/w)" if fit.method == "tanh"
+              else "D_com = b_s ln s + b_r ln r, a = -b_s/b_r",
+              "parameters": fit.parameters, "rms_residual": fit.rms,
+              "points": [p.__dict__ for p in points], "inputs": list(runs),
+              "granflow_version": __version__, "command_line": _command_line()}
+    if Path(output).suffix == ".json":
+        _write_json(report, output)
+    else:
+        with atomic_path(output) as tmp:
+            ds.to_netcdf(tmp, format="NETCDF4")
+    if json_out:
+        _write_json(report, json_out)
+    if plot:
+        from granular_cg.closures.plots import plot_map
+
+        plot_map(ds, plot)
+    click.echo(f"a={fit.a:.4g}+-{_fmt(fit.sigma)} ({fit.method}, {len(points)} runs)")

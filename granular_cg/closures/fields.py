@@ -1,0 +1,158 @@
+"""Reading the coarse-grained fields that ``granflow coarse-grain`` writes (docs/formats.md).
+
+A closure fit needs a steady depth profile: fields of stattype Z on the ``z`` axis, averaged
+over the snapshots in a time window. :func:`open_fields` checks the layout and names the
+file and the missing piece when it is wrong; :func:`steady_profile` averages over ``time``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.errors import InputError
+
+#: variables every closure needs, with the dimensions they must carry
+REQUIRED_VARIABLES: dict[str, tuple[str, ...]] = {
+    "density": ("species", "z"),
+    "volume_fraction": ("species", "z"),
+    "velocity": ("species", "z", "i"),
+    "stress": ("species", "z", "i", "j"),
+}
+
+
+def open_fields(path: str | os.PathLike, *, need: tuple[str, ...] = ()) -> xr.Dataset:
+    """Open a fields NetCDF file and check it has a ``z`` profile of the needed variables.
+
+    ``need`` lists further variables (e.g. ``contact_stress``) beyond
+    :data:`REQUIRED_VARIABLES`. The data are loaded into memory and the file is closed.
+    """
+    path = str(path)
+    try:
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read as NetCDF fields ({exc})", path=path) from exc
+    check_fields(ds, source=path, need=need)
+    ds.attrs.setdefault("source", path)
+    return ds
+
+
+def check_fields(ds: xr.Dataset, *, source: str, need: tuple[str, ...] = ()) -> None:
+    """Raise :class:`InputError` unless ``ds`` has the layout of docs/formats.md."""
+    if "z" not in ds.dims:
+        raise InputError(f"expected a depth profile with a 'z' dimension (stattype Z), "
+                         f"found dimensions {sorted(map(str, ds.dims))}", path=source)
+    if "species" not in ds.coords or "bulk" not in [str(s) for s in ds["species"].values]:
+        raise InputError("expected a 'species' coordinate with a 'bulk' label", path=source)
+    wanted = {**REQUIRED_VARIABLES, **{v: () for v in need}}
+    for name, dims in wanted.items():
+        if name not in ds.data_vars:
+            raise InputError(f"missing variable '{name}'; expected the variables of "
+                             f"docs/formats.md (have {sorted(map(str, ds.data_vars))})",
+                             path=source)
+        missing = [d for d in dims if d not in ds[name].dims]
+        if missing:
+            raise InputError(f"variable '{name}' lacks dimensions {missing}", path=source)
+    z = np.asarray(ds["z"].values, dtype=float)
+    if z.size < 3 or np.any(np.diff(z) <= 0):
+        raise InputError("the 'z' coordinate must be increasing with at least 3 points",
+                         path=source)
+
+
+def steady_profile(ds: xr.Dataset, tmin: float | None = None,
+                   tmax: float | None = None) -> xr.Dataset:
+    """Average the fields over the snapshots with ``tmin <= time <= tmax`` (a steady flow)."""
+    if "time" not in ds.dims:
+        return ds
+    t = ds["time"].values
+    keep = np.ones(t.shape, dtype=bool)
+    if tmin is not None:
+        keep &= t >= tmin
+    if tmax is not None:
+        keep &= t <= tmax
+    if not keep.any():
+        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]; the file has "
+                         f"times {float(t.min())}..{float(t.max())}",
+                         path=ds.attrs.get("source"))
+    return ds.isel(time=np.flatnonzero(keep)).mean("time", keep_attrs=True)
+
+
+def species_labels(ds: xr.Dataset) -> list[str]:
+    """The flowing species labels, without ``bulk``."""
+    return [str(s) for s in ds["species"].values if str(s) != "bulk"]
+
+
+def theta_deg(ds: xr.Dataset) -> float:
+    """Inclination in degrees, from the ``theta_deg`` attribute or the manifest."""
+    if "theta_deg" in ds.attrs:
+        return float(ds.attrs["theta_deg"])
+    man = manifest(ds)
+    if "theta_deg" in man:
+        return float(man["theta_deg"])
+    raise InputError("no 'theta_deg' attribute (nor in the manifest): the inclination is "
+                     "needed", path=ds.attrs.get("source"))
+
+
+def gravity_magnitude(ds: xr.Dataset) -> float:
+    """|g| from the ``gravity`` attribute (the chute-frame vector), else 1 (scaled units)."""
+    g = ds.attrs.get("gravity", manifest(ds).get("gravity"))
+    if g is None:
+        return 1.0
+    g = np.atleast_1d(np.asarray(json.loads(g) if isinstance(g, str) else g, dtype=float))
+    return float(np.linalg.norm(g)) if g.size > 1 else float(abs(g[0]))
+
+
+def manifest(ds: xr.Dataset) -> dict[str, Any]:
+    """The run's manifest (JSON text in the ``manifest`` attribute), or ``{}``."""
+    text = ds.attrs.get("manifest")
+    if not text:
+        return {}
+    try:
+        data = json.loads(text)
+    except (TypeError, json.JSONDecodeError) as exc:
+        raise InputError(f"the 'manifest' attribute is not valid JSON ({exc})",
+                         path=ds.attrs.get("source")) from exc
+    return data if isinstance(data, dict) else {}
+
+
+def species_ratios(ds: xr.Dataset) -> tuple[float, float]:
+    """(s, r) = (d2/d1, rho2/rho1) from the ``diameter`` and ``intrinsic_density`` coords."""
+    labels = species_labels(ds)
+    if len(labels) < 2:
+        return math.nan, math.nan
+    a, b = labels[0], labels[1]
+    out = []
+    for name in ("diameter", "intrinsic_density"):
+        if name not in ds.coords and name not in ds.data_vars:
+            out.append(math.nan)
+            continue
+        v = ds[name]
+        out.append(float(v.sel(species=b)) / float(v.sel(species=a)))
+    return out[0], out[1]
+
+
+def cell_widths(z: np.ndarray) -> np.ndarray:
+    """Widths of the cells whose midpoints are ``z`` (edges halfway between midpoints)."""
+    z = np.asarray(z, dtype=float)
+    edges = np.empty(z.size + 1)
+    edges[1:-1] = 0.5 * (z[1:] + z[:-1])
+    edges[0] = z[0] - 0.5 * (z[1] - z[0])
+    edges[-1] = z[-1] + 0.5 * (z[-1] - z[-2])
+    return np.diff(edges)
+
+
+def component(da: xr.DataArray, *names: str) -> xr.DataArray:
+    """Select tensor components, e.g. ``component(stress, 'z', 'z')`` for sigma_zz."""
+    dims = ("i", "j")[: len(names)]
+    for d, n in zip(dims, names, strict=True):
+        if d in da.coords:
+            da = da.sel({d: n})
+        else:
+            da = da.isel({d: "xyz".index(n)})
+    return da

@@ -1,0 +1,202 @@
+"""Fit the Pouliquen / Weinhart friction law to steady chute runs (thesis Eq. 2.5-2.7).
+
+Flowing runs give points (theta, h, F) with F = beta h/h_stop(theta) - gamma (Eq. 2.5) and
+h_stop(theta) = A d (tan delta2 - tan theta)/(tan theta - tan delta1) (Eq. 2.6). On those
+points alone F depends on beta/A only, so A and beta are separated by h_stop data: the
+thickness at which a flow arrests at a given angle. These come from arrested runs (the
+thickest arrested run at each angle, i.e. the largest h that does not flow) or from a table.
+
+Method: one nonlinear least-squares problem (``scipy.optimize.least_squares``, trust region
+reflective, bounds delta1 < every theta < delta2, A, beta > 0) on the residuals
+
+- ``F_model - F`` for each flowing point, and
+- ``ln(h_stop_model / h_stop)`` for each h_stop point (dimensionless, like F);
+
+started from several (delta1, delta2) guesses, the best kept. The covariance is
+``s^2 (J^T J)^-1`` with ``s^2 = sum(residual^2)/(n - p)`` and J the Jacobian at the optimum;
+the reported uncertainties are its square-rooted diagonal (one standard error).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from granular_cg.continuum.friction import FrictionLaw
+from granular_cg.errors import InputError
+
+PARAMETERS = ("delta1", "delta2", "A", "beta", "gamma")
+
+METHOD = ("joint nonlinear least squares (scipy.optimize.least_squares, trf) of "
+          "(delta1, delta2, A, beta, gamma): residuals F_model - F on flowing runs "
+          "(Eq. 2.5 with h_stop of Eq. 2.6) and ln(h_stop_model/h_stop) on h_stop points; "
+          "uncertainty = sqrt(diag(s^2 (J^T J)^-1)), s^2 = SSR/(n - p)")
+
+
+@dataclass
+class FlowPoint:
+    """A steady flowing run: inclination (degrees), flow height and Froude number."""
+
+    theta_deg: float
+    h: float
+    F: float
+    source: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class HStopPoint:
+    """The arrest thickness h_stop at an inclination (degrees)."""
+
+    theta_deg: float
+    h_stop: float
+    source: str = ""
+
+
+@dataclass
+class FrictionFit:
+    """The fitted law, its covariance (in the order of ``free``) and the residuals."""
+
+    law: FrictionLaw
+    free: tuple[str, ...]
+    covariance: np.ndarray
+    flow_residuals: np.ndarray
+    hstop_residuals: np.ndarray
+    rms: float
+
+
+def h_stop_model(theta_deg: np.ndarray, delta1: float, delta2: float, A: float,
+                 d: float = 1.0) -> np.ndarray:
+    """h_stop(theta) = A d (tan delta2 - tan theta)/(tan theta - tan delta1) (Eq. 2.6)."""
+    t = np.tan(np.radians(theta_deg))
+    return A * d * (math.tan(math.radians(delta2)) - t) / (t - math.tan(math.radians(delta1)))
+
+
+def froude_model(theta_deg: np.ndarray, h: np.ndarray, delta1: float, delta2: float,
+                 A: float, beta: float, gamma: float, d: float = 1.0) -> np.ndarray:
+    """F = beta h / h_stop(theta) - gamma (Eq. 2.5)."""
+    return beta * h / h_stop_model(theta_deg, delta1, delta2, A, d) - gamma
+
+
+def split_arrested(points: list[FlowPoint], arrest_froude: float
+                   ) -> tuple[list[FlowPoint], list[HStopPoint]]:
+    """Separate flowing runs from arrested ones (F < ``arrest_froude``).
+
+    At each angle the thickest arrested run gives the h_stop point (a flow of that height
+    stops, so h_stop is at least that; the thesis and Weinhart et al. 2012 take it as h_stop).
+    """
+    flowing = [p for p in points if p.F >= arrest_froude]
+    best: dict[float, FlowPoint] = {}
+    for p in points:
+        if p.F < arrest_froude and (p.theta_deg not in best or p.h > best[p.theta_deg].h):
+            best[p.theta_deg] = p
+    hstop = [HStopPoint(t, p.h, p.source) for t, p in sorted(best.items())]
+    return flowing, hstop
+
+
+def fit_friction_law(flow: list[FlowPoint], hstop: list[HStopPoint] = (), *, d: float = 1.0,
+                     fixed: dict[str, float] | None = None) -> FrictionFit:
+    """Fit (delta1, delta2, A, beta, gamma) jointly; ``fixed`` pins some of them."""
+    fixed = dict(fixed or {})
+    unknown = [k for k in fixed if k not in PARAMETERS]
+    if unknown:
+        raise InputError(f"cannot fix {unknown}; the parameters are {list(PARAMETERS)}")
+    free = tuple(k for k in PARAMETERS if k not in fixed)
+    hstop = list(hstop)
+    if not hstop and "A" in free and "beta" in free:
+        raise InputError("flowing runs alone determine beta/A only (F = beta h/h_stop - "
+                         "gamma); give arrested runs (F below --arrest-froude), an --hstop "
+                         "table, or fix A or beta")
+    n = len(flow) + len(hstop)
+    if n < len(free):
+        raise InputError(f"{n} data points cannot determine {len(free)} parameters "
+                         f"{list(free)}; add runs at more angles and heights")
+    th_f = np.array([p.theta_deg for p in flow], float)
+    h_f = np.array([p.h for p in flow], float)
+    F_f = np.array([p.F for p in flow], float)
+    th_s = np.array([p.theta_deg for p in hstop], float)
+    h_s = np.array([p.h_stop for p in hstop], float)
+    all_th = np.concatenate([th_f, th_s])
+    lo_t, hi_t = float(all_th.min()), float(all_th.max())
+
+    def full(x: np.ndarray) -> dict[str, float]:
+        return {**fixed, **dict(zip(free, map(float, x), strict=True))}
+
+    def residuals(x: np.ndarray) -> np.ndarray:
+        p = full(x)
+        rf = froude_model(th_f, h_f, p["delta1"], p["delta2"], p["A"], p["beta"], p["gamma"], d)
+        hs = h_stop_model(th_s, p["delta1"], p["delta2"], p["A"], d)
+        return np.concatenate([rf - F_f, np.log(np.abs(hs) / h_s)])
+
+    bounds = {"delta1": (0.01, lo_t - 1e-6), "delta2": (hi_t + 1e-6, 89.99),
+              "A": (1e-9, np.inf), "beta": (1e-9, np.inf), "gamma": (-np.inf, np.inf)}
+    if fixed.get("delta1", 0.0) >= lo_t or fixed.get("delta2", 90.0) <= hi_t:
+        raise InputError(f"fixed angles must satisfy delta1 < {lo_t} < {hi_t} < delta2 "
+                         "(every run's angle)")
+    lb = np.array([bounds[k][0] for k in free])
+    ub = np.array([bounds[k][1] for k in free])
+    best = None
+    for g1 in (1.0, 3.0, 8.0):
+        for g2 in (2.0, 6.0, 15.0):
+            guess = {"delta1": max(lo_t - g1, 0.5 * lo_t), "delta2": min(hi_t + g2, 89.0),
+                     "A": 3.0, "beta": 0.6, "gamma": 0.0}
+            x0 = np.array([guess[k] for k in free])
+            x0 = np.minimum(np.maximum(x0, lb + 1e-6), ub - 1e-6)
+            try:
+                res = least_squares(residuals, x0, bounds=(lb, ub), x_scale="jac",
+                                    xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
+            except ValueError:
+                continue
+            if np.all(np.isfinite(res.fun)) and (best is None or res.cost < best.cost):
+                best = res
+    if best is None:
+        raise InputError("the friction-law fit failed: no start point gave finite residuals")
+    dof = n - len(free)
+    s2 = 2.0 * best.cost / dof if dof > 0 else math.nan
+    try:
+        cov = np.linalg.inv(best.jac.T @ best.jac) * s2
+    except np.linalg.LinAlgError:
+        cov = np.full((len(free), len(free)), math.nan)
+    p = full(best.x)
+    unc = {k: 0.0 for k in fixed}
+    unc.update({k: float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan
+                for i, k in enumerate(free)})
+    law = FrictionLaw(**p, d=d, uncertainty=unc)
+    r = best.fun
+    return FrictionFit(law=law, free=free, covariance=cov, flow_residuals=r[: len(flow)],
+                       hstop_residuals=r[len(flow):], rms=float(math.sqrt(np.mean(r**2))))
+
+
+def friction_report(fit: FrictionFit, flow: list[FlowPoint], hstop: list[HStopPoint],
+                    inputs: list[str], fixed: dict[str, float] | None = None) -> FrictionLaw:
+    """The law with ``points``, residuals, inputs, method and covariance in its JSON extras."""
+    points: list[dict[str, Any]] = []
+    for p, r in zip(flow, fit.flow_residuals, strict=True):
+        points.append({"kind": "flowing", **{k: v for k, v in asdict(p).items() if k != "extra"},
+                       **p.extra, "residual_F": float(r)})
+    for p, r in zip(hstop, fit.hstop_residuals, strict=True):
+        points.append({"kind": "h_stop", **asdict(p), "residual_log_h_stop": float(r)})
+    law = fit.law
+    law.uncertainty = {k: finite_or_none(v) for k, v in law.uncertainty.items()}
+    law.extra.update({
+        "method": METHOD,
+        "fixed": dict(fixed or {}),
+        "covariance": {"parameters": list(fit.free),
+                       "matrix": [[finite_or_none(v) for v in row]
+                                  for row in fit.covariance.tolist()]},
+        "rms_residual": fit.rms,
+        "units": {"delta1": "degree", "delta2": "degree", "A": "grain diameters d",
+                  "d": "length", "beta": "1", "gamma": "1"},
+        "inputs": inputs,
+        "points": points,
+    })
+    return law
+
+
+def finite_or_none(v: float) -> float | None:
+    """JSON has no NaN: unknown numbers are written as null."""
+    return float(v) if math.isfinite(v) else None

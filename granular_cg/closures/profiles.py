@@ -1,0 +1,168 @@
+"""Depth-averaged flow quantities from a steady depth profile (thesis Ch. 2.1, Sec. 5 of
+SCIENCE.md; Weinhart et al. 2012).
+
+Definitions (z normal to the base, bulk fields only, integrals over the whole profile):
+
+- mass hold-up ``M = int rho dz`` (mass per unit base area);
+- flow density ``rho_h = int rho^2 dz / M`` (mass-weighted mean density: for a uniform
+  layer of density rho0 and height H this is rho0, so that ``h = M / rho_h = H`` exactly);
+- flow height ``h = M / rho_h`` (used by every fit); a second estimate ``h_surface =
+  z_s - z_base`` with z_s the highest point where the bulk volume fraction is at least
+  ``surface_fraction`` times its maximum (linearly interpolated);
+- depth-averaged velocity ``u = int rho u_x dz / M`` (mass flux over hold-up);
+- Froude number ``F = u / sqrt(g cos(theta) h)`` (Eq. 2.5);
+- shape factor ``alpha = M int rho u_x^2 dz / (int rho u_x dz)^2`` (mean(u^2)/mean(u)^2);
+- earth-pressure ratio ``K = int sigma_xx dz / int sigma_zz dz``;
+- basal friction ``mu_base = -sigma_xz / sigma_zz`` at ``z_base`` (compression-positive
+  stress: sigma_xz < 0 on a chute, so mu_base = tan(theta) in steady flow);
+- velocity shape: ``u_x(z) = u_slip + U (1 - (1 - zeta)^n)``, ``zeta = (z - z_base)/h``,
+  fitted on the flowing layer; Bagnold's profile has ``n = 3/2`` (Eq. 4.20).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import least_squares
+
+from granular_cg.closures.fields import (
+    cell_widths,
+    component,
+    gravity_magnitude,
+    theta_deg,
+)
+from granular_cg.errors import InputError
+
+
+@dataclass
+class DepthAverages:
+    """The depth-averaged quantities of one steady profile (see module docstring)."""
+
+    theta_deg: float
+    h: float
+    h_surface: float
+    mass_holdup: float
+    density: float
+    u: float
+    F: float
+    alpha: float
+    K: float
+    mu_base: float
+    bagnold_n: float
+    bagnold_n_err: float
+    u_slip: float
+    source: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                for k, v in asdict(self).items()}
+
+
+def bulk_profile(ds: xr.Dataset, name: str) -> np.ndarray:
+    """The bulk profile of variable ``name`` as a float array over ``z``."""
+    return np.asarray(ds[name].sel(species="bulk").values, dtype=float)
+
+
+def mass_holdup(z: np.ndarray, rho: np.ndarray) -> float:
+    """M = int rho dz (midpoint rule on the cells)."""
+    return float(np.sum(rho * cell_widths(z)))
+
+
+def flow_height(z: np.ndarray, rho: np.ndarray) -> tuple[float, float]:
+    """(h, rho_h): h = M/rho_h with rho_h = int rho^2 dz / M (module docstring)."""
+    dz = cell_widths(z)
+    m = float(np.sum(rho * dz))
+    if m <= 0:
+        raise InputError("the bulk density profile is empty (no mass): cannot define a "
+                         "flow height")
+    rho_h = float(np.sum(rho * rho * dz)) / m
+    return m / rho_h, rho_h
+
+
+def surface_height(z: np.ndarray, vf: np.ndarray, fraction: float = 0.5) -> float:
+    """Highest z where the volume fraction is ``fraction`` of its maximum (interpolated)."""
+    level = fraction * float(np.max(vf))
+    above = np.flatnonzero(vf >= level)
+    if above.size == 0:
+        return math.nan
+    k = int(above[-1])
+    if k + 1 >= z.size:
+        return float(z[k])
+    v0, v1 = vf[k], vf[k + 1]
+    return float(z[k] + (v0 - level) / (v0 - v1) * (z[k + 1] - z[k]))
+
+
+def interpolate_at(z: np.ndarray, f: np.ndarray, z0: float) -> float:
+    """Linear interpolation of f at z0 (clamped to the profile)."""
+    return float(np.interp(z0, z, f))
+
+
+def bagnold_fit(zeta: np.ndarray, u: np.ndarray) -> tuple[float, float, float, float]:
+    """Fit u = u_slip + U (1 - (1 - zeta)^n) on 0 <= zeta <= 1; returns (n, sigma_n, u_slip, U).
+
+    Bagnold's rheology gives n = 3/2 (thesis Eq. 4.20); sigma_n from the Jacobian.
+    """
+    keep = (zeta >= 0) & (zeta <= 1) & np.isfinite(u)
+    zeta, u = zeta[keep], u[keep]
+    if zeta.size < 4 or np.ptp(u) <= 0:
+        return math.nan, math.nan, math.nan, math.nan
+
+    def model(p: np.ndarray) -> np.ndarray:
+        return p[0] + p[1] * (1.0 - (1.0 - zeta) ** p[2])
+
+    p0 = np.array([float(u[0]), float(u.max() - u[0]), 1.5])
+    res = least_squares(lambda p: model(p) - u, p0,
+                        bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]),
+                        x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    dof = max(zeta.size - 3, 1)
+    s2 = 2 * res.cost / dof
+    try:
+        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
+        err = float(math.sqrt(max(cov[2, 2], 0.0)))
+    except np.linalg.LinAlgError:
+        err = math.nan
+    return float(res.x[2]), err, float(res.x[0]), float(res.x[1])
+
+
+def depth_averages(profile: xr.Dataset, *, z_base: float = 0.0,
+                   surface_fraction: float = 0.5) -> DepthAverages:
+    """The depth-averaged quantities of a steady profile (no ``time`` dimension)."""
+    src = str(profile.attrs.get("source", ""))
+    z = np.asarray(profile["z"].values, dtype=float)
+    rho = bulk_profile(profile, "density")
+    vf = bulk_profile(profile, "volume_fraction")
+    ux = np.asarray(component(profile["velocity"], "x").sel(species="bulk").values, float)
+    ux_fit = ux
+    ux = np.where(np.isfinite(ux), ux, 0.0)
+    stress = profile["stress"].sel(species="bulk")
+    sxx = np.asarray(component(stress, "x", "x").values, float)
+    szz = np.asarray(component(stress, "z", "z").values, float)
+    sxz = np.asarray(component(stress, "x", "z").values, float)
+    if "momentum_density" in profile.data_vars:
+        px = np.asarray(component(profile["momentum_density"], "x").sel(species="bulk").values,
+                        float)
+    else:
+        px = rho * ux
+    dz = cell_widths(z)
+    h, rho_h = flow_height(z, rho)
+    m = mass_holdup(z, rho)
+    mom = float(np.sum(px * dz))
+    u = mom / m
+    theta = theta_deg(profile)
+    g = gravity_magnitude(profile)
+    gn = g * math.cos(math.radians(theta))
+    alpha = m * float(np.sum(px * ux * dz)) / mom**2 if mom != 0 else math.nan
+    szz_int = float(np.sum(szz * dz))
+    K = float(np.sum(sxx * dz)) / szz_int if szz_int != 0 else math.nan
+    szz_b = interpolate_at(z, szz, z_base)
+    mu_base = -interpolate_at(z, sxz, z_base) / szz_b if szz_b != 0 else math.nan
+    z_s = surface_height(z, vf, surface_fraction)
+    n, n_err, u_slip, _ = bagnold_fit((z - z_base) / h, ux_fit)
+    return DepthAverages(theta_deg=theta, h=h, h_surface=z_s - z_base, mass_holdup=m,
+                         density=rho_h, u=u, F=u / math.sqrt(gn * h), alpha=alpha, K=K,
+                         mu_base=mu_base, bagnold_n=n, bagnold_n_err=n_err, u_slip=u_slip,
+                         source=src)

@@ -1,0 +1,159 @@
+"""Depth averages of a known profile and the friction-law fit (Eq. 2.5-2.7)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from test_closures_synthetic import synthetic_fields
+
+from granular_cg.cli.fit_closure import fit_closure
+from granular_cg.closures.fields import steady_profile
+from granular_cg.closures.friction_fit import (
+    FlowPoint,
+    HStopPoint,
+    fit_friction_law,
+    friction_report,
+    froude_model,
+    h_stop_model,
+    split_arrested,
+)
+from granular_cg.closures.profiles import bagnold_fit, depth_averages
+from granular_cg.continuum.friction import FrictionLaw, load_friction_law, save_friction_law
+from granular_cg.errors import InputError
+
+TRUE = {"delta1": 20.5, "delta2": 31.0, "A": 3.2, "beta": 0.65, "gamma": 0.12}
+ANGLES = [22.0, 23.0, 24.0, 25.0, 26.0, 27.0, 28.0]
+HEIGHTS = [10.0, 15.0, 20.0, 30.0, 40.0]
+
+
+def law_points(noise: float = 0.0, seed: int = 1) -> tuple[list[FlowPoint], list[HStopPoint]]:
+    rng = np.random.default_rng(seed)
+    flow = []
+    for th in ANGLES:
+        for h in HEIGHTS:
+            F = float(froude_model(th, h, **TRUE))
+            flow.append(FlowPoint(th, h, F + noise * rng.standard_normal()))
+    hs = [HStopPoint(th, float(h_stop_model(th, TRUE["delta1"], TRUE["delta2"], TRUE["A"]))
+                     * math.exp(noise * rng.standard_normal())) for th in ANGLES]
+    return flow, hs
+
+
+def test_depth_averages_of_known_profile() -> None:
+    theta, H = 25.0, 12.0
+    prof = steady_profile(synthetic_fields(theta=theta, H=H, u_mean=1.3, K=0.9, bagnold_n=1.5))
+    avg = depth_averages(prof)
+    assert avg.h == pytest.approx(H, rel=1e-12)
+    assert avg.h_surface == pytest.approx(H, rel=1e-12)
+    assert avg.u == pytest.approx(1.3, rel=1e-12)
+    assert avg.F == pytest.approx(1.3 / math.sqrt(math.cos(math.radians(theta)) * H), rel=1e-12)
+    assert avg.K == pytest.approx(0.9, rel=1e-12)
+    assert avg.mu_base == pytest.approx(math.tan(math.radians(theta)), rel=1e-12)
+    assert avg.bagnold_n == pytest.approx(1.5, abs=1e-6)
+    assert avg.u_slip == pytest.approx(0.1, abs=1e-6)
+    assert avg.density == pytest.approx(0.58 * 6 / math.pi, rel=1e-12)
+    # alpha = mean(u^2)/mean(u)^2 of the discrete profile
+    ux = prof["velocity"].sel(species="bulk", i="x").values
+    ux = ux[np.isfinite(ux)]
+    assert avg.alpha == pytest.approx(np.mean(ux**2) / np.mean(ux) ** 2, rel=1e-12)
+    assert avg.alpha > 1
+
+
+def test_bagnold_fit_other_exponent() -> None:
+    zeta = np.linspace(0, 1, 40)
+    n, err, slip, U = bagnold_fit(zeta, 0.2 + 2.0 * (1 - (1 - zeta) ** 2.3))
+    assert (n, slip, U) == pytest.approx((2.3, 0.2, 2.0), abs=1e-6)
+
+
+def test_fit_recovers_law_without_noise() -> None:
+    flow, hs = law_points()
+    fit = fit_friction_law(flow, hs)
+    for k, v in TRUE.items():
+        assert getattr(fit.law, k) == pytest.approx(v, abs=1e-6), k
+    assert fit.rms < 1e-8
+
+
+def test_fit_with_noise_within_uncertainty() -> None:
+    flow, hs = law_points(noise=0.01, seed=3)
+    fit = fit_friction_law(flow, hs)
+    for k, v in TRUE.items():
+        err = fit.law.uncertainty[k]
+        assert 0 < err < 0.5 * abs(v) + 0.1, k
+        assert abs(getattr(fit.law, k) - v) < 3 * err, (k, getattr(fit.law, k), err)
+    assert fit.rms == pytest.approx(0.01, rel=0.3)
+
+
+def test_flowing_runs_alone_are_degenerate() -> None:
+    flow, _ = law_points()
+    with pytest.raises(InputError, match="beta/A"):
+        fit_friction_law(flow, [])
+    fit = fit_friction_law(flow, [], fixed={"beta": TRUE["beta"]})
+    assert fit.law.A == pytest.approx(TRUE["A"], abs=1e-6)
+    assert fit.law.uncertainty["beta"] == 0.0
+
+
+def test_split_arrested_takes_thickest_stopped_run() -> None:
+    pts = [FlowPoint(22.0, 5.0, 0.0), FlowPoint(22.0, 7.0, 0.001), FlowPoint(22.0, 9.0, 0.5),
+           FlowPoint(24.0, 4.0, 0.0)]
+    flow, hs = split_arrested(pts, 0.02)
+    assert [p.h for p in flow] == [9.0]
+    assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, 7.0), (24.0, 4.0)]
+
+
+def test_json_round_trip_through_load_friction_law(tmp_path) -> None:
+    flow, hs = law_points()
+    fit = fit_friction_law(flow, hs, d=1.0)
+    law = friction_report(fit, flow, hs, ["a.nc"])
+    path = tmp_path / "friction.json"
+    save_friction_law(law, path)
+    back = load_friction_law(path)
+    assert isinstance(back, FrictionLaw)
+    for k in ("delta1", "delta2", "A", "beta", "gamma", "d"):
+        assert getattr(back, k) == getattr(law, k)
+    assert set(back.uncertainty) == set(TRUE)
+    data = json.loads(path.read_text())
+    assert data["law"] == "pouliquen-weinhart"
+    assert len(data["points"]) == len(flow) + len(hs)
+    assert "least squares" in data["method"]
+    # the law read back predicts what the data says: mu = tan(theta) at steady (h, F)
+    p = flow[7]
+    assert float(back.mu(p.h, p.F)) == pytest.approx(math.tan(math.radians(p.theta_deg)),
+                                                     rel=1e-6)
+
+
+def test_cli_friction_from_fields(tmp_path) -> None:
+    files = []
+    for th in (22.0, 24.0, 26.0, 28.0):
+        for H in (10.0, 16.0, 24.0):
+            F = float(froude_model(th, H, **TRUE))
+            path = tmp_path / f"t{th:g}_h{H:g}.nc"
+            synthetic_fields(theta=th, H=H, F=F, ntimes=2).to_netcdf(path)
+            files.append(str(path))
+    table = tmp_path / "hstop.csv"
+    table.write_text("theta,h_stop\n" + "".join(
+        f"{th},{float(h_stop_model(th, TRUE['delta1'], TRUE['delta2'], TRUE['A']))!r}\n"
+        for th in (22.0, 24.0, 26.0, 28.0)))
+    out, fig = tmp_path / "friction.json", tmp_path / "friction.png"
+    res = CliRunner().invoke(fit_closure, ["friction", *files, "-o", str(out), "--plot",
+                                           str(fig), "--hstop", str(table)])
+    assert res.exit_code == 0, res.output
+    law = load_friction_law(out)
+    for k, v in TRUE.items():
+        assert getattr(law, k) == pytest.approx(v, abs=1e-6), k
+    assert law.d == pytest.approx(1.0)
+    assert fig.stat().st_size > 1000
+    data = json.loads(out.read_text())
+    assert data["points"][0]["mu_base"] == pytest.approx(math.tan(math.radians(22.0)))
+
+
+def test_cli_friction_bad_input(tmp_path) -> None:
+    bad = tmp_path / "bad.nc"
+    synthetic_fields().drop_vars("stress").to_netcdf(bad)
+    out = tmp_path / "f.json"
+    res = CliRunner().invoke(fit_closure, ["friction", str(bad), "-o", str(out)])
+    assert res.exit_code == 2
+    assert "bad.nc" in res.output and "stress" in res.output
+    assert not out.exists()
