@@ -1,0 +1,205 @@
+"""Compiled loops that spread particle and contact quantities onto the grid.
+
+Every source is a point (a particle centre, a contact point) or a straight segment (a branch
+vector, for the contact stress line integral chi of Eq. 3.37) carrying ``K`` values. A source
+adds ``value * weight(cell)`` to ``sums[species, i0, i1, i2, off:off+K]`` where ``weight`` is the
+kernel (or its exact marginal over the averaged directions) at the cell, integrated along the
+segment for segments. Averaged axes have one cell; the engine divides by their extent later.
+
+Periodic resolved axes are handled by depositing every periodic image whose support meets the
+grid range, so wrapped and unwrapped coordinates give the same fields, and kernels wider than
+half the box are correct too.
+
+Two evaluation modes along resolved axes: ``point`` (values at cell midpoints, as MercuryCG) and
+``cell`` (exact cell averages; one resolved axis only), in which the sum of value times cell
+volume equals the exact domain integral.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from granular_cg.cg.kernels import cdf1, icdf1, psi1, psi2, psi3
+
+#: Gauss-Legendre nodes on [0, 1] for branch-line integrals with two or three resolved axes
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(6)
+GL_NODES = 0.5 * (_GL_X + 1.0)
+GL_WEIGHTS = 0.5 * _GL_W
+
+#: threshold of |b|/h below which the exact 1D line integral is replaced by its midpoint value
+_TINY = 1e-7
+
+
+@njit(cache=True)
+def _span(x: float, ext_lo: float, ext_hi: float, lo: float, h: float, n: int, L: float,
+          periodic: bool, buf_idx: np.ndarray, buf_x: np.ndarray) -> int:
+    """Cells (index, unwrapped source coordinate) of all images of [x+ext_lo, x+ext_hi].
+
+    Fills ``buf_idx[m]`` with cell indices and ``buf_x[m]`` with the source coordinate of the
+    image that reaches that cell; returns the count.
+    """
+    hi = lo + n * h
+    kmin, kmax = 0, 0
+    if periodic:
+        kmin = int(math.floor((lo - (x + ext_hi)) / L))
+        kmax = int(math.ceil((hi - (x + ext_lo)) / L))
+    m = 0
+    for k in range(kmin, kmax + 1):
+        xs = x + k * L
+        a = xs + ext_lo
+        b = xs + ext_hi
+        if b < lo or a > hi:
+            continue
+        i0 = max(0, int(math.floor((a - lo) / h)))
+        i1 = min(n - 1, int(math.floor((b - lo) / h)))
+        for i in range(i0, i1 + 1):
+            if m < buf_idx.shape[0]:
+                buf_idx[m] = i
+                buf_x[m] = xs
+                m += 1
+    return m
+
+
+@njit(cache=True)
+def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndarray, off: int,
+               sums: np.ndarray, axis: int, lo: float, h: float, n: int, L: float,
+               periodic: bool, kid: int, R: float, cell_mode: bool) -> None:
+    """One resolved axis: exact marginal psi1, exact line integrals, optional cell averages.
+
+    A segment runs from ``pos[p]`` to ``pos[p] - seg[p]``; chi(z) = int_0^1 psi1(z - z_p + s b) ds
+    = (cdf1(u + b) - cdf1(u)) / b with u = z - z_p (and its cell average via icdf1).
+    """
+    P = pos.shape[0]
+    K = vals.shape[1]
+    maxb = 0.0
+    for p in range(P):
+        maxb = max(maxb, abs(seg[p, axis]))
+    images = int((2.0 * R + maxb) / L) + 3 if periodic and L > 0 else 1
+    cap = n * images + 8
+    buf_idx = np.empty(cap, np.int64)
+    buf_x = np.empty(cap, np.float64)
+    for p in range(P):
+        s = spec[p]
+        if s < 0:
+            continue
+        x = pos[p, axis]
+        b = seg[p, axis]
+        ext_lo = min(0.0, -b) - R
+        ext_hi = max(0.0, -b) + R
+        m = _span(x, ext_lo, ext_hi, lo, h, n, L, periodic, buf_idx, buf_x)
+        line = abs(b) > _TINY * h
+        for q in range(m):
+            i = buf_idx[q]
+            e0 = lo + i * h - buf_x[q]
+            e1 = e0 + h
+            if not line:
+                bb = -0.5 * b  # midpoint of a (near) zero-length segment
+                if cell_mode:
+                    wgt = (cdf1(e1 + bb, kid, R) - cdf1(e0 + bb, kid, R)) / h
+                else:
+                    wgt = psi1(0.5 * (e0 + e1) + bb, kid, R)
+            elif cell_mode:
+                wgt = (icdf1(e1 + b, kid, R) - icdf1(e0 + b, kid, R)
+                       - icdf1(e1, kid, R) + icdf1(e0, kid, R)) / (h * b)
+            else:
+                u = 0.5 * (e0 + e1)
+                wgt = (cdf1(u + b, kid, R) - cdf1(u, kid, R)) / b
+            if wgt == 0.0:
+                continue
+            if axis == 0:
+                for k in range(K):
+                    sums[s, i, 0, 0, off + k] += wgt * vals[p, k]
+            elif axis == 1:
+                for k in range(K):
+                    sums[s, 0, i, 0, off + k] += wgt * vals[p, k]
+            else:
+                for k in range(K):
+                    sums[s, 0, 0, i, off + k] += wgt * vals[p, k]
+
+
+@njit(cache=True)
+def deposit_0d(spec: np.ndarray, vals: np.ndarray, off: int, sums: np.ndarray) -> None:
+    """No resolved axis: every source counts fully (the kernel integrates to one)."""
+    for p in range(spec.shape[0]):
+        s = spec[p]
+        if s < 0:
+            continue
+        for k in range(vals.shape[1]):
+            sums[s, 0, 0, 0, off + k] += vals[p, k]
+
+
+@njit(cache=True)
+def _point_nd(x: np.ndarray, wq: float, s: int, vals_p: np.ndarray, off: int, sums: np.ndarray,
+              resolved: np.ndarray, lo: np.ndarray, h: np.ndarray, n: np.ndarray, L: np.ndarray,
+              periodic: np.ndarray, nd: int, kid: int, R: float,
+              bi: np.ndarray, bx: np.ndarray, cnt: np.ndarray) -> None:
+    """Deposit one point with weight factor ``wq`` on a grid with two or three resolved axes."""
+    for a in range(3):
+        if resolved[a]:
+            cnt[a] = _span(x[a], -R, R, lo[a], h[a], n[a], L[a], periodic[a], bi[a], bx[a])
+        else:
+            cnt[a] = 1
+            bi[a, 0] = 0
+            bx[a, 0] = 0.0
+    K = vals_p.shape[0]
+    R2 = R * R
+    for q0 in range(cnt[0]):
+        d0 = (lo[0] + (bi[0, q0] + 0.5) * h[0] - bx[0, q0]) if resolved[0] else 0.0
+        for q1 in range(cnt[1]):
+            d1 = (lo[1] + (bi[1, q1] + 0.5) * h[1] - bx[1, q1]) if resolved[1] else 0.0
+            r01 = d0 * d0 + d1 * d1
+            if r01 >= R2:
+                continue
+            for q2 in range(cnt[2]):
+                d2 = (lo[2] + (bi[2, q2] + 0.5) * h[2] - bx[2, q2]) if resolved[2] else 0.0
+                r2 = r01 + d2 * d2
+                if r2 >= R2:
+                    continue
+                if nd == 3:
+                    wgt = psi3(math.sqrt(r2), kid, R)
+                else:
+                    wgt = psi2(math.sqrt(r2), kid, R)
+                wgt *= wq
+                i0, i1, i2 = bi[0, q0], bi[1, q1], bi[2, q2]
+                for k in range(K):
+                    sums[s, i0, i1, i2, off + k] += wgt * vals_p[k]
+
+
+@njit(cache=True)
+def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndarray, off: int,
+               sums: np.ndarray, resolved: np.ndarray, lo: np.ndarray, h: np.ndarray,
+               n: np.ndarray, L: np.ndarray, periodic: np.ndarray, kid: int, R: float,
+               nodes: np.ndarray, weights: np.ndarray) -> None:
+    """Two or three resolved axes: psi2 or psi3 at cell midpoints; segments by Gauss-Legendre."""
+    nd = 0
+    for a in range(3):
+        if resolved[a]:
+            nd += 1
+    cap = 8
+    for a in range(3):
+        if resolved[a]:
+            per = int(2.0 * R / L[a]) + 3 if periodic[a] and L[a] > 0 else 1
+            cap = max(cap, n[a] * per + 8)
+    bi = np.zeros((3, cap), np.int64)
+    bx = np.zeros((3, cap), np.float64)
+    cnt = np.zeros(3, np.int64)
+    x = np.empty(3)
+    for p in range(pos.shape[0]):
+        s = spec[p]
+        if s < 0:
+            continue
+        is_line = seg[p, 0] != 0.0 or seg[p, 1] != 0.0 or seg[p, 2] != 0.0
+        if not is_line:
+            for a in range(3):
+                x[a] = pos[p, a]
+            _point_nd(x, 1.0, s, vals[p], off, sums, resolved, lo, h, n, L, periodic, nd, kid,
+                      R, bi, bx, cnt)
+            continue
+        for g in range(nodes.shape[0]):
+            for a in range(3):
+                x[a] = pos[p, a] - nodes[g] * seg[p, a]
+            _point_nd(x, weights[g], s, vals[p], off, sums, resolved, lo, h, n, L, periodic,
+                      nd, kid, R, bi, bx, cnt)

@@ -1,0 +1,106 @@
+"""Continuum fields from (time-averaged) additive sums, as a labelled xarray Dataset.
+
+Additive fields (density, momentum density and flux, stresses, force densities) are the sums
+divided by the extent of the averaged axes; derived fields follow from the averaged additive
+fields (MercuryCG's convention for time-averaged output):
+
+- velocity u = p / rho (Eq. 3.21);
+- kinetic stress sigma^k = sum m v v psi - p (x) p / rho (Eq. 3.40, v' taken relative to the
+  field velocity at the field point);
+- stress = kinetic + contact (Eq. 3.41), compression-positive;
+- body force density b = rho g (Eq. 3.34, uniform gravity);
+- granular temperature T = tr(sigma^k) / (3 rho); pressure = tr(sigma) / 3;
+- coordination number = sum z_i psi_i / sum psi_i.
+
+Bulk fields are sums over the species (the boundary is excluded); the bulk drag vanishes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.cg import accumulate as A
+from granular_cg.cg.grid import Grid
+
+TENSOR = ("i", "j")
+
+ATTRS: dict[str, dict[str, str]] = {
+    "density": {"long_name": "mass density", "units": "m d^-3", "equation": "3.13"},
+    "volume_fraction": {"long_name": "solid volume fraction", "units": "1",
+                        "definition": "sum of particle volumes times kernel"},
+    "number_density": {"long_name": "number density", "units": "d^-3"},
+    "momentum_density": {"long_name": "momentum density", "units": "m d^-2 t^-1",
+                         "equation": "3.19"},
+    "momentum_flux": {"long_name": "momentum flux sum m v v psi", "units": "m d^-1 t^-2"},
+    "velocity": {"long_name": "velocity p / rho", "units": "d t^-1", "equation": "3.21"},
+    "kinetic_stress": {"long_name": "kinetic stress", "units": "m d^-1 t^-2",
+                       "equation": "3.40", "convention": "compression-positive"},
+    "contact_stress": {"long_name": "contact stress", "units": "m d^-1 t^-2",
+                       "equation": "3.37", "convention": "compression-positive; each "
+                       "particle carries the stress along its own branch vector"},
+    "stress": {"long_name": "total stress (kinetic + contact)", "units": "m d^-1 t^-2",
+               "equation": "3.41", "convention": "compression-positive"},
+    "body_force_density": {"long_name": "body force density rho g", "units": "m d^-2 t^-2",
+                           "equation": "3.34"},
+    "drag": {"long_name": "interspecies drag on each species", "units": "m d^-2 t^-2",
+             "equation": "3.33", "definition": "sum over contacts with other species of "
+             "f_ij psi(r - c_ij); zero for the bulk"},
+    "boundary_traction": {"long_name": "interaction force density of bulk-boundary contacts",
+                          "units": "m d^-2 t^-2",
+                          "definition": "sum over bulk-boundary contacts of f_ij psi(r - c_ij), "
+                          "force on the bulk particle"},
+    "granular_temperature": {"long_name": "granular temperature tr(kinetic_stress)/(3 rho)",
+                             "units": "d^2 t^-2"},
+    "pressure": {"long_name": "pressure tr(stress)/3", "units": "m d^-1 t^-2",
+                 "convention": "compression-positive"},
+    "coordination_number": {"long_name": "contacts per particle (kernel weighted)",
+                            "units": "1"},
+}
+
+
+def derive(sums: np.ndarray, grid: Grid, labels: list[str],
+           gravity: np.ndarray | None = None) -> xr.Dataset:
+    """Fields of one frame from its (averaged) sums of shape (n_species, nx, ny, nz, NCOMP)."""
+    s = sums / grid.averaged_extent
+    s = np.concatenate([s.sum(axis=0, keepdims=True), s], axis=0)  # bulk first
+    keep = tuple(slice(None) if r else 0 for r in grid.resolved)
+    s = s[(slice(None), *keep)]  # drop averaged axes: (species, *resolved, NCOMP)
+    vec = lambda sl: s[..., sl]  # noqa: E731
+    ten = lambda sl: s[..., sl].reshape(*s.shape[:-1], 3, 3)  # noqa: E731
+    rho = s[..., A.MASS]
+    p = vec(A.MOMENTUM)
+    flux = ten(A.MOMENTUM_FLUX)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        has = rho > 0
+        u = np.where(has[..., None], p / np.where(has, rho, 1.0)[..., None], np.nan)
+        kin = flux - np.where(has[..., None, None],
+                              p[..., :, None] * p[..., None, :]
+                              / np.where(has, rho, 1.0)[..., None, None], 0.0)
+        temp = np.where(has, np.trace(kin, axis1=-2, axis2=-1) / (3.0 * np.where(has, rho, 1)),
+                        np.nan)
+        num = s[..., A.NUMBER]
+        coord = np.where(num > 0, s[..., A.CONTACTS] / np.where(num > 0, num, 1.0), np.nan)
+    con = ten(A.CONTACT_STRESS)
+    stress = kin + con
+    data = {
+        "density": rho, "volume_fraction": s[..., A.VOLUME], "number_density": s[..., A.NUMBER],
+        "momentum_density": p, "momentum_flux": flux, "velocity": u,
+        "kinetic_stress": kin, "contact_stress": con, "stress": stress,
+        "drag": vec(A.DRAG), "boundary_traction": vec(A.TRACTION),
+        "granular_temperature": temp, "pressure": np.trace(stress, axis1=-2, axis2=-1) / 3.0,
+        "coordination_number": coord,
+    }
+    if gravity is not None:
+        data["body_force_density"] = rho[..., None] * np.asarray(gravity, float)
+    space = ["species", *grid.resolved_names]
+    variables = {}
+    for name, arr in data.items():
+        extra = arr.ndim - len(space)
+        dims = (*space, *(("i",) if extra == 1 else TENSOR[:extra]))
+        variables[name] = (dims, arr, ATTRS[name])
+    coords = {"species": ["bulk", *labels], "i": list("xyz"), "j": list("xyz")}
+    for name, mid in grid.coords().items():
+        coords[name] = (name, mid, {"long_name": f"{name} (chute frame, cell midpoint)",
+                                    "units": "d"})
+    return xr.Dataset(variables, coords=coords)

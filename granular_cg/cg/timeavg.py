@@ -1,0 +1,127 @@
+"""Time frames of a coarse-graining and the weight of each snapshot in each frame (Ch. 3.3).
+
+Three modes:
+
+- ``each``: one frame per snapshot (no time averaging);
+- ``window``: one frame, the mean over the snapshots with tmin <= t <= tmax (steady flows);
+- ``moving``: time-resolved frames at times T_k, each the weighted mean over the snapshots in
+  [T_k - wt, T_k + wt] (Eq. 3.46 for the Heaviside time kernel; ``lucy`` and ``gauss`` time
+  kernels go beyond the thesis). Only full windows are kept: T_k - wt >= t_first and
+  T_k + wt <= t_last. Frames sit at every snapshot time, or every ``t_out`` from
+  t_first + wt.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+
+_EPS = 1e-9
+
+
+@dataclass(frozen=True)
+class TimeSpec:
+    """How snapshots become frames."""
+
+    mode: str = "each"  # "each" | "window" | "moving"
+    tmin: float | None = None
+    tmax: float | None = None
+    wt: float | None = None
+    t_out: float | None = None
+    kernel: str = "heaviside"  # time kernel for "moving": heaviside | lucy | gauss
+
+    @classmethod
+    def from_options(cls, tmin: float | None, tmax: float | None, wt: float | None,
+                     t_out: float | None, kernel: str = "heaviside") -> TimeSpec:
+        if wt is not None:
+            if wt <= 0:
+                raise ValueError(f"--wt must be positive, got {wt}")
+            return cls("moving", tmin, tmax, wt, t_out, kernel)
+        if t_out is not None:
+            raise ValueError("--t-out needs --wt (time-resolved frames)")
+        if tmin is not None or tmax is not None:
+            return cls("window", tmin, tmax)
+        return cls("each")
+
+    def describe(self) -> str:
+        if self.mode == "each":
+            return "none: one frame per snapshot"
+        if self.mode == "window":
+            return (f"mean over snapshots with {self.tmin} <= t <= {self.tmax}; derived fields "
+                    "from the averaged additive fields")
+        return (f"{self.kernel} time kernel of half-width wt={self.wt} about each frame time "
+                "(Eq. 3.46), full windows only; derived fields from the averaged additive "
+                "fields")
+
+
+def _time_weight(dt: np.ndarray, wt: float, kernel: str) -> np.ndarray:
+    """Unnormalised weight of a snapshot at offset dt from the frame time."""
+    a = np.abs(dt) / wt
+    inside = a <= 1.0 + _EPS
+    if kernel == "heaviside":
+        w = np.ones_like(a)
+    elif kernel == "lucy":
+        a = np.minimum(a, 1.0)
+        w = ((-3.0 * a + 8.0) * a - 6.0) * a * a + 1.0
+    elif kernel == "gauss":
+        w = np.exp(-0.5 * (3.0 * a) ** 2)
+    else:
+        raise ValueError(f"unknown time kernel {kernel!r}; expected heaviside, lucy or gauss")
+    return np.where(inside, w, 0.0)
+
+
+def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
+    """Times of the output frames, given every snapshot time (sorted)."""
+    if len(times) == 0:
+        return np.empty(0)
+    if spec.mode == "each":
+        return np.asarray(times, float)
+    if spec.mode == "window":
+        sel = _in_window(spec, times)
+        return np.array([times[sel].mean()]) if sel.any() else np.empty(0)
+    t0, t1 = float(times[0]), float(times[-1])
+    lo = max(t0 + spec.wt, spec.tmin if spec.tmin is not None else -math.inf)
+    hi = min(t1 - spec.wt, spec.tmax if spec.tmax is not None else math.inf)
+    if spec.t_out is None:
+        out = times[(times >= lo - _EPS) & (times <= hi + _EPS)]
+    else:
+        out = np.arange(lo, hi + _EPS, spec.t_out)
+    return np.asarray(out, float)
+
+
+def _in_window(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
+    lo = spec.tmin if spec.tmin is not None else -math.inf
+    hi = spec.tmax if spec.tmax is not None else math.inf
+    return (times >= lo - _EPS) & (times <= hi + _EPS)
+
+
+def weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> sparse.csc_matrix:
+    """Sparse W[k, s]: weight of snapshot s in frame k; rows sum to one (or are empty).
+
+    Stored by column, so ``W[:, s]`` (the frames one snapshot feeds) is cheap.
+    """
+    times = np.asarray(times, float)
+    n = len(times)
+    if spec.mode == "each":
+        return sparse.identity(n, format="csc")
+    if spec.mode == "window":
+        cols = np.flatnonzero(_in_window(spec, times))
+        rows = np.zeros(len(cols), dtype=np.int64)
+        vals = np.full(len(cols), 1.0 / max(len(cols), 1))
+        return sparse.csc_matrix((vals, (rows, cols)), shape=(1, n))
+    rows, cols, vals = [], [], []
+    for k, T in enumerate(frames):
+        s0 = np.searchsorted(times, T - spec.wt - _EPS * max(1.0, spec.wt), side="left")
+        s1 = np.searchsorted(times, T + spec.wt + _EPS * max(1.0, spec.wt), side="right")
+        w = _time_weight(times[s0:s1] - T, spec.wt, spec.kernel)
+        if w.sum() > 0:
+            rows.append(np.full(s1 - s0, k))
+            cols.append(np.arange(s0, s1))
+            vals.append(w / w.sum())
+    if not rows:
+        return sparse.csc_matrix((len(frames), n))
+    return sparse.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                             shape=(len(frames), n))
