@@ -1,0 +1,95 @@
+"""``granflow run-chute``: the benchmark inclined-chute DEM on LAMMPS or LIGGGHTS."""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from granular_cg.dem.params import ChuteParams
+
+
+def _parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
+    out = []
+    for k, text in enumerate(values, start=1):
+        parts = text.replace(":", ",").split(",")
+        try:
+            d, rho, phi = (float(x) for x in parts)
+        except ValueError:
+            raise click.BadParameter(
+                f"species {k}: expected DIAMETER,DENSITY,VOLUME_FRACTION, got {text!r}",
+                param_hint="--species") from None
+        out.append((d, rho, phi))
+    return out
+
+
+@click.command("run-chute", context_settings={"show_default": True})
+@click.option("--out", "out", required=True, type=click.Path(file_okay=False),
+              help="Run directory: deck, manifest, dumps, restarts and log go here.")
+@click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
+              help="DEM engine.")
+@click.option("--theta", type=float, default=26.0, help="Inclination (degrees).")
+@click.option("--size-ratio", type=float, default=1.4, help="s = d2/d1.")
+@click.option("--density-ratio", type=float, default=1.0, help="r = rho2/rho1.")
+@click.option("--phi", type=float, default=0.5, help="Volume fraction of species 1.")
+@click.option("--species", multiple=True, metavar="D,RHO,PHI",
+              help="A species as diameter,density,volume fraction; repeat for n species "
+                   "(overrides --size-ratio/--density-ratio/--phi). Normalised to mean "
+                   "diameter 1 and mean density 6/pi.")
+@click.option("--length", type=float, default=20.0, help="Box length in x (mean diameters).")
+@click.option("--width", type=float, default=10.0, help="Box width in y (mean diameters).")
+@click.option("--height", type=float, default=10.0,
+              help="Flow height H (mean diameters): total particle volume (pi/6) L W H.")
+@click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g)).")
+@click.option("--restitution", type=float, default=0.88, help="Normal restitution e.")
+@click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c.")
+@click.option("--kt-ratio", type=float, default=2.0 / 7.0, help="k_t / k_n.")
+@click.option("--gammat-ratio", type=float, default=1.0, help="gamma_t / gamma_n.")
+@click.option("--dt-factor", type=float, default=50.0, help="dt = tc / dt-factor.")
+@click.option("--t-end", type=float, default=200.0, help="End time of the flow.")
+@click.option("--dump-every", type=float, default=1.0, help="Snapshot interval (time).")
+@click.option("--restart-every", type=float, default=None,
+              help="Restart-file interval (time); default a tenth of --t-end.")
+@click.option("--seed", type=int, default=1, help="Random seed (insertion).")
+@click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
+@click.option("--omp", type=int, default=1, help="OpenMP threads per rank.")
+@click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
+@click.option("--resume", is_flag=True,
+              help="Continue the run in --out from its newest restart file up to --t-end "
+                   "(physics options are taken from its manifest).")
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar.")
+@click.pass_context
+def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...],
+              nprocs: int, dry_run: bool, resume: bool, quiet: bool, **options) -> None:
+    """Run the inclined periodic chute DEM of the thesis and write its dumps.
+
+    \b
+    OUT receives in.chute (the deck as run), manifest.json (inputs, derived
+    constants, engine, counts), dump.<step> particle snapshots, contacts.<step>
+    contact snapshots, restart.<step> files and the engine log.
+
+    \b
+    Example (a small, soft chute that runs in a few minutes):
+      granflow run-chute --out runs/small --length 10 --width 5 --height 5 \\
+          --tc 0.02 --t-end 40
+    """
+    from granular_cg.dem.chute import resume_chute
+    from granular_cg.dem.chute import run_chute as run
+
+    command_line = ["granflow", *sys.argv[1:]] if sys.argv else []
+    if resume:
+        source = ctx.get_parameter_source
+        t_end = options["t_end"] if source("t_end").name != "DEFAULT" else None
+        np = nprocs if source("nprocs").name != "DEFAULT" else None
+        omp = options["omp"] if source("omp").name != "DEFAULT" else None
+        manifest = resume_chute(out, t_end=t_end, np=np, omp=omp, quiet=quiet,
+                                command_line=command_line)
+    else:
+        params = ChuteParams(engine=engine, species=_parse_species(species), np=nprocs,
+                             **options)
+        manifest = run(params, out, dry_run=dry_run, quiet=quiet, command_line=command_line)
+    if not quiet:
+        status = manifest.get("status", "")
+        counts = ", ".join(f"{s['label']}: {s['count']}" for s in manifest["species"])
+        click.echo(f"{out}: {status}; flowing particles {counts}; "
+                   f"base {manifest['boundary']['count']}", err=True)

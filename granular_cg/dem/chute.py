@@ -1,0 +1,163 @@
+"""Prepare, run and resume a chute: deck + manifest into a directory, then the engine.
+
+:func:`run_chute` is what ``granflow run-chute`` calls; it is usable from Python too::
+
+    from granular_cg.dem.chute import run_chute
+    from granular_cg.dem.params import ChuteParams
+    run_chute(ChuteParams(t_end=10, tc=0.05), "runs/small")
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+
+from granular_cg.dem.engines import Engine, get_engine
+from granular_cg.dem.layout import chute_layout
+from granular_cg.dem.manifest import (
+    MANIFEST,
+    base_count_from_log,
+    build_manifest,
+    read_manifest,
+    write_manifest,
+)
+from granular_cg.dem.params import ChuteParams
+from granular_cg.dem.runner import run_engine
+from granular_cg.errors import EngineError, GranflowError, InputError
+from granular_cg.io.atomic import atomic_path
+
+DECK = "in.chute"
+_RESTART = re.compile(r"^restart\.(\d+)$")
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
+
+
+def latest_restart(directory: Path) -> tuple[Path, int] | None:
+    """The restart file with the largest timestep in ``directory``, and that timestep."""
+    found = [(int(m.group(1)), f) for f in directory.iterdir()
+             if (m := _RESTART.match(f.name)) and f.stat().st_size > 0]
+    if not found:
+        return None
+    step, path = max(found)
+    return path, step
+
+
+def _check_fresh_directory(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise GranflowError("exists and is not a directory", path=str(out), where="--out")
+    if (out / MANIFEST).exists() or (out / DECK).exists():
+        raise GranflowError("already holds a chute run; use --resume to continue it or "
+                            "choose another --out", path=str(out))
+
+
+def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine, dict]:
+    """Render ``in.chute`` and ``manifest.json`` into ``out`` (the --dry-run result)."""
+    p.validate()
+    engine = get_engine(p.engine)
+    species = p.flowing_species()
+    layout = chute_layout(p)
+    deck = engine.chute_deck(p, layout, species)
+    _check_fresh_directory(out)
+    out.mkdir(parents=True, exist_ok=True)
+    manifest = build_manifest(p, layout, species, engine=engine.describe(),
+                              command_line=command_line,
+                              contact_columns=engine.contact_columns,
+                              pair_style=engine.pair_style)
+    manifest["deck"] = DECK
+    manifest["log"] = engine.log_name
+    manifest["status"] = "prepared"
+    write_text_atomic(out / DECK, deck)
+    write_manifest(out, manifest)
+    return engine, manifest
+
+
+def _execute(engine: Engine, p: ChuteParams, out: Path, manifest: dict, deck: str,
+             log: str, start_step: int, quiet: bool) -> dict:
+    cmd = engine.command(deck, np=p.np, omp=p.omp, log=log)
+    record = {"deck": deck, "log": log, "np": p.np, "omp": p.omp, "start_step": start_step,
+              "command": cmd, "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    manifest["status"] = "running"
+    write_manifest(out, manifest)
+    try:
+        stats = run_engine(cmd, cwd=out, env=engine.environment(p.omp), t_end=p.t_end,
+                           t_start=start_step * p.dt, quiet=quiet, label=engine.name)
+    except EngineError:
+        record["status"] = "failed"
+        manifest["runs"].append(record)
+        manifest["status"] = "failed"
+        write_manifest(out, manifest)
+        raise
+    record.update(stats, status="complete", end_step=manifest["derived"]["steps"])
+    manifest["runs"].append(record)
+    manifest["status"] = "complete"
+    log_text = (out / log).read_text(errors="replace") if (out / log).exists() else ""
+    count = base_count_from_log(log_text)
+    if count is not None:
+        manifest["boundary"]["count"] = count
+    write_manifest(out, manifest)
+    return manifest
+
+
+def run_chute(p: ChuteParams, out: str | Path, *, dry_run: bool = False, quiet: bool = False,
+              command_line: list[str] | None = None) -> dict:
+    """Write deck and manifest into ``out`` and (unless ``dry_run``) run the engine."""
+    out = Path(out)
+    engine, manifest = prepare(p, out, command_line or [])
+    if dry_run:
+        return manifest
+    return _execute(engine, p, out, manifest, DECK, engine.log_name, 0, quiet)
+
+
+def params_from_manifest(manifest: dict, path: Path) -> ChuteParams:
+    try:
+        values = dict(manifest["parameters"])
+        values["species"] = [tuple(s) for s in values.get("species", [])]
+        return ChuteParams(**values)
+    except (KeyError, TypeError) as exc:
+        raise InputError(f"parameters unreadable ({exc}); expected the manifest written "
+                         "by granflow run-chute", path=str(path / MANIFEST)) from None
+
+
+def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None = None,
+                 omp: int | None = None, quiet: bool = False,
+                 command_line: list[str] | None = None) -> dict:
+    """Continue the run in ``out`` from its newest restart file up to ``t_end``.
+
+    Physics parameters come from the manifest; only the end time and the parallel layout
+    may change. Dumps are appended (new timesteps only).
+    """
+    out = Path(out)
+    manifest = read_manifest(out)
+    p = params_from_manifest(manifest, out)
+    if t_end is not None:
+        p.t_end = t_end
+    if np is not None:
+        p.np = np
+    if omp is not None:
+        p.omp = omp
+    p.validate()
+    found = latest_restart(out)
+    if found is None:
+        raise InputError("no restart.<timestep> file to resume from; run without --resume",
+                         path=str(out))
+    restart, step = found
+    end_step = p.steps(p.t_end)
+    if step >= end_step:
+        raise GranflowError(f"the newest restart ({restart.name}) is already at t = "
+                            f"{step * p.dt:g} >= --t-end {p.t_end:g}; give a later --t-end",
+                            path=str(out))
+    engine = get_engine(p.engine)
+    species = p.flowing_species()
+    layout = chute_layout(p)
+    deck = f"in.resume.{step}"
+    write_text_atomic(out / deck, engine.resume_deck(p, layout, species, restart.name, step))
+    manifest["parameters"] = p.to_dict()
+    manifest["derived"]["steps"] = end_step
+    manifest.setdefault("resumed", []).append(
+        {"from_restart": restart.name, "from_step": step, "command_line": command_line or []})
+    log = f"{Path(engine.log_name).stem}.resume.{step}{Path(engine.log_name).suffix}"
+    return _execute(engine, p, out, manifest, deck, log, step, quiet)

@@ -1,0 +1,50 @@
+"""Engine-neutral values every deck template receives (``@{name}`` placeholders)."""
+
+from __future__ import annotations
+
+import math
+
+from granular_cg import __version__
+from granular_cg.dem.layout import Layout
+from granular_cg.dem.params import RHO_MEAN, ChuteParams, SpeciesSpec, derived_seeds
+
+
+def cadence(p: ChuteParams) -> dict[str, int]:
+    """Dump, restart and thermo intervals in steps; the restart interval is a multiple of
+    the dump interval (default: a tenth of the run, at least one dump interval)."""
+    dump_steps = p.steps(p.dump_every)
+    restart_time = p.restart_every if p.restart_every is not None else p.t_end / 10.0
+    restart_steps = max(1, int(round(p.steps(restart_time) / dump_steps))) * dump_steps
+    run_steps = p.steps(p.t_end)
+    thermo = max(1, min(dump_steps, max(100, run_steps // 400)))
+    return {"dump_steps": dump_steps, "restart_steps": restart_steps,
+            "run_steps": run_steps, "thermo_every": thermo}
+
+
+def base_type(species: list[SpeciesSpec]) -> int:
+    """Atom type of the frozen base: right after the species types (species k has type k)."""
+    return len(species) + 1
+
+
+def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> dict:
+    """Geometry, contact constants, gravity, seeds and cadence for the templates."""
+    c = p.contacts()
+    gx, gy, gz = p.gravity()
+    seeds = derived_seeds(p.seed, len(species) + 2)
+    btype = base_type(species)
+    summary = ", ".join(f"{s.label} = species {s.label} (d = {s.diameter:.6g})"
+                        for s in species) + f", {btype} = frozen base (d = 1)"
+    ctx: dict[str, object] = {
+        "granflow_version": __version__, "length": float(p.length), "width": float(p.width),
+        "theta": float(p.theta), "gx": gx, "gy": gy, "gz": gz, "dt": p.dt,
+        "t_end": float(p.t_end), "ntypes": btype, "base_type": btype,
+        "type_summary": summary, "rho_mean": RHO_MEAN, "seed_base": seeds[0],
+        "k_n": c.k_n, "k_t": c.k_t, "gamma_n": c.gamma_n, "gamma_t": c.gamma_t,
+        "gamma_n_per_mass": c.gamma_n_per_mass, "gamma_t_per_mass": c.gamma_t_per_mass,
+        "friction": c.friction, "restitution": float(p.restitution), "tc": float(p.tc),
+        "pi": math.pi,
+    }
+    ctx.update(layout.to_dict())
+    ctx.update(cadence(p))
+    ctx["seeds"] = seeds
+    return ctx

@@ -1,0 +1,56 @@
+"""LAMMPS decks for the chute: ``inputs/lammps/in.chute.tmpl`` and ``in.resume.tmpl``."""
+
+from __future__ import annotations
+
+from granular_cg.dem.context import common_context
+from granular_cg.dem.deck import format_value, render
+from granular_cg.dem.layout import Layout
+from granular_cg.dem.params import ChuteParams, SpeciesSpec
+
+ENGINE = "lammps"
+
+
+def species_block(species: list[SpeciesSpec], seeds: list[int], overlap: float) -> str:
+    """create_atoms / set / count check for each species (types 1..n).
+
+    ``create_atoms random ... overlap`` inserts fewer atoms than asked with only a warning,
+    so the deck checks each count and stops with an ERROR line if it is short.
+    """
+    lines = []
+    for s, seed in zip(species, seeds, strict=False):
+        k = s.label
+        lines += [
+            f"# species {k}: d = {s.diameter:.12g}, rho = {s.density:.12g}, N = {s.count}",
+            f"create_atoms    {k} random {s.count} {seed} insert overlap "
+            f"{format_value(overlap)} maxtry 1000",
+            f"set             type {k} diameter {format_value(s.diameter)} "
+            f"density {format_value(s.density)}",
+            f"group           species{k} type {k}",
+            f"variable        n{k} equal count(species{k})",
+            f'if "${{n{k}}} < {s.count}" then &',
+            f"  \"print 'ERROR: granflow: only ${{n{k}}} of {s.count} particles of species "
+            f"{k} inserted without overlaps; use a larger box or fewer particles'\" &",
+            '  "quit 1"',
+        ]
+    return "\n".join(lines)
+
+
+def outputs_block(ctx: dict) -> str:
+    return render(ENGINE, "outputs.tmpl", ctx)
+
+
+def chute_deck(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> str:
+    """The full deck: base, insertion, chute run (``in.chute``)."""
+    ctx = common_context(p, layout, species)
+    ctx["create_species"] = species_block(species, ctx["seeds"][1:], layout.overlap)
+    ctx["outputs"] = outputs_block(ctx)
+    return render(ENGINE, "in.chute.tmpl", ctx)
+
+
+def resume_deck(p: ChuteParams, layout: Layout, species: list[SpeciesSpec],
+                restart_file: str, restart_step: int) -> str:
+    """A deck continuing from ``restart_file`` (written at ``restart_step``) up to t_end."""
+    ctx = common_context(p, layout, species)
+    ctx.update(restart_file=restart_file, first_new_step=restart_step + 1)
+    ctx["outputs"] = outputs_block(ctx)
+    return render(ENGINE, "in.resume.tmpl", ctx)

@@ -1,0 +1,116 @@
+"""``manifest.json``: every input and derived constant of a chute run (docs/formats.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+from granular_cg import __version__
+from granular_cg.dem.context import base_type, cadence
+from granular_cg.dem.layout import BASE_DIAMETER, SLICE_DEPTH, Layout
+from granular_cg.dem.params import RHO_MEAN, ChuteParams, SpeciesSpec
+from granular_cg.errors import InputError
+from granular_cg.io.atomic import atomic_path
+
+MANIFEST = "manifest.json"
+
+FORCE_NOTE = (
+    "Contact forces in contacts.* are recomputed by the engine at dump time from the "
+    "positions and velocities of that step; the damping part differs from the force "
+    "integrated during the step by O(dt) (about 0.3% in a two-particle test). Walls are "
+    "not listed: only particle-particle contacts, including contacts with base particles.")
+
+BASE_DESCRIPTION = (
+    "Frozen rough base (settle-slice-freeze, SCIENCE.md sec. 1): diameter-1 particles "
+    "settled under gravity normal to a flat floor into a layer about {layer:g} thick; the "
+    "layer top is estimated as twice its centre of mass; centres within [top - {lo:g}, "
+    "top - {hi:g}] are kept, translated so the slice top is at z = 0, and frozen (zero "
+    "velocity, not integrated; the engines treat them as infinitely massive). A flat "
+    "frictional wall at z = {floor:g} below the base stops leaks.")
+
+
+def build_manifest(p: ChuteParams, layout: Layout, species: list[SpeciesSpec], *,
+                   engine: dict, command_line: list[str], contact_columns: dict,
+                   pair_style: str) -> dict:
+    """The manifest of a run (before it starts; counts of the base are added after)."""
+    from granular_cg.dem.layout import BASE_LAYER
+
+    c = p.contacts()
+    cad = cadence(p)
+    btype = base_type(species)
+    box_hi_z = layout.box_zhi
+    derived = {
+        "k_n": c.k_n, "gamma_n": c.gamma_n, "k_t": c.k_t, "gamma_t": c.gamma_t,
+        "m_star": c.m_star,
+        "gamma_n_engine": c.gamma_n_per_mass, "gamma_t_engine": c.gamma_t_per_mass,
+        "gamma_units": "gamma_n, gamma_t: force per velocity for the mean pair (m* = m_m/2); "
+                       "gamma_*_engine: the engine's per-unit-effective-mass coefficients",
+        "dt": p.dt, "steps": cad["run_steps"], "dump_every_steps": cad["dump_steps"],
+        "restart_every_steps": cad["restart_steps"],
+        "collision_time": p.tc, "restitution": p.restitution,
+        "counts": {s.label: s.count for s in species},
+        "diameters": {s.label: s.diameter for s in species},
+        "densities": {s.label: s.density for s in species},
+        "masses": {s.label: s.mass for s in species},
+        "flow_particle_volume": sum(s.count * math.pi / 6 * s.diameter**3 for s in species),
+        "pair_style": pair_style, "layout": layout.to_dict(),
+    }
+    return {
+        "granflow_version": __version__,
+        "command_line": command_line,
+        "engine": engine,
+        "units": "reduced: mean diameter d_m = 1, mean particle mass m_m = 1, g = 1, "
+                 "time unit sqrt(d_m/g), mean intrinsic density 6/pi",
+        "parameters": p.to_dict(),
+        "derived": derived,
+        "dt": p.dt,
+        "theta_deg": p.theta,
+        "gravity": p.gravity(),
+        "box": {"lo": [0.0, 0.0, layout.box_zlo], "hi": [p.length, p.width, box_hi_z],
+                "periodic": [True, True, False]},
+        "species": [{"label": s.label, "types": [int(s.label)], "diameter": s.diameter,
+                     "density": s.density, "mass": s.mass, "count": s.count,
+                     "volume_fraction": s.volume_fraction} for s in species],
+        "boundary": {"types": [btype], "count": None, "diameter": BASE_DIAMETER,
+                     "density": RHO_MEAN, "mass": math.pi / 6 * BASE_DIAMETER**3 * RHO_MEAN,
+                     "floor_wall_z": layout.floor_z,
+                     "description": BASE_DESCRIPTION.format(
+                         layer=BASE_LAYER, lo=SLICE_DEPTH[1], hi=SLICE_DEPTH[0],
+                         floor=layout.floor_z)},
+        "dumps": {"particles": "dump.*", "contacts": "contacts.*",
+                  "every_steps": cad["dump_steps"], "every_time": cad["dump_steps"] * p.dt,
+                  "contact_columns": contact_columns,
+                  "contact_force_convention": "force on id1 due to id2",
+                  "contact_force_note": FORCE_NOTE},
+        "restarts": {"files": "restart.*", "every_steps": cad["restart_steps"]},
+        "log": None,
+        "runs": [],
+    }
+
+
+def write_manifest(directory: Path, manifest: dict) -> Path:
+    """Write ``manifest.json`` atomically."""
+    target = Path(directory) / MANIFEST
+    with atomic_path(target) as tmp:
+        tmp.write_text(json.dumps(manifest, indent=2, sort_keys=False) + "\n")
+    return target
+
+
+def read_manifest(directory: Path) -> dict:
+    path = Path(directory) / MANIFEST
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError("no manifest.json: not a granflow run directory",
+                         path=str(path)) from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"not valid JSON ({exc.msg})", path=str(path),
+                         where=f"line {exc.lineno}") from None
+
+
+def base_count_from_log(text: str) -> int | None:
+    """Number of base particles printed by the deck (``granflow: base particles N``)."""
+    found = re.findall(r"^granflow: base particles (\d+)", text, flags=re.M)
+    return int(found[-1]) if found else None

@@ -1,0 +1,122 @@
+"""Run an engine as a subprocess: stream its screen output, draw progress, report errors.
+
+Engines print thermo tables (a header line starting with ``Step``, then rows of numbers);
+granflow decks also print ``granflow: phase <name>`` markers. The progress bar follows the
+``Time`` column during the ``flow`` phase. Lines starting with ``ERROR`` become the
+message of an :class:`~granular_cg.errors.EngineError`.
+"""
+
+from __future__ import annotations
+
+import collections
+import os
+import subprocess
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from granular_cg.errors import EngineError
+from granular_cg.progress import progress_bar
+
+
+@dataclass
+class ThermoParser:
+    """Incremental parser of thermo tables: yields (step, time) from each data row."""
+
+    columns: list[str] = field(default_factory=list)
+    phase: str = ""
+
+    def feed(self, line: str) -> tuple[int, float] | None:
+        tokens = line.split()
+        if not tokens:
+            return None
+        if line.startswith("granflow: phase "):
+            self.phase = tokens[2]
+            return None
+        if tokens[0] == "Step":
+            self.columns = tokens
+            return None
+        if not self.columns or len(tokens) != len(self.columns):
+            if tokens[0] in ("Loop", "ERROR"):
+                self.columns = []
+            return None
+        try:
+            values = [float(t) for t in tokens]
+        except ValueError:
+            return None
+        step = int(values[0])
+        t = values[self.columns.index("Time")] if "Time" in self.columns else float("nan")
+        return step, t
+
+
+def error_message(lines: Sequence[str]) -> str | None:
+    """The engine's own ERROR lines, joined, or None."""
+    errors = [ln.strip() for ln in lines if ln.lstrip().startswith("ERROR")]
+    return "\n".join(dict.fromkeys(errors)) if errors else None
+
+
+def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: float,
+               t_start: float = 0.0, quiet: bool = False, label: str = "engine",
+               on_line: Callable[[str], None] | None = None) -> dict[str, float]:
+    """Run ``cmd`` in ``cwd``; progress on stderr; raise EngineError on failure.
+
+    Returns wall time and steps/s of the flow phase (measured here, from the thermo rows).
+    """
+    parser = ThermoParser()
+    tail: collections.deque[str] = collections.deque(maxlen=200)
+    errors: list[str] = []
+    first: tuple[int, float] | None = None
+    last: tuple[int, float] | None = None
+    start = time.perf_counter()
+    bar = progress_bar(total=t_end, quiet=quiet, unit="t", desc=label,
+                       bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} "
+                                  "[{elapsed}<{remaining}{postfix}]")
+    bar.update(t_start)
+    try:
+        proc = subprocess.Popen(list(cmd), cwd=cwd, env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, bufsize=1)
+    except OSError as exc:
+        bar.close()
+        raise EngineError(f"cannot start {cmd[0]}: {exc}") from exc
+    assert proc.stdout is not None
+    with bar:
+        for line in proc.stdout:
+            tail.append(line.rstrip("\n"))
+            if line.lstrip().startswith("ERROR"):
+                errors.append(line.strip())
+            if on_line is not None:
+                on_line(line)
+            row = parser.feed(line)
+            if row is None or parser.phase != "flow":
+                continue
+            now = time.perf_counter()
+            if first is None:
+                first = (row[0], now)
+            last = (row[0], now)
+            bar.n = min(row[1], t_end)
+            if now > first[1]:
+                bar.set_postfix_str(f"{(row[0] - first[0]) / (now - first[1]):.0f} steps/s",
+                                    refresh=False)
+            bar.refresh()
+        code = proc.wait()
+    wall = time.perf_counter() - start
+    if code != 0 or errors:
+        message = error_message(errors) or "\n".join(list(tail)[-15:])
+        raise EngineError(f"{label} failed (exit code {code}):\n{message}", path=str(cwd))
+    rate = float("nan")
+    if first and last and last[1] > first[1]:
+        rate = (last[0] - first[0]) / (last[1] - first[1])
+    return {"wall_seconds": wall, "steps_per_second": rate}
+
+
+def engine_env(extra_lib_dirs: Sequence[str] = (), omp: int = 1) -> dict[str, str]:
+    """The current environment with ``extra_lib_dirs`` prepended to LD_LIBRARY_PATH."""
+    env = dict(os.environ)
+    paths = [str(p) for p in extra_lib_dirs]
+    if env.get("LD_LIBRARY_PATH"):
+        paths.append(env["LD_LIBRARY_PATH"])
+    if paths:
+        env["LD_LIBRARY_PATH"] = os.pathsep.join(paths)
+    env["OMP_NUM_THREADS"] = str(omp)
+    return env
