@@ -1,0 +1,505 @@
+"""LAMMPS/LIGGGHTS text dumps: index the snapshots of a file, parse one snapshot.
+
+The format (``dump custom`` / ``dump local``, see docs/formats.md)::
+
+    ITEM: TIMESTEP
+    1000
+    ITEM: TIME                      (optional, ``dump_modify time yes``)
+    0.1
+    ITEM: NUMBER OF ATOMS           (``NUMBER OF ENTRIES`` in local dumps)
+    2200
+    ITEM: BOX BOUNDS pp pp fm
+    0 20
+    0 10
+    -2 30
+    ITEM: ATOMS id type radius mass x y z vx vy vz   (``ITEM: ENTRIES ...`` in local dumps)
+    1 1 0.5 0.52 ...
+
+Two jobs live here, both shared with the contact reader:
+
+- :func:`scan_snapshots` finds every ``ITEM: TIMESTEP`` of a file (plain: a byte search in a
+  memory map; ``.gz``: one streaming pass), giving cheap :class:`RawRef` offsets;
+- :func:`read_block` + :func:`parse_header` + :func:`parse_table` turn one snapshot's bytes
+  into a header and a float table, parsing all rows in one compiled call (no Python loop
+  over lines).
+"""
+
+from __future__ import annotations
+
+import gzip
+import mmap
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import BinaryIO
+
+import numba
+import numpy as np
+
+from granular_cg.errors import InputError
+
+MARK = b"ITEM: TIMESTEP"
+_CHUNK = 8 << 20  # bytes per read when streaming a .gz file during the scan
+_HEADER_PEEK = 4096  # bytes after a mark that hold TIMESTEP and TIME values
+
+
+# --------------------------------------------------------------------------------------------
+# index
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RawRef:
+    """Where one snapshot sits in a (decompressed) file: ``[offset, end)`` bytes."""
+
+    path: str
+    offset: int
+    end: int
+    timestep: int
+    time: float | None
+    index: int
+
+
+def is_gzip(path: str | os.PathLike) -> bool:
+    """True for gzip-compressed files (by magic number, so misnamed files work too)."""
+    with open(path, "rb") as f:
+        return f.read(2) == b"\x1f\x8b"
+
+
+def open_binary(path: str | os.PathLike) -> BinaryIO:
+    """Open plain or gzip-compressed files for binary reading."""
+    if is_gzip(path):
+        return gzip.open(path, "rb")  # type: ignore[return-value]
+    return open(path, "rb")
+
+
+def _header_values(path: str, head: bytes, index: int) -> tuple[int, float | None]:
+    """Timestep (and ``ITEM: TIME`` if present) from the first bytes of a snapshot."""
+    lines = head.split(b"\n", 4)
+    try:
+        timestep = int(lines[1])
+    except (IndexError, ValueError):
+        raise InputError(f"expected an integer timestep after ITEM: TIMESTEP, found "
+                         f"{lines[1][:40]!r}" if len(lines) > 1 else "file ends after "
+                         "ITEM: TIMESTEP", path=path, where=f"snapshot {index}") from None
+    time = None
+    if len(lines) > 3 and lines[2].strip() == b"ITEM: TIME":
+        try:
+            time = float(lines[3])
+        except ValueError:
+            raise InputError(f"expected a number after ITEM: TIME, found {lines[3][:40]!r}",
+                             path=path, where=f"snapshot {index} (timestep {timestep})"
+                             ) from None
+    return timestep, time
+
+
+def _marks_in(buf: bytes | mmap.mmap, start: int, stop: int) -> Iterator[int]:
+    """Offsets of ``ITEM: TIMESTEP`` at the start of a line within ``buf[start:stop]``."""
+    pos = buf.find(MARK, start, stop)
+    while pos >= 0:
+        if pos == 0 or buf[pos - 1: pos] == b"\n":
+            yield pos
+        pos = buf.find(MARK, pos + len(MARK), stop)
+
+
+def scan_snapshots(path: str | os.PathLike) -> list[RawRef]:
+    """Index every snapshot of a dump file without parsing its rows.
+
+    Plain files are memory-mapped and searched for ``ITEM: TIMESTEP``; gzip files are
+    decompressed once in chunks (memory stays bounded by the chunk size).
+    """
+    path = os.fspath(path)
+    if os.path.getsize(path) == 0:
+        raise InputError("empty file: expected a LAMMPS dump (ITEM: TIMESTEP ...)", path=path)
+    if is_gzip(path):
+        refs = _scan_gzip(path)
+    else:
+        refs = _scan_plain(path)
+    if not refs:
+        raise InputError("no 'ITEM: TIMESTEP' found: not a LAMMPS text dump", path=path)
+    return refs
+
+
+def _scan_plain(path: str) -> list[RawRef]:
+    size = os.path.getsize(path)
+    with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+        starts = list(_marks_in(mm, 0, size))
+        refs = []
+        for k, pos in enumerate(starts):
+            timestep, time = _header_values(path, mm[pos: pos + _HEADER_PEEK], k)
+            end = starts[k + 1] if k + 1 < len(starts) else size
+            refs.append(RawRef(path, pos, end, timestep, time, k))
+    return refs
+
+
+def _scan_gzip(path: str) -> list[RawRef]:
+    heads: list[tuple[int, bytes]] = []
+    base = 0  # absolute offset of buf[0]
+    buf = b""
+    total = 0
+    with gzip.open(path, "rb") as f:
+        while True:
+            chunk = f.read(_CHUNK)
+            total += len(chunk)
+            buf = buf + chunk
+            eof = not chunk
+            # marks whose header peek lies entirely in buf (or the file ended)
+            limit = len(buf) if eof else max(0, len(buf) - _HEADER_PEEK)
+            last = limit
+            for pos in _marks_in(buf, 0, len(buf)):
+                if pos >= limit:
+                    last = pos
+                    break
+                if not heads or base + pos > heads[-1][0]:
+                    heads.append((base + pos, buf[pos: pos + _HEADER_PEEK]))
+            if eof:
+                break
+            keep = min(last, max(0, len(buf) - _HEADER_PEEK))
+            base += keep
+            buf = buf[keep:]
+    refs = []
+    for k, (pos, head) in enumerate(heads):
+        timestep, time = _header_values(path, head, k)
+        end = heads[k + 1][0] if k + 1 < len(heads) else total
+        refs.append(RawRef(path, pos, end, timestep, time, k))
+    return refs
+
+
+# --------------------------------------------------------------------------------------------
+# one snapshot: bytes, header, table
+# --------------------------------------------------------------------------------------------
+
+
+class BlockReader:
+    """Reads snapshot byte ranges, keeping the last file open (sequential gzip is cheap)."""
+
+    def __init__(self) -> None:
+        self._path: str | None = None
+        self._f: BinaryIO | None = None
+        self._gz = False
+
+    def read(self, path: str, offset: int, end: int) -> bytes:
+        if path != self._path or self._f is None:
+            self.close()
+            self._f = open_binary(path)
+            self._gz = isinstance(self._f, gzip.GzipFile)
+            self._path = path
+        elif self._gz and self._f.tell() > offset:  # backwards in a gzip stream: restart
+            self._f.close()
+            self._f = open_binary(path)
+        self._f.seek(offset)
+        data = self._f.read(end - offset)
+        if len(data) != end - offset:
+            raise InputError(f"file shrank or is corrupt: expected {end - offset} bytes at "
+                             f"offset {offset}, read {len(data)}", path=path)
+        return data
+
+    def close(self) -> None:
+        if self._f is not None:
+            self._f.close()
+        self._f = None
+        self._path = None
+
+    def __getstate__(self) -> dict:
+        return {}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__()
+
+
+@dataclass
+class Header:
+    """The ITEM lines of one snapshot; ``columns`` are the names after ATOMS/ENTRIES."""
+
+    timestep: int
+    time: float | None
+    count: int
+    box_lo: np.ndarray
+    box_hi: np.ndarray
+    periodic: tuple[bool, bool, bool]
+    columns: list[str]
+    body: int  # byte offset of the first row within the block
+
+
+def parse_header(block: bytes, *, path: str, index: int,
+                 count_item: str = "NUMBER OF ATOMS", rows_item: str = "ATOMS") -> Header:
+    """Parse the ITEM lines up to ``ITEM: ATOMS`` (or ``ITEM: ENTRIES``) of one snapshot."""
+    where = f"snapshot {index}"
+    timestep: int | None = None
+    time = None
+    count = None
+    lo = np.zeros(3)
+    hi = np.zeros(3)
+    periodic = (False, False, False)
+    pos = 0
+    n = len(block)
+
+    def next_line() -> bytes:
+        nonlocal pos
+        if pos >= n:
+            raise InputError(f"truncated header: file ends before ITEM: {rows_item}",
+                             path=path, where=where)
+        e = block.find(b"\n", pos)
+        e = n if e < 0 else e
+        line = block[pos:e]
+        pos = e + 1
+        return line.strip()
+
+    def number(item: str, kind: type) -> float | int:
+        line = next_line()
+        try:
+            return kind(line)
+        except ValueError:
+            raise InputError(f"expected a number after ITEM: {item}, found {line[:40]!r}",
+                             path=path, where=where) from None
+
+    while True:
+        line = next_line()
+        if not line:
+            continue
+        if not line.startswith(b"ITEM:"):
+            raise InputError(f"expected an ITEM: line in the header, found {line[:60]!r}",
+                             path=path, where=where)
+        item = line[5:].strip().decode("ascii", "replace")
+        if item == "TIMESTEP":
+            timestep = int(number(item, int))
+            where = f"snapshot {index} (timestep {timestep})"
+        elif item == "TIME":
+            time = float(number(item, float))
+        elif item == count_item:
+            count = int(number(item, int))
+        elif item.startswith("BOX BOUNDS"):
+            flags = item.split()[2:]
+            if any(f in ("xy", "xz", "yz") for f in flags):
+                raise InputError("triclinic boxes are not supported: expected an orthogonal "
+                                 "box (ITEM: BOX BOUNDS with three flag pairs)",
+                                 path=path, where=where)
+            for d in range(3):
+                parts = next_line().split()
+                try:
+                    lo[d], hi[d] = float(parts[0]), float(parts[1])
+                except (IndexError, ValueError):
+                    raise InputError("expected 'lo hi' on each of the 3 BOX BOUNDS lines",
+                                     path=path, where=where) from None
+            if len(flags) == 3:
+                periodic = tuple(f == "pp" for f in flags)  # type: ignore[assignment]
+            else:
+                periodic = (True, True, True)
+        elif item.startswith(rows_item):
+            columns = item[len(rows_item):].split()
+            break
+        else:
+            raise InputError(f"unexpected header item 'ITEM: {item}' (expected TIMESTEP, "
+                             f"TIME, {count_item}, BOX BOUNDS or {rows_item})",
+                             path=path, where=where)
+    if timestep is None or count is None:
+        missing = "TIMESTEP" if timestep is None else count_item
+        raise InputError(f"header lacks ITEM: {missing}", path=path, where=where)
+    if not columns:
+        raise InputError(f"ITEM: {rows_item} names no columns", path=path, where=where)
+    return Header(timestep, time, count, lo, hi, periodic, columns, pos)
+
+
+# status codes of _parse_rows
+_OK, _TRUNCATED, _NCOLS, _BADNUM, _NONFINITE, _FALLBACK = 0, 1, 2, 3, 4, 5
+
+_POW10 = np.array([10.0 ** k for k in range(23)])
+
+
+@numba.njit(cache=True, nogil=True)
+def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  # noqa: C901
+    """Parse ``nrows`` rows of ``ncols`` whitespace-separated numbers from ``buf[start:]``.
+
+    ``slot[c]`` is the output column of input column ``c`` (-1: skip it). Numbers whose
+    mantissa has more than 15 digits or whose exponent is large are left to Python
+    (positions in ``fb_pos``/``fb_len``, flat output index in ``fb_out``) so that every
+    value is correctly rounded. Returns (status, row, column, position, n_fallback).
+    """
+    n = buf.shape[0]
+    p = start
+    nfb = 0
+    pow10 = _POW10
+    for r in range(nrows):
+        # skip blank space (not newlines) at the start of a row
+        while p < n and (buf[p] == 32 or buf[p] == 9 or buf[p] == 13):
+            p += 1
+        if p >= n:
+            return _TRUNCATED, r, 0, p, nfb
+        for c in range(ncols):
+            while p < n and (buf[p] == 32 or buf[p] == 9):
+                p += 1
+            if p >= n or buf[p] == 10 or buf[p] == 13:
+                return _NCOLS, r, c, p, nfb
+            s = slot[c]
+            if s < 0:
+                while p < n and buf[p] != 32 and buf[p] != 9 and buf[p] != 10 and buf[p] != 13:
+                    p += 1
+                continue
+            tok = p
+            neg = False
+            if buf[p] == 45:  # '-'
+                neg = True
+                p += 1
+            elif buf[p] == 43:  # '+'
+                p += 1
+            mant = 0
+            ndig = 0
+            nsig = 0
+            exp10 = 0
+            while p < n and 48 <= buf[p] <= 57:
+                d = buf[p] - 48
+                if nsig > 0 or d != 0:
+                    nsig += 1
+                if nsig <= 18:
+                    mant = mant * 10 + d
+                else:
+                    exp10 += 1
+                ndig += 1
+                p += 1
+            if p < n and buf[p] == 46:  # '.'
+                p += 1
+                while p < n and 48 <= buf[p] <= 57:
+                    d = buf[p] - 48
+                    if nsig > 0 or d != 0:
+                        nsig += 1
+                    if nsig <= 18:
+                        mant = mant * 10 + d
+                        exp10 -= 1
+                    ndig += 1
+                    p += 1
+            if ndig == 0:
+                # nan / inf / garbage
+                q = p
+                while q < n and buf[q] != 32 and buf[q] != 9 and buf[q] != 10 and buf[q] != 13:
+                    q += 1
+                ch = buf[p] | 32 if p < n else 0
+                if ch == 110 or ch == 105:  # 'n', 'i'
+                    return _NONFINITE, r, c, tok, nfb
+                return _BADNUM, r, c, tok, nfb
+            if p < n and (buf[p] == 101 or buf[p] == 69):  # 'e' 'E'
+                p += 1
+                eneg = False
+                if p < n and buf[p] == 45:
+                    eneg = True
+                    p += 1
+                elif p < n and buf[p] == 43:
+                    p += 1
+                e = 0
+                edig = 0
+                while p < n and 48 <= buf[p] <= 57:
+                    if e < 100000:
+                        e = e * 10 + (buf[p] - 48)
+                    edig += 1
+                    p += 1
+                if edig == 0:
+                    return _BADNUM, r, c, tok, nfb
+                exp10 += -e if eneg else e
+            if p < n and buf[p] != 32 and buf[p] != 9 and buf[p] != 10 and buf[p] != 13:
+                return _BADNUM, r, c, tok, nfb
+            if (nsig <= 15 or mant <= 9007199254740992) and -22 <= exp10 <= 22:
+                v = float(mant)
+                v = v * pow10[exp10] if exp10 >= 0 else v / pow10[-exp10]
+                out[r, s] = -v if neg else v
+            elif mant == 0:
+                out[r, s] = -0.0 if neg else 0.0
+            else:
+                if nfb >= fb_pos.shape[0]:
+                    return _FALLBACK, r, c, tok, nfb
+                fb_pos[nfb] = tok
+                fb_len[nfb] = p - tok
+                fb_out[nfb] = r * out.shape[1] + s
+                nfb += 1
+        # end of row: only blanks, then newline or end of data
+        while p < n and (buf[p] == 32 or buf[p] == 9 or buf[p] == 13):
+            p += 1
+        if p < n:
+            if buf[p] != 10:
+                return _NCOLS, r, ncols, p, nfb
+            p += 1
+    return _OK, nrows, 0, p, nfb
+
+
+def _line_of(block: bytes, pos: int) -> int:
+    """1-based line number (within the snapshot) of byte ``pos``."""
+    return block.count(b"\n", 0, pos) + 1
+
+
+def parse_table(block: bytes, header: Header, wanted: dict[str, int], *, path: str,
+                index: int, what: str = "atom") -> np.ndarray:
+    """Parse the rows of one snapshot into a ``(count, len(wanted))`` float64 array.
+
+    ``wanted`` maps column names to output columns; other columns are skipped unparsed.
+    Raises :class:`InputError` for truncated snapshots, rows with too few or too many
+    values, unparsable numbers, NaN/inf, and rows beyond the announced count.
+    """
+    where = f"snapshot {index} (timestep {header.timestep})"
+    ncols = len(header.columns)
+    slot = np.full(ncols, -1, dtype=np.int64)
+    for name, k in wanted.items():
+        slot[header.columns.index(name)] = k
+    nrows = header.count
+    out = np.empty((nrows, len(wanted)), dtype=np.float64)
+    buf = np.frombuffer(block, dtype=np.uint8)
+    cap = max(1024, nrows * len(wanted) // 8)
+    fb_pos = np.empty(cap, dtype=np.int64)
+    fb_len = np.empty(cap, dtype=np.int64)
+    fb_out = np.empty(cap, dtype=np.int64)
+    status, row, col, pos, nfb = _parse_rows(buf, header.body, nrows, ncols, slot, out,
+                                             fb_pos, fb_len, fb_out)
+    if status == _FALLBACK:  # very many long numbers: let numpy parse the whole block
+        return _parse_table_slow(block, header, wanted, path=path, where=where)
+    if status != _OK:
+        _raise_table_error(block, header, status, row, col, pos, path=path, where=where,
+                           what=what)
+    flat = out.reshape(-1)
+    for k in range(nfb):
+        a = int(fb_pos[k])
+        flat[fb_out[k]] = float(block[a: a + int(fb_len[k])])
+    rest = block[pos:].strip()
+    if rest:
+        raise InputError(f"more {what} rows than announced: the header says {nrows}, found "
+                         f"extra text at line {_line_of(block, pos)}: {rest[:60]!r}",
+                         path=path, where=where)
+    return out
+
+
+def _parse_table_slow(block: bytes, header: Header, wanted: dict[str, int], *, path: str,
+                      where: str) -> np.ndarray:
+    body = block[header.body:].decode("ascii", "replace").split()
+    ncols = len(header.columns)
+    if len(body) != header.count * ncols:
+        raise InputError(f"expected {header.count} rows of {ncols} values, found "
+                         f"{len(body)} values", path=path, where=where)
+    table = np.array(body, dtype=np.float64).reshape(header.count, ncols)
+    cols = [header.columns.index(name) for name in wanted]
+    out = np.ascontiguousarray(table[:, cols])
+    if not np.isfinite(out).all():
+        raise InputError("NaN or infinite value in the rows", path=path, where=where)
+    return out
+
+
+def _raise_table_error(block: bytes, header: Header, status: int, row: int, col: int,
+                       pos: int, *, path: str, where: str, what: str) -> None:
+    line = _line_of(block, pos)
+    ncols = len(header.columns)
+    name = header.columns[col] if col < ncols else ""
+    if status == _TRUNCATED:
+        raise InputError(f"truncated snapshot: the header announces {header.count} {what} rows,"
+                         f" found {row}", path=path, where=where)
+    if status == _NCOLS:
+        if col < ncols and pos >= len(block):
+            raise InputError(f"truncated snapshot: the header announces {header.count} "
+                             f"{what} rows, the data ends inside row {row + 1}",
+                             path=path, where=where)
+        if col < ncols:
+            raise InputError(f"{what} row {row + 1} (line {line}) has {col} values, expected "
+                             f"{ncols} ({' '.join(header.columns)})", path=path, where=where)
+        raise InputError(f"{what} row {row + 1} (line {line}) has more than {ncols} values "
+                         f"({' '.join(header.columns)})", path=path, where=where)
+    token = block[pos: pos + 30].split()[0] if block[pos: pos + 30].split() else b""
+    if status == _NONFINITE:
+        raise InputError(f"non-finite value {token.decode('ascii', 'replace')!r} in column "
+                         f"'{name}' of {what} row {row + 1} (line {line})",
+                         path=path, where=where)
+    raise InputError(f"expected a number in column '{name}' of {what} row {row + 1} "
+                     f"(line {line}), found {token[:30]!r}", path=path, where=where)
