@@ -1,0 +1,225 @@
+"""Shock-capturing finite-volume solvers of the segregation equation (thesis Eq. 4.9, 4.10).
+
+Two problems, both with no flux through the base and the surface (J = 0 at z = 0, 1):
+
+- :func:`march_steady`: the steady problem  d_x phi + d_psi J(phi) = 0  on cells uniform in
+  the depth-integrated coordinate psi (Eq. 4.13), marched downstream with x as time
+  (cells in psi are columns of equal volume flux, so sum(phi) dpsi, the species-1 flux, is
+  conserved to round-off);
+- :func:`solve_unsteady`: d_t phi + d_x(u phi) + d_z J = 0 on a uniform (x, z) grid with an
+  inflow at x = 0 and a free outflow at x = L.
+
+Both use MUSCL reconstruction with a TVD limiter, the exact Godunov flux of the (possibly
+non-convex) J = -S c(z) G(phi) (:func:`~granular_cg.continuum.segregation_flux.godunov_flux`),
+upwind fluxes u phi in x (u > 0) and the two-stage SSP Runge-Kutta (Heun) step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from granular_cg.continuum.fv import get_limiter, limited_slopes, muscl_faces
+from granular_cg.continuum.segregation_flux import (
+    SegregationClosure,
+    VelocityProfile,
+    godunov_flux,
+)
+from granular_cg.errors import GranflowError
+from granular_cg.progress import progress_bar
+
+
+def inflow_profile(kind: str, phi0: float, edges_psi: np.ndarray, size_ratio: float
+                   ) -> np.ndarray:
+    """Cell averages in psi of the inflow phi(0, psi).
+
+    ``homogeneous``: phi0 everywhere. ``graded`` (normally graded): the smaller species on
+    top of the larger, with the interface where the species-1 share of the volume flux is
+    phi0 (psi = 1 - phi0 when species 1 is the small one, s > 1; psi = phi0 otherwise).
+    """
+    if not 0.0 <= phi0 <= 1.0:
+        raise GranflowError(f"inflow volume fraction phi0 must be in [0, 1], got {phi0}")
+    a, b = edges_psi[:-1], edges_psi[1:]
+    if kind == "homogeneous":
+        return np.full(len(a), float(phi0))
+    if kind == "graded":
+        if size_ratio >= 1.0:  # species 1 small: on top, psi in [1 - phi0, 1]
+            lo, hi = 1.0 - phi0, 1.0
+        else:  # species 1 large: at the base, psi in [0, phi0]
+            lo, hi = 0.0, phi0
+        return np.clip(np.minimum(b, hi) - np.maximum(a, lo), 0.0, None) / (b - a)
+    raise GranflowError(f"unknown inflow {kind!r}; expected 'homogeneous' or 'graded'")
+
+
+@dataclass
+class SteadyResult:
+    x: np.ndarray            # station positions (cell centres in x)
+    psi_edges: np.ndarray
+    phi: np.ndarray          # (nx, nz) cell averages in psi
+    flux_integral: np.ndarray  # sum(phi dpsi) at each station: the species-1 volume flux
+    steps: int
+    info: dict = field(default_factory=dict)
+
+
+def _rhs_psi(phi: np.ndarray, closure: SegregationClosure, rate_faces: np.ndarray,
+             dpsi: np.ndarray, limiter: Callable) -> np.ndarray:
+    """-(J_{i+1/2} - J_{i-1/2})/dpsi_i with J = 0 at the base and the surface."""
+    left, right = muscl_faces(phi, limiter)
+    j = np.zeros(phi.size + 1)
+    j[1:-1] = godunov_flux(closure, rate_faces, left, right)
+    return -(j[1:] - j[:-1]) / dpsi
+
+
+def march_steady(closure: SegregationClosure, profile: VelocityProfile, S: float,
+                 phi_in: np.ndarray, length: float, nx: int, *, cfl: float = 0.45,
+                 limiter: str = "mc", quiet: bool = True) -> SteadyResult:
+    """March the steady problem from x = 0 to ``length`` on len(phi_in) uniform psi cells,
+    recording the solution at the ``nx`` x-cell centres (x_j = (j + 1/2) length/nx)."""
+    if length <= 0 or nx < 1:
+        raise GranflowError(f"need length > 0 and nx >= 1, got length={length}, nx={nx}")
+    if not 0 < cfl <= 0.5:
+        raise GranflowError(f"CFL number must be in (0, 0.5], got {cfl}")
+    lim = get_limiter(limiter)
+    nz = len(phi_in)
+    edges = np.linspace(0.0, 1.0, nz + 1)
+    dpsi = np.diff(edges)
+    z_faces = profile.z(edges[1:-1])
+    rate_faces = S * closure.factor(z_faces)
+    speed = abs(S) * closure.max_speed() * float(np.max(closure.factor(z_faces), initial=0.0))
+    dx_max = cfl * float(dpsi.min()) / speed if speed > 0 else length / nx
+    stations = (np.arange(nx) + 0.5) * length / nx
+    phi = np.asarray(phi_in, dtype=float).copy()
+    out = np.empty((nx, nz))
+    x, steps = 0.0, 0
+    with progress_bar(total=nx, quiet=quiet, desc="segregation (steady)", unit="station") as bar:
+        for j, xs in enumerate(stations):
+            while x < xs:
+                h = min(dx_max, xs - x)
+                p1 = phi + h * _rhs_psi(phi, closure, rate_faces, dpsi, lim)
+                phi = 0.5 * (phi + p1 + h * _rhs_psi(p1, closure, rate_faces, dpsi, lim))
+                x = xs if h == xs - x else x + h
+                steps += 1
+            out[j] = phi
+            bar.update()
+    return SteadyResult(x=stations, psi_edges=edges, phi=out, flux_integral=out @ dpsi,
+                        steps=steps, info={"dx_max": dx_max, "cfl": cfl, "limiter": limiter})
+
+
+@dataclass
+class UnsteadyResult:
+    t: np.ndarray
+    x: np.ndarray
+    z: np.ndarray
+    phi: np.ndarray           # (nt, nx, nz)
+    mass: np.ndarray          # int phi dx dz at each output time
+    inflow: np.ndarray        # cumulative species-1 volume in through x = 0
+    outflow: np.ndarray       # cumulative species-1 volume out through x = L
+    steps: int
+    info: dict = field(default_factory=dict)
+
+
+def solve_unsteady(closure: SegregationClosure, profile: VelocityProfile, S: float,
+                   phi_in_z: np.ndarray, phi_init: float, length: float, nx: int,
+                   t_end: float, n_out: int, *, cfl: float = 0.45, limiter: str = "mc",
+                   quiet: bool = True) -> UnsteadyResult:
+    """Solve d_t phi + d_x(u phi) + d_z J = 0 on [0, length] x [0, 1] (uniform cells;
+    nz = len(phi_in_z)) from phi = phi_init, with phi = phi_in_z entering at x = 0."""
+    if length <= 0 or nx < 2 or t_end <= 0 or n_out < 1:
+        raise GranflowError(f"need length > 0, nx >= 2, t_end > 0, n_out >= 1; got "
+                            f"length={length}, nx={nx}, t_end={t_end}, n_out={n_out}")
+    if not 0.0 <= phi_init <= 1.0:
+        raise GranflowError(f"initial volume fraction must be in [0, 1], got {phi_init}")
+    lim = get_limiter(limiter)
+    nz = len(phi_in_z)
+    dz, dx = 1.0 / nz, length / nx
+    zc = (np.arange(nz) + 0.5) * dz
+    xc = (np.arange(nx) + 0.5) * dx
+    u = profile.u(zc)
+    rate_faces = S * closure.factor(np.arange(1, nz) * dz)
+    speed = abs(S) * closure.max_speed() * float(np.max(closure.factor(np.arange(1, nz) * dz)))
+    dt_max = cfl / (float(u.max()) / dx + speed / dz)
+    phi_in = np.asarray(phi_in_z, dtype=float)
+
+    def fluxes(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # x: upwind face states (u > 0), ghost cell = inflow upstream, copy downstream
+        ext = np.concatenate([phi_in[None, :], phi, phi[-1:]], axis=0)
+        s = limited_slopes(ext, lim, axis=0)
+        fx = u[None, :] * (ext[:-1] + 0.5 * s[:-1])  # faces 0..nx
+        fx[0] = u * phi_in
+        left, right = muscl_faces(phi, lim, axis=1)
+        jz = np.zeros((phi.shape[0], nz + 1))
+        jz[:, 1:-1] = godunov_flux(closure, rate_faces[None, :], left, right)
+        rhs = -(fx[1:] - fx[:-1]) / dx - (jz[:, 1:] - jz[:, :-1]) / dz
+        return rhs, fx[0], fx[-1]
+
+    times = np.linspace(0.0, t_end, n_out + 1)
+    phi = np.full((nx, nz), float(phi_init))
+    frames = [phi.copy()]
+    cum_in, cum_out = [0.0], [0.0]
+    t, steps, vin, vout = 0.0, 0, 0.0, 0.0
+    with progress_bar(total=n_out, quiet=quiet, desc="segregation (unsteady)",
+                      unit="frame") as bar:
+        for tk in times[1:]:
+            while t < tk:
+                h = min(dt_max, tk - t)
+                r1, i1, o1 = fluxes(phi)
+                p1 = phi + h * r1
+                r2, i2, o2 = fluxes(p1)
+                phi = 0.5 * (phi + p1 + h * r2)
+                vin += 0.5 * h * float(np.sum(i1 + i2)) * dz
+                vout += 0.5 * h * float(np.sum(o1 + o2)) * dz
+                t = tk if h == tk - t else t + h
+                steps += 1
+            frames.append(phi.copy())
+            cum_in.append(vin)
+            cum_out.append(vout)
+            bar.update()
+    arr = np.stack(frames)
+    return UnsteadyResult(t=times, x=xc, z=zc, phi=arr, mass=arr.sum(axis=(1, 2)) * dx * dz,
+                          inflow=np.array(cum_in), outflow=np.array(cum_out), steps=steps,
+                          info={"dt_max": dt_max, "cfl": cfl, "limiter": limiter})
+
+
+def inflow_profile_z(kind: str, phi0: float, nz: int, profile: VelocityProfile,
+                     size_ratio: float) -> np.ndarray:
+    """Cell averages in z of the inflow (see :func:`inflow_profile`) on nz uniform z-cells."""
+    edges_z = np.linspace(0.0, 1.0, nz + 1)
+    if kind == "homogeneous":
+        return inflow_profile(kind, phi0, edges_z, size_ratio)
+    # the graded interface sits at a psi level: map it to z
+    level = 1.0 - phi0 if size_ratio >= 1.0 else phi0
+    zi = float(profile.z(np.array([level]))[0])
+    lo, hi = (zi, 1.0) if size_ratio >= 1.0 else (0.0, zi)
+    inflow_profile(kind, phi0, edges_z, size_ratio)  # validates kind and phi0
+    a, b = edges_z[:-1], edges_z[1:]
+    return np.clip(np.minimum(b, hi) - np.maximum(a, lo), 0.0, None) / (b - a)
+
+
+def triple_point_estimate(res: SteadyResult, phi0: float) -> float:
+    """Numerical triple point for S_r > 0 (species 1 sinks).
+
+    The upper shock is tracked as the topmost crossing of the level phi0/2; it descends
+    linearly until it meets the flat shock psi3, whose crossing is read at the last station.
+    The estimate intersects a straight-line fit of the descending part (stations more than
+    three cells above the final level) with that level. The marched domain must extend past
+    the triple point."""
+    centres = 0.5 * (res.psi_edges[:-1] + res.psi_edges[1:])
+    dpsi = float(np.max(np.diff(res.psi_edges)))
+    level = 0.5 * phi0
+    pos = np.empty(len(res.x))
+    for j, col in enumerate(res.phi):
+        above = np.nonzero(col >= level)[0]
+        if above.size == 0 or above[-1] + 1 >= len(col):
+            pos[j] = np.nan
+            continue
+        i = above[-1]
+        f0, f1 = col[i], col[i + 1]
+        pos[j] = centres[i] + (f0 - level) / (f0 - f1) * (centres[i + 1] - centres[i])
+    final = pos[-1]
+    use = np.isfinite(pos) & (pos > final + 3.0 * dpsi)
+    if use.sum() < 2 or not np.isfinite(final):
+        return float("inf")
+    slope, intercept = np.polyfit(res.x[use], pos[use], 1)
+    return float((final - intercept) / slope) if slope < 0 else float("inf")
