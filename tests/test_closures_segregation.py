@@ -144,3 +144,46 @@ def test_cli_segregation_needs_partial_stresses(tmp_path) -> None:
     res = CliRunner().invoke(fit_closure, ["segregation", str(path), "-o", str(out)])
     assert res.exit_code == 2 and "kinetic_stress" in res.output
     assert not out.exists()
+
+
+def write_dump(path, snaps: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]]) -> None:
+    """A LAMMPS text dump: (timestep, z, types, mass) per snapshot."""
+    lines = []
+    for step, z, types, mass in snaps:
+        n = z.size
+        lines += ["ITEM: TIMESTEP", str(step), "ITEM: NUMBER OF ATOMS", str(n),
+                  "ITEM: BOX BOUNDS pp pp fm", "0 20", "0 10", "-2 30",
+                  "ITEM: ATOMS id type radius mass x y z vx vy vz"]
+        lines += [f"{i + 1} {types[i]} 0.5 {float(mass[i])!r} {0.1 * i!r} 1.0 {float(z[i])!r} 0 0 0"
+                  for i in range(n)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_cli_segregation_with_dumps(tmp_path) -> None:
+    fields = tmp_path / "steady.nc"
+    synthetic_fields().to_netcdf(fields)
+    z = np.array([1.0, 2.0, 3.0, 6.0, 8.0, -1.0])
+    types = np.array([1, 1, 1, 2, 2, 3])
+    mass = np.array([1.0, 1, 1, 2, 2, 50])
+    for step in (0, 100, 200):
+        zz = z + np.where(types == 2, 0.001 * step, 0.0)
+        write_dump(tmp_path / f"dump.{step}", [(step, zz, types, mass)])
+    (tmp_path / "manifest.json").write_text(json.dumps({
+        "dt": 0.01, "species": [{"label": "1", "types": [1]}, {"label": "2", "types": [2]}],
+        "boundary": {"types": [3]}}))
+    out, com = tmp_path / "seg.json", tmp_path / "com.nc"
+    res = CliRunner().invoke(fit_closure, ["segregation", str(fields), "-o", str(out),
+                                           "--dumps", str(tmp_path / "dump.*"),
+                                           "--com-output", str(com), "--tmin", "1.0"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(out.read_text())
+    # times 0, 1, 2 (dt 0.01); window t >= 1: species 2 at 7.1 and 7.2, bulk (6 + 4 COM2)/7
+    d = [(c2 - (6 + 4 * c2) / 7) / ((6 + 4 * c2) / 7) for c2 in (7.1, 7.2)]
+    assert data["D_com"] == pytest.approx(np.mean(d), rel=1e-9)
+    assert data["D_com_species"]["2"]["n"] == 2
+    assert data["com"]["1"] == pytest.approx(2.0)
+    import xarray as xr
+
+    with xr.open_dataset(com) as ser:
+        assert ser.sizes["time"] == 3
+        assert list(ser["species"].values) == ["bulk", "1", "2"]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import glob
 import json
 import math
 import os
@@ -198,32 +197,25 @@ def type_map_from_manifest(man: dict[str, Any]):  # -> TypeMap
                                       if "density" in s})
 
 
-def _dump_paths(pattern: str) -> list[str]:
-    paths = sorted(glob.glob(pattern), key=_natural_key)
-    if not paths:
-        raise InputError("no file matches this pattern", path=pattern, where="--dumps")
-    return paths
-
-
-def _natural_key(p: str) -> tuple:
-    import re
-
-    return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", p))
-
-
 def com_from_dumps(pattern: str, manifest: str, fallback_type_map: Any, z_origin: float,
                    quiet: bool):
-    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed)."""
+    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed, one
+    snapshot in memory at a time; contacts are not read)."""
     from granular_cg.closures.segregation_fit import com_series
     from granular_cg.io.stream import open_source
     from granular_cg.progress import progress_bar
 
-    paths = _dump_paths(pattern)
-    source = open_source(paths, manifest=manifest)
-    tm = getattr(source, "type_map", None) or fallback_type_map
+    source = open_source([pattern], contacts=None,
+                         manifest=None if manifest == "none" else manifest)
+    try:
+        tm = source.type_map
+    except InputError:
+        if fallback_type_map is None:
+            raise
+        tm = fallback_type_map
 
     def snaps():
-        with progress_bar(quiet=quiet, desc="snapshots", unit="snap") as bar:
+        with progress_bar(len(source), quiet=quiet, desc="snapshots", unit="snap") as bar:
             for snap in source:
                 bar.update(1)
                 yield snap
@@ -247,7 +239,8 @@ def com_from_dumps(pattern: str, manifest: str, fallback_type_map: Any, z_origin
 @click.option("--dumps", default=None, metavar="PATTERN",
               help="Particle dumps (glob, quote it) for D_com and the centre-of-mass series.")
 @click.option("--manifest", default="auto", show_default=True,
-              help="manifest.json of the dumps ('auto': found beside them).")
+              help="manifest.json of the dumps ('auto': beside them; 'none': use the "
+                   "manifest stored in FIELDS).")
 @click.option("--com-output", type=click.Path(dir_okay=False), default=None,
               help="NetCDF file for the centre-of-mass time series (from --dumps).")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
@@ -284,6 +277,7 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         d_com_summary,
         fit_stress_fractions,
         stress_fractions,
+        time_window,
     )
 
     ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
@@ -326,10 +320,9 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         summary = d_com_summary(series, tmin, tmax)
         result["D_com"] = summary[labels[1]]["mean"]
         result["D_com_species"] = summary
-        result["com"] = {str(k): float(series["com"].sel(species=k).where(
-            (series["time"] >= (tmin if tmin is not None else -np.inf))
-            & (series["time"] <= (tmax if tmax is not None else np.inf))).mean())
-            for k in series["species"].values}
+        win = time_window(series, tmin, tmax)["com"]
+        result["com"] = {str(k): float(win.sel(species=k).mean())
+                         for k in win["species"].values}
         if com_output:
             out = series.copy()
             out.attrs.update({"source": dumps, "granflow_version": __version__,

@@ -188,20 +188,26 @@ def d_com_series(com: xr.DataArray) -> xr.DataArray:
     return out
 
 
-def d_com_summary(series: xr.Dataset, tmin: float | None = None,
-                  tmax: float | None = None) -> dict[str, dict[str, float]]:
-    """Per species: mean, std, n of D_com over [tmin, tmax] and its drift (fitted slope times
-    the window length: near 0 when the flow is steady, Fig. 3.5a)."""
-    d = series["d_com"]
-    t = d["time"].values
+def time_window(series: xr.Dataset, tmin: float | None = None,
+                tmax: float | None = None) -> xr.Dataset:
+    """The snapshots of a time series with ``tmin <= time <= tmax``."""
+    t = series["time"].values
     keep = np.ones(t.shape, bool)
     if tmin is not None:
         keep &= t >= tmin
     if tmax is not None:
         keep &= t <= tmax
     if not keep.any():
-        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]")
-    d = d.isel(time=np.flatnonzero(keep))
+        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]; the snapshots "
+                         f"span {float(t.min())}..{float(t.max())}")
+    return series.isel(time=np.flatnonzero(keep))
+
+
+def d_com_summary(series: xr.Dataset, tmin: float | None = None,
+                  tmax: float | None = None) -> dict[str, dict[str, float]]:
+    """Per species: mean, std, n of D_com over [tmin, tmax] and its drift (fitted slope times
+    the window length: near 0 when the flow is steady, Fig. 3.5a)."""
+    d = time_window(series, tmin, tmax)["d_com"]
     out = {}
     for lab in d["species"].values:
         v = d.sel(species=lab).values
