@@ -1,0 +1,58 @@
+"""manifest.json and the --species-types / --boundary-types strings."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from granular_cg.errors import InputError
+from granular_cg.io import manifest as mf
+
+
+def test_species_and_boundary_strings():
+    assert mf.parse_species_types("1:1,2:2") == {"1": (1,), "2": (2,)}
+    assert mf.parse_species_types("small:1+3, large:2") == {"small": (1, 3), "large": (2,)}
+    assert mf.parse_species_types("1,2") == {"1": (1,), "2": (2,)}
+    assert mf.parse_boundary_types("3") == (3,)
+    assert mf.parse_boundary_types("3,4") == (3, 4) == mf.parse_boundary_types("3+4")
+    assert mf.parse_boundary_types("none") == () == mf.parse_boundary_types("None")
+
+
+@pytest.mark.parametrize("text, match", [
+    ("1:1,1:2", "given twice"), ("a:1,b:1", "type 1 in both"), ("a:x", "atom type numbers"),
+    (":1", "empty species label"), (",", "no species"),
+])
+def test_bad_species_strings(text, match):
+    with pytest.raises(InputError, match=match):
+        mf.parse_species_types(text)
+
+
+def test_type_map_precedence():
+    man = {"species": [{"label": "1", "types": [1], "density": 2.0},
+                       {"label": "2", "types": [2], "density": 3.0}],
+           "boundary": {"types": [3]}}
+    tm = mf.resolve_type_map(man)
+    assert tm.species == {"1": (1,), "2": (2,)} and tm.boundary == (3,)
+    assert tm.intrinsic_density == {"1": 2.0, "2": 3.0}
+    tm = mf.resolve_type_map(man, species_types="all:1+2", boundary_types="none")
+    assert tm.species == {"all": (1, 2)} and tm.boundary == ()
+    assert mf.resolve_type_map(None) is None  # boundary unknown: the caller must refuse
+    tm = mf.resolve_type_map(None, boundary_types="4", present_types=[1, 4, 2, 2])
+    assert tm.species == {"1": (1,), "2": (2,)} and tm.boundary == (4,)
+    with pytest.raises(InputError, match="both species and boundary"):
+        mf.resolve_type_map(man, boundary_types="2")
+
+
+def test_load_manifest_auto_and_errors(tmp_path):
+    assert mf.load_manifest("auto", beside=tmp_path) == (None, None)
+    (tmp_path / "manifest.json").write_text(json.dumps({"dt": 0.5, "gravity": [1, 0, -2]}))
+    man, path = mf.load_manifest("auto", beside=tmp_path)
+    assert mf.manifest_dt(man) == 0.5 and mf.manifest_gravity(man) == (1.0, 0.0, -2.0)
+    assert path.endswith("manifest.json")
+    assert mf.manifest_dt({"derived": {"dt": 0.25}}) == 0.25
+    (tmp_path / "bad.json").write_text("{not json")
+    with pytest.raises(InputError, match="bad.json: not valid JSON"):
+        mf.load_manifest(tmp_path / "bad.json")
+    with pytest.raises(InputError, match="cannot read the manifest"):
+        mf.load_manifest(tmp_path / "absent.json")
