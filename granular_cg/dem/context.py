@@ -5,8 +5,14 @@ from __future__ import annotations
 import math
 
 from granular_cg import __version__
-from granular_cg.dem.layout import Layout
-from granular_cg.dem.params import RHO_MEAN, ChuteParams, SpeciesSpec, derived_seeds
+from granular_cg.dem.layout import SETTLE_RESTITUTION, Layout
+from granular_cg.dem.params import (
+    RHO_MEAN,
+    ChuteParams,
+    SpeciesSpec,
+    contact_constants,
+    derived_seeds,
+)
 
 
 def cadence(p: ChuteParams) -> dict[str, int]:
@@ -44,6 +50,12 @@ def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -
         "friction": c.friction, "restitution": float(p.restitution), "tc": float(p.tc),
         "pi": math.pi,
     }
+    settle = contact_constants(p.tc, SETTLE_RESTITUTION, p.friction, kt_ratio=p.kt_ratio,
+                               gammat_ratio=p.gammat_ratio)
+    ctx.update(settle_restitution=SETTLE_RESTITUTION,
+               settle_gamma_n_per_mass=settle.gamma_n_per_mass,
+               settle_gamma_t_per_mass=settle.gamma_t_per_mass,
+               settle_gamma_n=settle.gamma_n, settle_gamma_t=settle.gamma_t)
     ctx.update(layout.to_dict())
     ctx.update(cadence(p))
     ctx["seeds"] = seeds

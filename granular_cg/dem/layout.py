@@ -7,7 +7,8 @@ the layer's centre of mass (``z_top = 2 z_cm``); the slice of centres in
 ``[z_top - 2.7, z_top - 1.0]`` (the thesis keeps ``[9.3, 11]`` of a ~12-thick layer, i.e.
 the same depths below the top) is kept, frozen and translated so that its top is at
 ``z = 0``. A flat frictional wall below the base stops leaks. The flow then occupies
-``z > 0``.
+``z > 0``. While the base settles, contacts are damped harder (restitution
+``SETTLE_RESTITUTION``) so that the layer comes to rest whatever the chute's restitution.
 """
 
 from __future__ import annotations
@@ -26,6 +27,9 @@ SETTLED_PACKING = 0.6
 #: excluded-volume fraction at which particles are inserted at random (no overlaps)
 INSERT_FRACTION = 0.3
 BASE_DIAMETER = 1.0
+#: restitution used while the base settles (same stiffness and friction as the chute):
+#: stronger damping brings the layer to rest quickly whatever the chute's restitution
+SETTLE_RESTITUTION = 0.5
 
 
 @dataclass(frozen=True)

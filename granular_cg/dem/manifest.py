@@ -9,7 +9,7 @@ from pathlib import Path
 
 from granular_cg import __version__
 from granular_cg.dem.context import base_type, cadence
-from granular_cg.dem.layout import BASE_DIAMETER, SLICE_DEPTH, Layout
+from granular_cg.dem.layout import BASE_DIAMETER, SETTLE_RESTITUTION, SLICE_DEPTH, Layout
 from granular_cg.dem.params import RHO_MEAN, ChuteParams, SpeciesSpec
 from granular_cg.errors import InputError
 from granular_cg.io.atomic import atomic_path
@@ -24,7 +24,8 @@ FORCE_NOTE = (
 
 BASE_DESCRIPTION = (
     "Frozen rough base (settle-slice-freeze, SCIENCE.md sec. 1): diameter-1 particles "
-    "settled under gravity normal to a flat floor into a layer about {layer:g} thick; the "
+    "settled under gravity normal to a flat floor (restitution {e_settle:g} while settling) into a "
+    "layer about {layer:g} thick; the "
     "layer top is estimated as twice its centre of mass; centres within [top - {lo:g}, "
     "top - {hi:g}] are kept, translated so the slice top is at z = 0, and frozen (zero "
     "velocity, not integrated; the engines treat them as infinitely massive). A flat "
@@ -77,14 +78,18 @@ def build_manifest(p: ChuteParams, layout: Layout, species: list[SpeciesSpec], *
                      "density": RHO_MEAN, "mass": math.pi / 6 * BASE_DIAMETER**3 * RHO_MEAN,
                      "floor_wall_z": layout.floor_z,
                      "description": BASE_DESCRIPTION.format(
-                         layer=BASE_LAYER, lo=SLICE_DEPTH[1], hi=SLICE_DEPTH[0],
+                         layer=BASE_LAYER, e_settle=SETTLE_RESTITUTION, lo=SLICE_DEPTH[1],
+                         hi=SLICE_DEPTH[0],
                          floor=layout.floor_z)},
         "dumps": {"particles": "dump.*", "contacts": "contacts.*",
                   "every_steps": cad["dump_steps"], "every_time": cad["dump_steps"] * p.dt,
                   "contact_columns": contact_columns,
                   "contact_force_convention": "force on id1 due to id2",
                   "contact_force_note": FORCE_NOTE},
-        "restarts": {"files": "restart.*", "every_steps": cad["restart_steps"]},
+        "restarts": {"files": "restart.*", "every_steps": cad["restart_steps"],
+                     "note": "a resumed run is not bit-identical to an uninterrupted one: the "
+                             "engine recomputes the first forces after a restart from "
+                             "full-step velocities (O(dt) in the damping)"},
         "log": None,
         "runs": [],
     }
