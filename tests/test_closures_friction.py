@@ -157,3 +157,27 @@ def test_cli_friction_bad_input(tmp_path) -> None:
     assert res.exit_code == 2
     assert "bad.nc" in res.output and "stress" in res.output
     assert not out.exists()
+
+
+def test_cli_friction_with_arrested_runs(tmp_path) -> None:
+    """Arrested runs (u = 0) at h = h_stop(theta) give the h_stop points of the fit."""
+    files = []
+    for th in (22.0, 24.0, 26.0, 28.0):
+        hs = float(h_stop_model(th, TRUE["delta1"], TRUE["delta2"], TRUE["A"]))
+        path = tmp_path / f"stop{th:g}.nc"
+        synthetic_fields(theta=th, H=hs, dz=hs / 100, u_mean=0.0, u_slip=0.0,
+                         ntimes=1).to_netcdf(path)
+        files.append(str(path))
+        for H in (12.0, 20.0):
+            path = tmp_path / f"t{th:g}_h{H:g}.nc"
+            synthetic_fields(theta=th, H=H, F=float(froude_model(th, H, **TRUE)),
+                             ntimes=1).to_netcdf(path)
+            files.append(str(path))
+    out = tmp_path / "friction.json"
+    res = CliRunner().invoke(fit_closure, ["friction", *files, "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    law = load_friction_law(out)
+    for k, v in TRUE.items():
+        assert getattr(law, k) == pytest.approx(v, abs=1e-6), k
+    kinds = [p["kind"] for p in json.loads(out.read_text())["points"]]
+    assert kinds.count("h_stop") == 4 and kinds.count("flowing") == 8
