@@ -81,3 +81,27 @@ def test_cli_segregation_map_bad_directory(tmp_path) -> None:
                                            str(out)])
     assert res.exit_code == 2 and "empty" in res.output
     assert not out.exists()
+
+
+def test_collect_points_from_run_directory_dumps(tmp_path) -> None:
+    from test_closures_segregation import write_dump
+
+    from granular_cg.closures.segregation_map import collect_points
+
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "manifest.json").write_text(json.dumps({
+        "dt": 1.0, "dumps": {"particles": "dump.*"},
+        "species": [{"label": "1", "types": [1], "diameter": 0.8, "density": 2.0},
+                    {"label": "2", "types": [2], "diameter": 1.2, "density": 2.4}],
+        "boundary": {"types": [3]}}))
+    types = np.array([1, 1, 2, 2, 3])
+    mass = np.ones(5)
+    for step, top in ((0, 5.0), (1, 5.0), (2, 9.0), (3, 9.0)):
+        write_dump(run / f"dump.{step}", [(step, np.array([1.0, 3.0, top, top, -1.0]), types,
+                                           mass)])
+    (p,) = collect_points([str(run)])
+    # second half of the snapshots: COM2 = 9, COMB = (1 + 3 + 18)/4
+    assert p.D_com == pytest.approx((9 - 5.5) / 5.5, rel=1e-12)
+    assert (p.s, p.r) == pytest.approx((1.5, 1.2))
+    assert p.estimate == "particles"

@@ -15,6 +15,7 @@ the delta method).
 
 from __future__ import annotations
 
+import glob
 import json
 import math
 import os
@@ -184,7 +185,8 @@ def collect_points(paths: list[str], tmin: float | None = None, tmax: float | No
     """Map points from segregation JSON files, fields NetCDF files or run directories.
 
     A directory contributes its segregation JSON (a ``*.json`` with a ``D_com`` key) when it
-    has one, else its fields file (``*.nc``, ``steady.nc`` first).
+    has one, else its particle dumps (``manifest.json`` beside them: D_com from particles),
+    else its fields file (``*.nc``, ``steady.nc`` first).
     """
     out = []
     for p in map(Path, paths):
@@ -193,6 +195,8 @@ def collect_points(paths: list[str], tmin: float | None = None, tmax: float | No
             ncs = sorted(p.glob("*.nc"), key=lambda q: (q.name != "steady.nc", q.name))
             if jsons:
                 out.append(point_from_json(jsons[0]))
+            elif (p / "manifest.json").is_file() and _dump_pattern(p):
+                out.append(point_from_dumps(p, tmin, tmax, z_origin))
             elif ncs:
                 out.append(point_from_fields(ncs[0], tmin, tmax, z_origin))
             else:
@@ -211,3 +215,45 @@ def _is_segregation_json(path: Path) -> bool:
     except (OSError, json.JSONDecodeError, UnicodeDecodeError):
         return False
     return isinstance(data, dict) and ("D_com" in data or "D_com_fields" in data)
+
+
+def _dump_pattern(run: Path) -> str | None:
+    """The particle-dump glob of a run directory (from its manifest), if any file matches."""
+    try:
+        man = json.loads((run / "manifest.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    pattern = str(run / str((man.get("dumps") or {}).get("particles", "dump.*")))
+    return pattern if glob.glob(pattern) else None
+
+
+def point_from_dumps(run: str | os.PathLike, tmin: float | None = None,
+                     tmax: float | None = None, z_origin: float = 0.0) -> MapPoint:
+    """A map point from a run directory's particle dumps and manifest.
+
+    D_com is averaged over [tmin, tmax]; without ``tmin``, over the second half of the
+    snapshots (the first half is taken as the approach to the steady state).
+    """
+    from granular_cg.closures.segregation_fit import com_series, d_com_summary
+    from granular_cg.io.stream import open_source
+
+    run = Path(run)
+    man = json.loads((run / "manifest.json").read_text())
+    species = man.get("species") or []
+    if len(species) < 2:
+        raise InputError("a segregation map needs two species in the manifest",
+                         path=str(run / "manifest.json"))
+    try:
+        s = float(species[1]["diameter"]) / float(species[0]["diameter"])
+        r = float(species[1]["density"]) / float(species[0]["density"])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError) as exc:
+        raise InputError(f"species need 'diameter' and 'density' ({exc})",
+                         path=str(run / "manifest.json")) from exc
+    source = open_source([_dump_pattern(run)], contacts=None, manifest=str(run / "manifest.json"))
+    series = com_series(source, source.type_map, z_origin=z_origin)
+    if tmin is None:
+        t = series["time"].values
+        tmin = float(t[len(t) // 2])
+    label = str(species[1].get("label", "2"))
+    d = d_com_summary(series, tmin, tmax)[label]["mean"]
+    return MapPoint(s, r, d, str(run), "particles")
