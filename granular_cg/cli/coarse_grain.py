@@ -1,0 +1,173 @@
+"""``granflow coarse-grain``: dump snapshots -> continuum fields in NetCDF."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time as _time
+
+import click
+
+from granular_cg.cli.inputs import expand_cli_paths
+from granular_cg.errors import GranflowError, InputError
+
+
+def _range(name: str):
+    return click.option(f"--{name}", f"{name}_range", type=(float, float), default=None,
+                        metavar="MIN MAX", help=f"Grid range along {name} (default: the box).")
+
+
+@click.command("coarse-grain", context_settings={"show_default": True})
+@click.argument("paths", nargs=-1, required=True)
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="NetCDF file to write (written to a temporary file, then renamed).")
+@click.option("--contacts", default="auto", metavar="PATTERN|auto|none",
+              help="Contact dumps: 'auto' finds contacts.<step> beside dump.<step>.")
+@click.option("--contact-columns", default=None, metavar="MAP",
+              help="Contact column map, e.g. 'id1=c_p[1],id2=c_p[2],f=c_f[1]:c_f[2]:c_f[3]'.")
+@click.option("--manifest", default="auto", metavar="PATH|auto|none",
+              help="Run manifest (species, boundary types, dt, gravity).")
+@click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
+@click.option("--species-types", default=None, metavar="MAP",
+              help="Atom types of each species, e.g. '1:1,2:2' or '1:1 2,2:3'.")
+@click.option("--boundary-types", default=None, metavar="TYPES|none",
+              help="Atom types of the boundary (frozen base), or 'none'.")
+@click.option("--format", "fmt", type=click.Choice(["auto", "lammps", "mercury", "mdanalysis"]),
+              default="auto", help="Input format (auto: by file extension).")
+@click.option("--kernel", type=click.Choice(["lucy", "gauss", "heaviside"]), default="lucy",
+              help="Spatial kernel.")
+@click.option("--w", "w", type=float, default=None,
+              help="Kernel width (lucy: cutoff/2, gauss: standard deviation, heaviside: "
+              "radius). Default 0.5 unless --cutoff is given.")
+@click.option("--cutoff", type=float, default=None, help="Kernel cutoff radius instead of --w.")
+@click.option("--stattype", type=click.Choice(["O", "X", "Y", "Z", "XY", "XZ", "YZ", "XYZ"],
+                                              case_sensitive=False), default="Z",
+              help="Resolved axes; the others are averaged exactly.")
+@click.option("--n", "n", type=int, default=None,
+              help="Cells along every resolved axis [100 for 1D, 50 for 2D, 20 for 3D].")
+@click.option("--nx", type=int, default=None)
+@click.option("--ny", type=int, default=None)
+@click.option("--nz", type=int, default=None)
+@_range("x")
+@_range("y")
+@_range("z")
+@click.option("--values", type=click.Choice(["point", "cell"]), default="point",
+              help="Grid values at cell midpoints (MercuryCG) or exact cell averages "
+              "(one resolved axis).")
+@click.option("--averaging", type=click.Choice(["exact", "kernel1d"]), default="exact",
+              help="Averaged axes: exact marginal of the 3D kernel, or MercuryCG's 1D kernel.")
+@click.option("--tmin", type=float, default=None, help="Start of the averaging window.")
+@click.option("--tmax", type=float, default=None, help="End of the averaging window.")
+@click.option("--wt", type=float, default=None,
+              help="Time-resolved frames averaged over [t - wt, t + wt] (Eq. 3.46).")
+@click.option("--t-out", type=float, default=None,
+              help="With --wt: frame spacing (default: every snapshot time).")
+@click.option("--time-kernel", type=click.Choice(["heaviside", "lucy", "gauss"]),
+              default="heaviside", help="Temporal kernel for --wt.")
+@click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
+              help="Gravity vector for the body force (default: from the manifest).")
+@click.option("--jobs", type=int, default=1, help="Processes (0: one per core).")
+@click.option("--dask", "dask_address", default=None, metavar="ADDRESS|FILE",
+              help="Dask scheduler address or scheduler file: map snapshots over the cluster.")
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
+                 boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
+                 y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
+                 gravity, jobs, dask_address, as_json, quiet):
+    """Coarse-grain particle (and contact) snapshots into continuum fields.
+
+    PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
+    argument limit), '@list.txt' for a file listing one path per line, or '-' to read the
+    paths from stdin.
+
+    \b
+    Examples:
+      granflow coarse-grain 'runs/s1.4/dump.*' --w 0.4 --wt 60 -o fields.nc
+      granflow coarse-grain 'runs/s1.4/dump.*' --stattype Z --n 200 \\
+          --tmin 600 --tmax 800 -o steady.nc
+
+    Fields (partial for every species and for the bulk): density, volume_fraction,
+    momentum_density, momentum_flux, velocity, kinetic_stress, contact_stress, stress,
+    body_force_density, drag, boundary_traction, granular_temperature, pressure,
+    coordination_number. Stress is compression-positive.
+    """
+    from granular_cg.cg.engine import CoarseGrain, environment_jobs
+    from granular_cg.cg.engine import coarse_grain as run
+    from granular_cg.cg.kernels import Kernel
+    from granular_cg.cg.timeavg import TimeSpec
+    from granular_cg.io.netcdf import write_netcdf
+    from granular_cg.io.stream import open_source
+    from granular_cg.progress import progress_bar
+
+    started = _time.perf_counter()
+    files = expand_cli_paths(paths)
+    try:
+        kern = Kernel.make(kernel, w=w if (w is not None or cutoff is not None) else 0.5,
+                           cutoff=cutoff)
+        tspec = TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel)
+    except ValueError as exc:
+        raise GranflowError(str(exc)) from exc
+    source = open_source(files, contacts=None if contacts == "none" else contacts,
+                         contact_columns=contact_columns,
+                         manifest=None if manifest == "none" else manifest, dt=dt,
+                         species_types=species_types, boundary_types=boundary_types,
+                         format=fmt)
+    cg = CoarseGrain(kern, stattype.upper(), n=n, counts=(nx, ny, nz),
+                     ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
+                     time=tspec, gravity=gravity)
+    attrs = {"command_line": " ".join(["granflow", *sys.argv[1:]]),
+             "inputs": json.dumps(list(getattr(source, "inputs", files))),
+             "contact_inputs": json.dumps(getattr(source, "contact_inputs", []))}
+    mapper, client = _dask_mapper(dask_address)
+    try:
+        with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
+            ds = run(source, cg, jobs=environment_jobs(jobs), progress=bar.update,
+                     attrs=attrs, mapper=mapper)
+    except ValueError as exc:
+        raise GranflowError(str(exc)) from exc
+    finally:
+        if client is not None:
+            client.close()
+    write_netcdf(ds, output)
+    if as_json:
+        click.echo(json.dumps(_summary(ds, output, files, _time.perf_counter() - started)))
+
+
+def _dask_mapper(address: str | None):
+    """A map function over a Dask cluster (address or scheduler file), or (None, None)."""
+    if address is None:
+        return None, None
+    try:
+        from distributed import Client
+    except ImportError as exc:  # pragma: no cover - optional dependency
+        raise GranflowError("--dask needs the 'distributed' package: "
+                            "pip install 'granflow[dask]'") from exc
+    import os
+
+    try:
+        if os.path.isfile(address):
+            client = Client(scheduler_file=address, timeout="30s")
+        else:
+            client = Client(address, timeout="30s")
+    except (OSError, TimeoutError) as exc:
+        raise GranflowError(f"cannot reach the Dask scheduler {address!r} ({exc})") from exc
+
+    def mapper(func, *iterables):
+        futures = client.map(func, *iterables, pure=False)
+        return client.gather(futures)
+
+    return mapper, client
+
+
+def _summary(ds, output: str, files: list[str], seconds: float) -> dict:
+    return {
+        "output": output, "n_inputs": len(files), "n_frames": int(ds.sizes["time"]),
+        "n_snapshots_used": int(ds.attrs.get("n_snapshots_used", 0)),
+        "stattype": ds.attrs.get("stattype"), "kernel": ds.attrs.get("kernel"),
+        "w": ds.attrs.get("w"), "dims": {k: int(v) for k, v in ds.sizes.items()},
+        "variables": sorted(ds.data_vars), "seconds": round(seconds, 3),
+    }
+
+
+__all__ = ["coarse_grain", "InputError"]

@@ -1,0 +1,181 @@
+"""Time frames (Ch. 3.3, Eq. 3.46), parallel reduction and the CLI's error handling."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+from cg_helpers import ListSource, make_snapshot, random_snapshot
+from click.testing import CliRunner
+
+from granular_cg.cg.engine import CoarseGrain, coarse_grain
+from granular_cg.cg.kernels import Kernel
+from granular_cg.cg.timeavg import TimeSpec, frame_times, weight_matrix
+from granular_cg.cli.main import cli
+
+BOX = ((0.0, 0.0, 0.0), (4.0, 3.0, 5.0))
+
+
+def series(n=12, dt=0.5):
+    rng = np.random.default_rng(11)
+    return ListSource([random_snapshot(rng, n=30, box=BOX, time=k * dt, timestep=k)
+                       for k in range(n)])
+
+
+def cg(time=None, stattype="Z", **kw):
+    return CoarseGrain(Kernel.make("lucy", w=0.5), stattype, n=kw.pop("n", 16),
+                       ranges=(None, None, (-1.0, 6.0)), time=time or TimeSpec(), **kw)
+
+
+def test_window_average_is_mean_of_additive_fields():
+    src = series()
+    each = coarse_grain(src, cg())
+    win = coarse_grain(src, cg(TimeSpec.from_options(1.0, 3.0, None, None)))
+    sel = (each.time >= 1.0) & (each.time <= 3.0)
+    for name in ("density", "momentum_density", "contact_stress", "momentum_flux"):
+        np.testing.assert_allclose(win[name].isel(time=0), each[name].sel(time=sel).mean("time"),
+                                   rtol=1e-12, atol=1e-14)
+    # derived from averaged additive fields, not the mean of instantaneous velocities
+    p = win.momentum_density.isel(time=0)
+    rho = win.density.isel(time=0)
+    np.testing.assert_allclose(win.velocity.isel(time=0), (p / rho).where(rho > 0), rtol=1e-12)
+    assert win.attrs["n_snapshots_used"] == 5
+
+
+def test_moving_window_full_windows_only():
+    src = series(n=12, dt=0.5)  # t = 0 .. 5.5
+    ds = coarse_grain(src, cg(TimeSpec.from_options(None, None, 1.0, None)))
+    np.testing.assert_allclose(ds.time, np.arange(1.0, 4.51, 0.5))
+    each = coarse_grain(src, cg())
+    k = 3  # frame at t = 2.5 averages t in [1.5, 3.5]
+    sel = (each.time >= 1.5) & (each.time <= 3.5)
+    np.testing.assert_allclose(ds.density.isel(time=k), each.density.sel(time=sel).mean("time"),
+                               rtol=1e-12)
+    out = coarse_grain(src, cg(TimeSpec.from_options(None, None, 1.0, 0.75)))
+    np.testing.assert_allclose(out.time, [1.0, 1.75, 2.5, 3.25, 4.0])
+
+
+@pytest.mark.parametrize("kernel", ["heaviside", "lucy", "gauss"])
+def test_time_weights_normalised_and_symmetric(kernel):
+    times = np.linspace(0, 10, 41)
+    spec = TimeSpec("moving", wt=2.0, kernel=kernel)
+    frames = frame_times(spec, times)
+    W = weight_matrix(spec, times, frames).toarray()
+    np.testing.assert_allclose(W.sum(axis=1), 1.0)
+    k = len(frames) // 2
+    row = W[k]
+    centre = np.argmin(np.abs(times - frames[k]))
+    np.testing.assert_allclose(row[centre - 4: centre + 5], row[centre - 4: centre + 5][::-1])
+
+
+def test_no_full_window_is_an_error():
+    with pytest.raises(Exception, match="no full time window"):
+        coarse_grain(series(n=4), cg(TimeSpec.from_options(None, None, 5.0, None)))
+
+
+@pytest.mark.parametrize("stattype", ["Z", "XZ"])
+def test_jobs_equal_serial(stattype):
+    src = series(n=9)
+    a = coarse_grain(src, cg(TimeSpec.from_options(None, None, 1.0, None), stattype))
+    b = coarse_grain(src, cg(TimeSpec.from_options(None, None, 1.0, None), stattype), jobs=2)
+    for name in a.data_vars:
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-14)
+
+
+def test_kernel1d_convention_differs_but_conserves():
+    """MercuryCG's 1D kernel: a different profile with the same integral."""
+    snap = make_snapshot([[1.0, 1.0, 2.0], [2.0, 2.0, 2.6]], box=BOX, types=[1, 2])
+    src = ListSource([snap])
+    a = coarse_grain(src, cg(n=40, values="cell"))
+    b = coarse_grain(src, cg(n=40, values="cell", averaging="kernel1d"))
+    ia = float(a.density.sel(species="bulk").sum()) * 7.0 / 40 * 12
+    ib = float(b.density.sel(species="bulk").sum()) * 7.0 / 40 * 12
+    assert ia == pytest.approx(ib, rel=1e-12)
+    assert float(np.abs(a.density - b.density).max()) > 1e-3
+
+
+# --- CLI: round trip and bad input ----------------------------------------------------------
+
+def write_dump(path, snaps_rows, box=BOX, columns="id type radius mass x y z vx vy vz"):
+    with open(path, "w") as fh:
+        for step, rows in snaps_rows:
+            fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: TIME\n{step * 0.01}\n")
+            fh.write(f"ITEM: NUMBER OF ATOMS\n{len(rows)}\n")
+            fh.write("ITEM: BOX BOUNDS pp pp ff\n")
+            for a in range(3):
+                fh.write(f"{box[0][a]} {box[1][a]}\n")
+            fh.write(f"ITEM: ATOMS {columns}\n")
+            for r in rows:
+                fh.write(" ".join(str(v) for v in r) + "\n")
+
+
+ROWS = [[1, 1, 0.5, 1.0, 1.0, 1.0, 2.0, 0.5, 0.0, 0.0],
+        [2, 2, 0.5, 1.0, 2.0, 1.5, 2.5, 0.0, 0.1, 0.0]]
+
+
+def invoke(*args):
+    return CliRunner().invoke(cli, ["coarse-grain", *args, "-q"])
+
+
+def test_cli_round_trip(tmp_path):
+    dump = tmp_path / "dump.all"
+    write_dump(dump, [(0, ROWS), (100, ROWS)])
+    out = tmp_path / "f.nc"
+    res = invoke(str(dump), "--boundary-types", "none", "--species-types", "1:1,2:2",
+                 "--contacts", "none", "--n", "10", "-o", str(out), "--json")
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.output)
+    assert summary["n_frames"] == 2
+    ds = xr.open_dataset(out)
+    for name in ("density", "volume_fraction", "momentum_density", "momentum_flux", "velocity",
+                 "kinetic_stress", "contact_stress", "stress", "drag", "boundary_traction",
+                 "granular_temperature", "pressure", "coordination_number"):
+        assert name in ds, name
+        assert "long_name" in ds[name].attrs and "units" in ds[name].attrs
+    assert ds.stress.attrs["convention"] == "compression-positive"
+    for key in ("kernel", "w", "cutoff", "wt", "stattype", "inputs", "granflow_version",
+                "command_line", "time_average"):
+        assert key in ds.attrs, key
+    assert ds.stress.dims == ("time", "species", "z", "i", "j")
+    assert list(ds.i.values) == ["x", "y", "z"]
+
+
+def test_cli_truncated_snapshot_leaves_no_output(tmp_path):
+    dump = tmp_path / "dump.bad"
+    write_dump(dump, [(0, ROWS), (100, ROWS)])
+    text = dump.read_text().splitlines()
+    dump.write_text("\n".join(text[:-1]) + "\n")  # last row missing
+    out = tmp_path / "f.nc"
+    res = invoke(str(dump), "--boundary-types", "none", "--contacts", "none", "-o", str(out))
+    assert res.exit_code == 2
+    assert "dump.bad" in res.output and "snapshot 1" in res.output
+    assert not out.exists()
+    assert not list(tmp_path.glob(".f.nc*"))
+
+
+def test_cli_missing_column(tmp_path):
+    dump = tmp_path / "dump.0"
+    write_dump(dump, [(0, [r[:7] for r in ROWS])], columns="id type radius mass x y z")
+    res = invoke(str(dump), "--boundary-types", "none", "-o", str(tmp_path / "f.nc"))
+    assert res.exit_code == 2
+    assert "vx" in res.output
+
+
+def test_cli_no_boundary_types_known(tmp_path):
+    dump = tmp_path / "dump.0"
+    write_dump(dump, [(0, ROWS)])
+    res = invoke(str(dump), "-o", str(tmp_path / "f.nc"))
+    assert res.exit_code == 2
+    assert "boundary" in res.output
+
+
+def test_cli_path_list_file(tmp_path):
+    for k in range(3):
+        write_dump(tmp_path / f"dump.{k * 100}", [(k * 100, ROWS)])
+    lst = tmp_path / "list.txt"
+    lst.write_text("\n".join(str(tmp_path / f"dump.{k * 100}") for k in range(3)) + "\n")
+    res = invoke(f"@{lst}", "--boundary-types", "none", "-o", str(tmp_path / "f.nc"), "--json")
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.output)["n_frames"] == 3
