@@ -260,82 +260,40 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         granflow fit-closure segregation runs/s1.4/steady.nc -o seg.json --plot fr.png \\
             --dumps 'runs/s1.4/dump.*' --tmin 500
     """
-    from granular_cg.closures.fields import (
-        manifest as ds_manifest,
-    )
-    from granular_cg.closures.fields import (
-        open_fields,
-        species_labels,
-        species_ratios,
-        steady_profile,
-        theta_deg,
-    )
-    from granular_cg.closures.segregation_fit import (
-        ESTIMATOR,
-        STRESS_PARTS,
-        com_from_fields,
-        d_com_summary,
-        fit_stress_fractions,
-        stress_fractions,
-        time_window,
-    )
+    from granular_cg.closures.fields import manifest as ds_manifest
+    from granular_cg.closures.fields import open_fields, species_labels, steady_profile
+    from granular_cg.closures.segregation_fit import STRESS_PARTS, stress_fractions
+    from granular_cg.closures.segregation_report import closure_report, com_report
 
+    if com_output and not dumps:
+        raise click.UsageError("--com-output needs --dumps")
     ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
     labels = species_labels(ds)
     if len(labels) < 2:
         raise InputError(f"segregation needs at least two species, found {labels}",
                          path=fields)
     prof = steady_profile(ds, tmin, tmax)
-    kw = {"z_base": z_base, "vf_fraction": vf_fraction}
-    fits = {part: fit_stress_fractions(prof, part, **kw) for part in STRESS_PARTS}
-    s, r = species_ratios(ds)
-    com_f = com_from_fields(steady_profile(ds, tmin, tmax), z_base)
-    result: dict[str, Any] = {
-        "closure": "sigma^nu_zz/sigma_zz = phi^nu (1 + B^nu (1 - phi^nu)) (Eq. 5.7-5.16)",
-        "estimator": ESTIMATOR,
-        **{f"B_{part}": {lab: f.B for lab, f in fits[part].items()} for part in STRESS_PARTS},
-        "uncertainty": {f"B_{part}": {lab: f.sigma for lab, f in fits[part].items()}
-                        for part in STRESS_PARTS},
-        "B_integral": {f"B_{part}": {lab: f.B_integral for lab, f in fits[part].items()}
-                       for part in STRESS_PARTS},
-        "n_points": {part: next(iter(fits[part].values())).n for part in STRESS_PARTS},
-        "species": labels,
-        "size_ratio": s,
-        "density_ratio": r,
-        "theta_deg": theta_deg(ds),
-        "D_com_fields": float(com_f["d_com"].sel(species=labels[1]).mean()),
-        "com_fields": {str(k): float(com_f["com"].sel(species=k).mean())
-                       for k in com_f["species"].values},
-        "selection": {**kw, "tmin": tmin, "tmax": tmax},
-        "inputs": {"fields": fields, "dumps": dumps},
-        "granflow_version": __version__,
-        "command_line": _command_line(),
-        "conventions": "stress compression-positive; phi^nu = nu^nu/nu (share of the solids "
-                       "volume); heights from z_base; D_com > 0: species 2 near the surface",
-    }
+    result = closure_report(ds, prof, z_base=z_base, vf_fraction=vf_fraction)
+    result["selection"].update({"tmin": tmin, "tmax": tmax})
+    result.update({"inputs": {"fields": fields, "dumps": dumps},
+                   "granflow_version": __version__, "command_line": _command_line()})
     series = None
     if dumps:
         series = com_from_dumps(dumps, manifest, type_map_from_manifest(ds_manifest(ds)),
                                 z_base, quiet)
-        summary = d_com_summary(series, tmin, tmax)
-        result["D_com"] = summary[labels[1]]["mean"]
-        result["D_com_species"] = summary
-        win = time_window(series, tmin, tmax)["com"]
-        result["com"] = {str(k): float(win.sel(species=k).mean())
-                         for k in win["species"].values}
+        result.update(com_report(series, labels, tmin, tmax))
         if com_output:
             out = series.copy()
             out.attrs.update({"source": dumps, "granflow_version": __version__,
                               "command_line": _command_line()})
             with atomic_path(com_output) as tmp:
                 out.to_netcdf(tmp, format="NETCDF4")
-    elif com_output:
-        raise click.UsageError("--com-output needs --dumps")
     _write_json(result, output)
     if plot:
         from granular_cg.closures.plots import plot_segregation
 
-        fr = {part: stress_fractions(prof, part, **kw) for part in STRESS_PARTS}
+        fr = {part: stress_fractions(prof, part, z_base=z_base, vf_fraction=vf_fraction)
+              for part in STRESS_PARTS}
         plot_segregation(fr, {p: result[f"B_{p}"] for p in STRESS_PARTS}, series, plot)
     line = " ".join(f"B_{p}[{labels[0]}]={result[f'B_{p}'][labels[0]]:.4g}"
                     for p in STRESS_PARTS)
