@@ -78,7 +78,7 @@ def _read_hstop_table(path: str) -> list:
 
 @click.group("fit-closure", context_settings={"help_option_names": ["-h", "--help"]})
 def fit_closure() -> None:
-    """Fit closure laws to the fields that ``granflow coarse-grain`` writes.
+    """Fit closure laws to the fields that 'granflow coarse-grain' writes.
 
     \b
     friction          Pouliquen/Weinhart law mu(h, F) from runs at several angles and heights
@@ -101,7 +101,7 @@ def _with_time_window(f: Any) -> Any:
     return f
 
 
-@fit_closure.command("friction")
+@fit_closure.command("friction", short_help="Friction law mu(h, F) from steady runs.")
 @click.argument("fields", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="Friction-law JSON to write (read by 'granflow solve shallow').")
@@ -223,7 +223,7 @@ def com_from_dumps(pattern: str, manifest: str, fallback_type_map: Any, z_origin
     return com_series(snaps(), tm, z_origin=z_origin)
 
 
-@fit_closure.command("segregation")
+@fit_closure.command("segregation", short_help="B^nu and D_com of one run.")
 @click.argument("fields", type=click.Path(exists=True, dir_okay=False))
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="Segregation JSON to write.")
@@ -302,7 +302,8 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
     click.echo(line + f" D_com_fields={result['D_com_fields']:.4g}")
 
 
-@fit_closure.command("segregation-map")
+@fit_closure.command("segregation-map",
+                     short_help="D_com(s, r) map and the exponent a of s^a = r.")
 @click.argument("runs", nargs=-1, required=True, type=click.Path(exists=True))
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="The map: NetCDF (.nc) or JSON (.json).")
