@@ -310,97 +310,85 @@ _POW10 = np.array([10.0 ** k for k in range(23)])
 def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  # noqa: C901
     """Parse ``nrows`` rows of ``ncols`` whitespace-separated numbers from ``buf[start:]``.
 
-    ``slot[c]`` is the output column of input column ``c`` (-1: skip it). Numbers whose
-    mantissa has more than 15 digits or whose exponent is large are left to Python
-    (positions in ``fb_pos``/``fb_len``, flat output index in ``fb_out``) so that every
-    value is correctly rounded. Returns (status, row, column, position, n_fallback).
+    ``buf`` ends with a NUL sentinel (not part of the data), so the scanning loops need no
+    bounds checks. ``slot[c]`` is the output column of input column ``c`` (-1: skip it).
+    Numbers that the exact fast path (mantissa <= 2^53, |exponent| <= 22: one correctly
+    rounded multiplication or division) cannot take are left to Python (positions in
+    ``fb_pos``/``fb_len``, flat output index in ``fb_out``), so every value is correctly
+    rounded. Returns (status, row, column, position, n_fallback).
     """
-    n = buf.shape[0]
+    n = buf.shape[0] - 1  # the sentinel
     p = start
     nfb = 0
     pow10 = _POW10
     for r in range(nrows):
-        # skip blank space (not newlines) at the start of a row
-        while p < n and (buf[p] == 32 or buf[p] == 9 or buf[p] == 13):
+        while buf[p] == 32 or buf[p] == 9 or buf[p] == 13:
             p += 1
         if p >= n:
             return _TRUNCATED, r, 0, p, nfb
         for c in range(ncols):
-            while p < n and (buf[p] == 32 or buf[p] == 9):
+            while buf[p] == 32 or buf[p] == 9:
                 p += 1
-            if p >= n or buf[p] == 10 or buf[p] == 13:
+            ch = buf[p]
+            if ch == 10 or ch == 13 or p >= n:
                 return _NCOLS, r, c, p, nfb
             s = slot[c]
             if s < 0:
-                while p < n and buf[p] != 32 and buf[p] != 9 and buf[p] != 10 and buf[p] != 13:
+                while buf[p] > 32:
                     p += 1
                 continue
             tok = p
-            neg = False
-            if buf[p] == 45:  # '-'
-                neg = True
-                p += 1
-            elif buf[p] == 43:  # '+'
+            neg = ch == 45  # '-'
+            if neg or ch == 43:
                 p += 1
             mant = 0
-            ndig = 0
-            nsig = 0
+            nd = 0
             exp10 = 0
-            while p < n and 48 <= buf[p] <= 57:
-                d = buf[p] - 48
-                if nsig > 0 or d != 0:
-                    nsig += 1
-                if nsig <= 18:
-                    mant = mant * 10 + d
-                else:
-                    exp10 += 1
-                ndig += 1
+            ch = buf[p]
+            while 48 <= ch <= 57:
+                mant = mant * 10 + (ch - 48)
+                nd += 1
                 p += 1
-            if p < n and buf[p] == 46:  # '.'
+                ch = buf[p]
+            if ch == 46:  # '.'
                 p += 1
-                while p < n and 48 <= buf[p] <= 57:
-                    d = buf[p] - 48
-                    if nsig > 0 or d != 0:
-                        nsig += 1
-                    if nsig <= 18:
-                        mant = mant * 10 + d
-                        exp10 -= 1
-                    ndig += 1
+                ch = buf[p]
+                while 48 <= ch <= 57:
+                    mant = mant * 10 + (ch - 48)
+                    nd += 1
+                    exp10 -= 1
                     p += 1
-            if ndig == 0:
-                # nan / inf / garbage
-                q = p
-                while q < n and buf[q] != 32 and buf[q] != 9 and buf[q] != 10 and buf[q] != 13:
-                    q += 1
-                ch = buf[p] | 32 if p < n else 0
-                if ch == 110 or ch == 105:  # 'n', 'i'
+                    ch = buf[p]
+            if nd == 0:
+                low = buf[p] | 32
+                if low == 110 or low == 105:  # 'n'an, 'i'nf
                     return _NONFINITE, r, c, tok, nfb
                 return _BADNUM, r, c, tok, nfb
-            if p < n and (buf[p] == 101 or buf[p] == 69):  # 'e' 'E'
+            ch = buf[p]
+            if ch == 101 or ch == 69:  # 'e' 'E'
                 p += 1
-                eneg = False
-                if p < n and buf[p] == 45:
-                    eneg = True
-                    p += 1
-                elif p < n and buf[p] == 43:
+                eneg = buf[p] == 45
+                if eneg or buf[p] == 43:
                     p += 1
                 e = 0
                 edig = 0
-                while p < n and 48 <= buf[p] <= 57:
+                ch = buf[p]
+                while 48 <= ch <= 57:
                     if e < 100000:
-                        e = e * 10 + (buf[p] - 48)
+                        e = e * 10 + (ch - 48)
                     edig += 1
                     p += 1
+                    ch = buf[p]
                 if edig == 0:
                     return _BADNUM, r, c, tok, nfb
                 exp10 += -e if eneg else e
-            if p < n and buf[p] != 32 and buf[p] != 9 and buf[p] != 10 and buf[p] != 13:
+            if buf[p] > 32:
                 return _BADNUM, r, c, tok, nfb
-            if (nsig <= 15 or mant <= 9007199254740992) and -22 <= exp10 <= 22:
+            if nd <= 18 and mant <= 9007199254740992 and -22 <= exp10 <= 22:
                 v = float(mant)
                 v = v * pow10[exp10] if exp10 >= 0 else v / pow10[-exp10]
                 out[r, s] = -v if neg else v
-            elif mant == 0:
+            elif nd <= 18 and mant == 0:
                 out[r, s] = -0.0 if neg else 0.0
             else:
                 if nfb >= fb_pos.shape[0]:
@@ -409,15 +397,13 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
                 fb_len[nfb] = p - tok
                 fb_out[nfb] = r * out.shape[1] + s
                 nfb += 1
-        # end of row: only blanks, then newline or end of data
-        while p < n and (buf[p] == 32 or buf[p] == 9 or buf[p] == 13):
+        while buf[p] == 32 or buf[p] == 9 or buf[p] == 13:
             p += 1
         if p < n:
             if buf[p] != 10:
                 return _NCOLS, r, ncols, p, nfb
             p += 1
     return _OK, nrows, 0, p, nfb
-
 
 def _line_of(block: bytes, pos: int) -> int:
     """1-based line number (within the snapshot) of byte ``pos``."""
@@ -439,7 +425,9 @@ def parse_table(block: bytes, header: Header, wanted: dict[str, int], *, path: s
         slot[header.columns.index(name)] = k
     nrows = header.count
     out = np.empty((nrows, len(wanted)), dtype=np.float64)
-    buf = np.frombuffer(block, dtype=np.uint8)
+    buf = np.empty(len(block) + 1, dtype=np.uint8)  # NUL sentinel after the data
+    buf[:-1] = np.frombuffer(block, dtype=np.uint8)
+    buf[-1] = 0
     cap = max(1024, nrows * len(wanted) // 8)
     fb_pos = np.empty(cap, dtype=np.int64)
     fb_len = np.empty(cap, dtype=np.int64)

@@ -172,7 +172,10 @@ class SnapshotSource:
             return
         known = {t for ts in self._type_map.species.values() for t in ts}
         known |= set(self._type_map.boundary)
-        types = np.unique(snap.types)
+        if snap.types.min() < 0:
+            raise InputError(f"negative atom type {int(snap.types.min())}", path=snap.source,
+                             where=snap.where())
+        types = np.flatnonzero(np.bincount(snap.types))
         unknown = [int(t) for t in types if int(t) not in known]
         if unknown:
             raise InputError(f"atom type(s) {unknown} are neither species "
