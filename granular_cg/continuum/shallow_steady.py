@@ -379,3 +379,124 @@ def _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, bc, n) -> np.ndar
     Q = mass_flux(F_start, h_start, W_start, model.gn)
     m = march(F_start, np.full(np.shape(bc), float(x_start)), ch.x_end, Q, ch, model, n=n)
     return m.choked
+
+
+# --- the steady solution for given inflow ----------------------------------------------
+
+
+@dataclass
+class SteadySolution:
+    x: np.ndarray
+    W: np.ndarray
+    h: np.ndarray
+    u: np.ndarray
+    F: np.ndarray
+    Q: float
+    regime: str
+    shock_x: float = float("nan")
+    info: dict = field(default_factory=dict)
+
+
+def _sample(xs: np.ndarray, Fs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    ok = np.isfinite(Fs) & np.isfinite(xs)
+    xs, Fs = xs[ok], Fs[ok]
+    order = np.argsort(xs)
+    xs, Fs = xs[order], Fs[order]
+    tol = 1e-9 * max(1.0, float(np.max(np.abs(x))))
+    xq = np.where(np.abs(x - xs[-1]) < tol, xs[-1], np.where(np.abs(x - xs[0]) < tol, xs[0], x))
+    return np.interp(xq, xs, Fs, left=np.nan, right=np.nan)
+
+
+def _nozzle_profile(Q: float, ch: Channel, model: ShallowModel, x: np.ndarray, n: int
+                    ) -> np.ndarray:
+    """F(x) of the nozzle-controlled flow: subcritical up to the critical point, then
+    supercritical to the exit."""
+    up = nozzle_branch(np.float64(Q), ch, model, "sub", float(x[0]), n=n)
+    xd, Fd = nozzle_downstream(Q, ch, model, n=max(50, n // 10))
+    xs = np.concatenate([up.x.ravel(), xd])
+    Fs = np.concatenate([up.F.ravel(), Fd])
+    return _sample(xs, Fs, x)
+
+
+def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, nx: int = 501,
+                    n: int = 4000) -> SteadySolution:
+    """The steady flow entering at x = 0 with Froude number F0 and depth h0 (Sec. 2.2.2-2.2.3):
+
+    - smooth (supercritical or subcritical) when the downstream RK4 march from the inflow
+      never reaches F = 1;
+    - subcritical inflow that chokes: the nozzle-controlled flow with F = 1 at the
+      (regularised) critical point, the upstream Froude number found by iteration with the
+      inflow depth h0 held (thesis Sec. 2.2.2);
+    - supercritical inflow that chokes: a steady shock (Eq. 2.17-2.19 with s = 0) where the
+      conjugate depth of the supercritical branch meets the nozzle-controlled subcritical
+      branch of the same mass flux; without such a point the shock travels upstream (no
+      steady state in the channel) and the nozzle-controlled flow it leaves is returned.
+    """
+    if not F0 > 0 or not h0 > 0:
+        raise GranflowError(f"inflow Froude number and depth must be > 0, got F0={F0}, h0={h0}")
+    if not np.ndim(ch.Bc) == 0:
+        raise GranflowError("steady_solution takes a single channel (scalar Bc)")
+    x_end = float(ch.x_end)
+    x = np.linspace(0.0, x_end, nx)
+    W = ch.width(x)[0]
+    Q = float(mass_flux(F0, h0, ch.W0, model.gn))
+    down = march(np.float64(F0), np.float64(0.0), np.float64(x_end), np.float64(Q), ch, model,
+                 n=n)
+    shock_x = float("nan")
+    info: dict = {}
+    if not bool(down.choked):
+        F = _sample(down.x.ravel(), down.F.ravel(), x)
+        regime = "supercritical smooth (i)" if F0 > 1 else "subcritical smooth (ii)"
+    elif F0 < 1:
+        F_in = upstream_froude_from_nozzle_at(ch, model, h0, x_match=0.0, F_guess=F0, n=n)
+        Q = float(mass_flux(F_in, h0, ch.W0, model.gn))
+        F = _nozzle_profile(Q, ch, model, x, n)
+        regime = "subcritical, nozzle-controlled (choked)"
+        info["froude_upstream"] = F_in
+    else:
+        F_sup = _sample(down.x.ravel(), down.F.ravel(), x)
+        F_sub = _nozzle_profile(Q, ch, model, x, n)
+        h_sup, h_sub = depth(F_sup, W, Q, model.gn), depth(F_sub, W, Q, model.gn)
+        with np.errstate(invalid="ignore"):
+            mismatch = h_sub / h_sup - conjugate_ratio(F_sup)
+        ok = np.isfinite(mismatch) & (F_sup > 1) & (F_sub < 1)
+        idx = np.nonzero(ok[:-1] & ok[1:] & (np.sign(mismatch[:-1]) != np.sign(mismatch[1:])))[0]
+        if idx.size:
+            i = int(idx[-1])
+            m0, m1 = mismatch[i], mismatch[i + 1]
+            shock_x = float(x[i] + m0 / (m0 - m1) * (x[i + 1] - x[i]))
+            F = np.where(x < shock_x, F_sup, F_sub)
+            regime = ("steady shock in the contraction (iv)" if shock_x >= ch.x_m
+                      else "steady shock upstream of the contraction (iii)")
+        else:
+            F = F_sub
+            regime = "upstream-moving shock (iii): no steady shock in the channel"
+    h = depth(F, W, Q, model.gn)
+    u = F * np.sqrt(model.gn * h)
+    return SteadySolution(x=x, W=W, h=h, u=u, F=F, Q=Q, regime=regime, shock_x=shock_x,
+                          info=info)
+
+
+def upstream_froude_from_nozzle_at(ch: Channel, model: ShallowModel, h0: float, *,
+                                   x_match: float, F_guess: float, tol: float = 1e-10,
+                                   max_iter: int = 60, n: int = 2000) -> float:
+    """The Froude number at x_match of the nozzle-controlled flow whose depth there is h0:
+    iterate F_l -> F(x_match) of the nozzle branch with Q = F_l sqrt(g_n) h0^(3/2) W0."""
+
+    def residual(F: float) -> float:
+        Q = float(mass_flux(F, h0, ch.W0, model.gn))
+        m = nozzle_branch(np.float64(Q), ch, model, "sub", x_match, n=n)
+        return float(m.F[-1]) - F
+
+    F_prev, r_prev = F_guess, residual(F_guess)
+    F = min(0.999, max(1e-6, F_guess + r_prev))
+    for _ in range(max_iter):
+        r = residual(F)
+        if abs(r) < tol:
+            return F
+        if not np.isfinite(r) or r == r_prev:
+            break
+        F, F_prev, r_prev = F - r * (F - F_prev) / (r - r_prev), F, r
+        F = min(0.999999, max(1e-9, F))
+    raise GranflowError(f"iteration on the upstream Froude number did not converge "
+                        f"(h0 = {h0}, Bc = {float(np.asarray(ch.Bc))})")
