@@ -9,8 +9,12 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import re
+import shutil
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from granular_cg.dem.engines import Engine, get_engine
@@ -160,4 +164,22 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     manifest.setdefault("resumed", []).append(
         {"from_restart": restart.name, "from_step": step, "command_line": command_line or []})
     log = f"{Path(engine.log_name).stem}.resume.{step}{Path(engine.log_name).suffix}"
-    return _execute(engine, p, out, manifest, deck, log, step, quiet)
+    with keep_snapshots(out, step):
+        return _execute(engine, p, out, manifest, deck, log, step, quiet)
+
+
+@contextlib.contextmanager
+def keep_snapshots(directory: Path, step: int) -> Iterator[None]:
+    """Keep the snapshots already written at ``step``: an engine without a dump delay
+    writes them again when a resumed run starts there (with forces recomputed)."""
+    kept = []
+    for name in (f"dump.{step}", f"contacts.{step}"):
+        if (directory / name).is_file():
+            backup = directory / f".{name}.kept"
+            shutil.copy2(directory / name, backup)
+            kept.append((backup, directory / name))
+    try:
+        yield
+    finally:
+        for backup, original in kept:
+            os.replace(backup, original)

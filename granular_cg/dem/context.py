@@ -54,8 +54,8 @@ def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -
                                gammat_ratio=p.gammat_ratio)
     ctx.update(settle_restitution=SETTLE_RESTITUTION,
                settle_gamma_n_per_mass=settle.gamma_n_per_mass,
-               settle_gamma_t_per_mass=settle.gamma_t_per_mass,
-               settle_gamma_n=settle.gamma_n, settle_gamma_t=settle.gamma_t)
+               settle_gamma_t_per_mass=0.0,
+               settle_gamma_n=settle.gamma_n, settle_gamma_t=0.0)
     ctx.update(layout.to_dict())
     ctx.update(cadence(p))
     ctx["seeds"] = seeds

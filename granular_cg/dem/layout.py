@@ -7,8 +7,10 @@ the layer's centre of mass (``z_top = 2 z_cm``); the slice of centres in
 ``[z_top - 2.7, z_top - 1.0]`` (the thesis keeps ``[9.3, 11]`` of a ~12-thick layer, i.e.
 the same depths below the top) is kept, frozen and translated so that its top is at
 ``z = 0``. A flat frictional wall below the base stops leaks. The flow then occupies
-``z > 0``. While the base settles, contacts are damped harder (restitution
-``SETTLE_RESTITUTION``) so that the layer comes to rest whatever the chute's restitution.
+``z > 0``. While the base settles, contacts are frictionless (no spin is left in the
+frozen particles) and damped harder (restitution ``SETTLE_RESTITUTION``) so that the layer
+comes to rest whatever the chute's restitution; frictionless settling packs randomly and
+densely, and the frozen slice is as rough as the particles it is made of.
 """
 
 from __future__ import annotations
@@ -25,9 +27,9 @@ SLICE_DEPTH = (1.0, 2.7)
 #: packing fraction assumed when sizing the settled layer
 SETTLED_PACKING = 0.6
 #: excluded-volume fraction at which particles are inserted at random (no overlaps)
-INSERT_FRACTION = 0.3
+INSERT_FRACTION = 0.2
 BASE_DIAMETER = 1.0
-#: restitution used while the base settles (same stiffness and friction as the chute):
+#: restitution used while the base settles (same stiffness as the chute, no friction):
 #: stronger damping brings the layer to rest quickly whatever the chute's restitution
 SETTLE_RESTITUTION = 0.5
 

@@ -24,7 +24,7 @@ FORCE_NOTE = (
 
 BASE_DESCRIPTION = (
     "Frozen rough base (settle-slice-freeze, SCIENCE.md sec. 1): diameter-1 particles "
-    "settled under gravity normal to a flat floor (restitution {e_settle:g} while settling) into a "
+    "settled under gravity normal to a flat floor (frictionless, restitution {e_settle:g}) into a "
     "layer about {layer:g} thick; the "
     "layer top is estimated as twice its centre of mass; centres within [top - {lo:g}, "
     "top - {hi:g}] are kept, translated so the slice top is at z = 0, and frozen (zero "

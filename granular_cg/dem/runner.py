@@ -75,7 +75,8 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
     bar.update(t_start)
     try:
         proc = subprocess.Popen(list(cmd), cwd=cwd, env=env, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, text=True, bufsize=1)
+                                stderr=subprocess.STDOUT, text=True, bufsize=1,
+                                encoding="utf-8", errors="replace")
     except OSError as exc:
         bar.close()
         raise EngineError(f"cannot start {cmd[0]}: {exc}") from exc
