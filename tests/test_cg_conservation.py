@@ -184,3 +184,20 @@ def test_unknown_type_is_an_error():
     snap = make_snapshot([[1, 1, 1]], types=[7], box=BOX)
     with pytest.raises(Exception, match="atom types \\[7\\]"):
         fields(snap, "Z", type_map=TypeMap({"1": (1,)}, boundary=(3,)))
+
+
+@pytest.mark.parametrize("stattype,values", [("Z", "cell"), ("Y", "cell"), ("Z", "point")])
+def test_same_species_pair_and_horizontal_contact(stattype, values):
+    """Same-species contacts use the merged branch weight; a contact with n_z = 0 (flat in
+    the resolved axis) uses the midpoint limit. Both integrate to f (x) r_ij exactly."""
+    pairs = [([1.0, 1.0, 2.0], [1.3, 1.4, 2.85]), ([2.0, 1.0, 3.0], [2.0, 1.95, 3.0])]
+    for xi, xj in pairs:
+        xi, xj = np.array(xi), np.array(xj)
+        f = np.array([0.3, -0.4, 1.2])
+        snap = make_snapshot([xi, xj], radius=[0.5, 0.5], types=[2, 2], box=BOX,
+                             contacts=contacts([[1, 2]], [f]))
+        ds = fields(snap, stattype, n=29, values=values)
+        got = np.array([[domain_integral(ds.sel(i=i, j=j), "contact_stress", species="2")
+                         for j in "xyz"] for i in "xyz"])
+        rel = 1e-12 if values == "cell" else 2e-3
+        np.testing.assert_allclose(got, np.outer(f, xi - xj), rtol=rel, atol=rel)

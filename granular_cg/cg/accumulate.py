@@ -29,7 +29,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from granular_cg.cg.deposit import GL_NODES, GL_WEIGHTS, deposit_0d, deposit_1d, deposit_nd
+from granular_cg.cg.deposit import (
+    GL_NODES,
+    GL_WEIGHTS,
+    contact_geometry,
+    contacts_1d,
+    deposit_0d,
+    deposit_1d,
+    deposit_nd,
+)
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.errors import InputError
@@ -102,31 +110,33 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
               ncontact: np.ndarray) -> None:
     c = snap.contacts
     i, j = _index_of(snap, c.id1), _index_of(snap, c.id2)
-    f = c.force
+    f = np.ascontiguousarray(c.force, dtype=np.float64)
     si, sj = spec[i], spec[j]
     keep = (si >= 0) | (sj >= 0)  # boundary-boundary contacts carry nothing
-    i, j, f, si, sj = i[keep], j[keep], f[keep], si[keep], sj[keep]
-    rij = snap.x[i] - snap.x[j]
-    for a in range(3):
-        if snap.periodic[a]:
-            L = snap.box_length[a]
-            rij[:, a] -= L * np.round(rij[:, a] / L)
-    d = np.linalg.norm(rij, axis=1)
-    if np.any(d == 0):
-        raise InputError("two particles in contact at the same position", path=c.source,
-                         where=snap.where())
-    nrm = rij / d[:, None]
-    delta = snap.radius[i] + snap.radius[j] - d
-    bi = (snap.radius[i] - 0.5 * delta)[:, None] * nrm
-    bj = -(snap.radius[j] - 0.5 * delta)[:, None] * nrm
-    cpt = snap.x[i] - bi
-    np.add.at(ncontact, i[si >= 0], 1.0)
-    np.add.at(ncontact, j[sj >= 0], 1.0)
+    if not keep.all():
+        i, j, f, si, sj = i[keep], j[keep], f[keep], si[keep], sj[keep]
+    box = np.asarray(snap.box_length, dtype=np.float64)
+    xj, cpt, nrm, li, lj, bad = contact_geometry(snap.x, snap.radius, i, j, box,
+                                                 np.array(snap.periodic))
+    if bad >= 0:
+        raise InputError(f"particles {snap.ids[i[bad]]} and {snap.ids[j[bad]]} are in contact "
+                         "at the same position", path=c.source, where=snap.where())
+    n = len(snap)
+    ncontact += np.bincount(i[si >= 0], minlength=n) + np.bincount(j[sj >= 0], minlength=n)
+    g = setup.grid
+    if g.ndim == 1:
+        a = g.resolved.index(True)
+        contacts_1d(snap.x[i], xj, cpt, nrm, f, li, lj, si, sj, _line_view(sums, a), a, g.lo[a],
+                    float(g.h[a]), g.n[a], g.period[a], g.period[a] > 0,
+                    setup.kernel.kid_for(setup.averaging), setup.kernel.cutoff,
+                    setup.values == "cell", CONTACT_STRESS.start, DRAG.start, TRACTION.start)
+        return
     # contact stress: each bulk particle along its own branch (Eq. 3.37)
-    fb_i = (f[:, :, None] * bi[:, None, :]).reshape(-1, 9)
-    fb_j = (-f[:, :, None] * bj[:, None, :]).reshape(-1, 9)
-    _deposit(snap.x[i], bi, si, fb_i, CONTACT_STRESS.start, sums, setup, snap)
-    _deposit(cpt + bj, bj, sj, fb_j, CONTACT_STRESS.start, sums, setup, snap)
+    bi = li[:, None] * nrm
+    bj = -lj[:, None] * nrm
+    fn = (f[:, :, None] * nrm[:, None, :]).reshape(-1, 9)
+    _deposit(snap.x[i], bi, si, li[:, None] * fn, CONTACT_STRESS.start, sums, setup, snap)
+    _deposit(xj, bj, sj, lj[:, None] * fn, CONTACT_STRESS.start, sums, setup, snap)
     # interspecies drag (Eq. 3.33) and boundary traction, at the contact point
     inter = (si >= 0) & (sj >= 0) & (si != sj)
     _deposit(cpt[inter], None, si[inter], f[inter], DRAG.start, sums, setup, snap)
@@ -139,18 +149,26 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
 
 def _index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:
     """Positions of contact ids in the particle arrays; InputError for unknown ids."""
-    order = np.argsort(snap.ids, kind="stable")
-    sorted_ids = snap.ids[order]
-    pos = np.searchsorted(sorted_ids, ids)
-    pos = np.clip(pos, 0, len(sorted_ids) - 1)
-    found = sorted_ids[pos] == ids if len(sorted_ids) else np.zeros(len(ids), bool)
+    top = int(snap.ids.max(initial=-1))
+    if len(snap) and 0 <= int(snap.ids.min()) and top <= 4 * len(snap) + 1024:
+        lut = np.full(top + 1, -1, dtype=np.int64)
+        lut[snap.ids] = np.arange(len(snap))
+        inside = (ids >= 0) & (ids <= top)
+        pos = np.where(inside, lut[np.clip(ids, 0, top)], -1)
+        found = pos >= 0
+    else:
+        order = np.argsort(snap.ids, kind="stable")
+        sorted_ids = snap.ids[order]
+        k = np.clip(np.searchsorted(sorted_ids, ids), 0, max(len(sorted_ids) - 1, 0))
+        found = sorted_ids[k] == ids if len(sorted_ids) else np.zeros(len(ids), bool)
+        pos = order[k] if len(sorted_ids) else k
     if not found.all():
         missing = np.unique(ids[~found])[:5].tolist()
         raise InputError(f"contacts name particle ids {missing} that are not in the particle "
                          f"snapshot {snap.source}",
                          path=snap.contacts.source if snap.contacts else snap.source,
                          where=snap.where())
-    return order[pos]
+    return pos
 
 
 def _deposit(pos: np.ndarray, seg: np.ndarray | None, spec: np.ndarray, vals: np.ndarray,
@@ -169,9 +187,17 @@ def _deposit(pos: np.ndarray, seg: np.ndarray | None, spec: np.ndarray, vals: np
     if g.ndim == 1:
         a = g.resolved.index(True)
         kid = setup.kernel.kid_for(setup.averaging)
-        deposit_1d(pos, seg, spec, vals, off, sums, a, g.lo[a], float(g.h[a]), g.n[a],
+        deposit_1d(pos, seg, spec, vals, off, _line_view(sums, a), a, g.lo[a], float(g.h[a]),
+                   g.n[a],
                    g.period[a], g.period[a] > 0, kid, R, setup.values == "cell")
         return
     deposit_nd(pos, seg, spec, vals, off, sums, np.array(g.resolved), np.array(g.lo, float),
                g.h.astype(float), np.array(g.n, np.int64), np.array(g.period, float),
                np.array([p > 0 for p in g.period]), setup.kernel.kid, R, GL_NODES, GL_WEIGHTS)
+
+
+def _line_view(sums: np.ndarray, axis: int) -> np.ndarray:
+    """(n_species, n, NCOMP) view of sums whose only resolved axis is ``axis``."""
+    view = sums.reshape(sums.shape[0], sums.shape[1 + axis], NCOMP)
+    assert np.shares_memory(view, sums)
+    return view

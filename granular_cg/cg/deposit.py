@@ -69,6 +69,8 @@ def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                periodic: bool, kid: int, R: float, cell_mode: bool) -> None:
     """One resolved axis: exact marginal psi1, exact line integrals, optional cell averages.
 
+    ``sums`` is the (n_species, n, NCOMP) view of the grid sums along the resolved axis.
+
     A segment runs from ``pos[p]`` to ``pos[p] - seg[p]``; chi(z) = int_0^1 psi1(z - z_p + s b) ds
     = (cdf1(u + b) - cdf1(u)) / b with u = z - z_p (and its cell average via icdf1).
     """
@@ -109,15 +111,8 @@ def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                 wgt = (cdf1(u + b, kid, R) - cdf1(u, kid, R)) / b
             if wgt == 0.0:
                 continue
-            if axis == 0:
-                for k in range(K):
-                    sums[s, i, 0, 0, off + k] += wgt * vals[p, k]
-            elif axis == 1:
-                for k in range(K):
-                    sums[s, 0, i, 0, off + k] += wgt * vals[p, k]
-            else:
-                for k in range(K):
-                    sums[s, 0, 0, i, off + k] += wgt * vals[p, k]
+            for k in range(K):
+                sums[s, i, off + k] += wgt * vals[p, k]
 
 
 @njit(cache=True)
@@ -203,3 +198,152 @@ def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                 x[a] = pos[p, a] - nodes[g] * seg[p, a]
             _point_nd(x, weights[g], s, vals[p], off, sums, resolved, lo, h, n, L, periodic,
                       nd, kid, R, bi, bx, cnt)
+
+
+@njit(cache=True)
+def contact_geometry(x: np.ndarray, radius: np.ndarray, ii: np.ndarray, jj: np.ndarray,
+                     box: np.ndarray, periodic: np.ndarray):
+    """Branch geometry of every contact (SCIENCE.md section 2).
+
+    Returns the image of particle j nearest to i (``xj``), the contact point ``c``, the unit
+    normal ``n`` (from j to i), the branch lengths ``li = a_i - delta/2`` and
+    ``lj = a_j - delta/2``, and a status (index of the first coincident pair, or -1).
+    """
+    M = ii.shape[0]
+    xj = np.empty((M, 3))
+    c = np.empty((M, 3))
+    nrm = np.empty((M, 3))
+    li = np.empty(M)
+    lj = np.empty(M)
+    bad = -1
+    for k in range(M):
+        i, j = ii[k], jj[k]
+        d2 = 0.0
+        r = np.empty(3)
+        for a in range(3):
+            ra = x[i, a] - x[j, a]
+            if periodic[a]:
+                ra -= box[a] * np.round(ra / box[a])
+            r[a] = ra
+            d2 += ra * ra
+        d = math.sqrt(d2)
+        if d == 0.0:
+            if bad < 0:
+                bad = k
+            d = 1.0
+        delta = radius[i] + radius[j] - d
+        li[k] = radius[i] - 0.5 * delta
+        lj[k] = radius[j] - 0.5 * delta
+        for a in range(3):
+            nrm[k, a] = r[a] / d
+            xj[k, a] = x[i, a] - r[a]
+            c[k, a] = x[i, a] - li[k] * nrm[k, a]
+    return xj, c, nrm, li, lj, bad
+
+
+@njit(cache=True)
+def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
+                f: np.ndarray, li: np.ndarray, lj: np.ndarray, si: np.ndarray, sj: np.ndarray,
+                sums: np.ndarray, axis: int, lo: float, h: float, n: int, L: float,
+                periodic: bool, kid: int, R: float, cell_mode: bool, off_cs: int,
+                off_drag: int, off_trac: int) -> None:
+    """Contact stress, drag and traction of all contacts on a grid with one resolved axis.
+
+    Both branches of a contact lie along n_ij, so their stresses are multiples of f (x) n:
+    f_ij (x) b_ij chi_i = l_i chi_i f (x) n for particle i (branch r_i -> c) and
+    f_ji (x) b_ji chi_j = l_j chi_j f (x) n for particle j (branch r_j -> c). With C = cdf1
+    and coordinates u relative to c, b_i = l_i n_z, b_j = -l_j n_z, the exact line integrals
+    (Eq. 3.37) give the weights l_i chi_i = (C(u) - C(u - b_i)) / n_z and
+    l_j chi_j = (C(u - b_j) - C(u)) / n_z; their sum (both particles of one species) needs
+    no C(u) at all.
+    """
+    M = xi.shape[0]
+    maxb = 0.0
+    for k in range(M):
+        maxb = max(maxb, abs(xi[k, axis] - c[k, axis]), abs(xj[k, axis] - c[k, axis]))
+    images = int((2.0 * R + 2.0 * maxb) / L) + 3 if periodic and L > 0 else 1
+    cap = n * images + 8
+    buf_idx = np.empty(cap, np.int64)
+    buf_x = np.empty(cap, np.float64)
+    fn = np.empty(9)
+    tiny = _TINY * h
+    for k in range(M):
+        s_i, s_j = si[k], sj[k]
+        if s_i < 0 and s_j < 0:
+            continue
+        for a in range(3):
+            for b in range(3):
+                fn[3 * a + b] = f[k, a] * nrm[k, b]
+        nz = nrm[k, axis]
+        zc = c[k, axis]
+        bi, bj = xi[k, axis] - zc, xj[k, axis] - zc
+        same = s_i == s_j
+        inter = s_i >= 0 and s_j >= 0 and not same
+        wall = (s_i >= 0) != (s_j >= 0)
+        flat = abs(nz) * min(li[k], lj[k]) <= tiny
+        if periodic:
+            m = _span(zc, min(0.0, bi, bj) - R, max(0.0, bi, bj) + R, lo, h, n, L, periodic,
+                      buf_idx, buf_x)
+            q0 = 0
+        else:  # one image: a plain cell range
+            q0 = max(0, int(math.floor((zc + min(0.0, bi, bj) - R - lo) / h)))
+            m = min(n - 1, int(math.floor((zc + max(0.0, bi, bj) + R - lo) / h))) + 1
+        for q in range(q0, m):
+            cell = buf_idx[q] if periodic else q
+            zs = buf_x[q] if periodic else zc
+            e0 = lo + cell * h - zs  # cell edges relative to the contact point
+            e1 = e0 + h
+            need_c = (not same) or flat
+            cc = _cum(e0, e1, 0.0, kid, R, h, cell_mode) if need_c else 0.0
+            if flat:
+                wi = li[k] * _mid(e0, e1, 0.5 * bi, kid, R, h, cell_mode)
+                wj = lj[k] * _mid(e0, e1, 0.5 * bj, kid, R, h, cell_mode)
+            else:
+                ci = _cum(e0, e1, bi, kid, R, h, cell_mode) if s_i >= 0 else 0.0
+                cj = _cum(e0, e1, bj, kid, R, h, cell_mode) if s_j >= 0 else 0.0
+                if same:
+                    wi = (cj - ci) / nz
+                    wj = 0.0
+                else:
+                    wi = (cc - ci) / nz
+                    wj = (cj - cc) / nz
+            if same and flat:
+                wi += wj
+                wj = 0.0
+            if s_i >= 0 and wi != 0.0:
+                for r in range(9):
+                    sums[s_i, cell, off_cs + r] += wi * fn[r]
+            if s_j >= 0 and wj != 0.0:
+                for r in range(9):
+                    sums[s_j, cell, off_cs + r] += wj * fn[r]
+            if inter or wall:
+                wc = _mid(e0, e1, 0.0, kid, R, h, cell_mode)
+                if wc == 0.0:
+                    continue
+                for a in range(3):
+                    fa = f[k, a] * wc
+                    if inter:
+                        sums[s_i, cell, off_drag + a] += fa
+                        sums[s_j, cell, off_drag + a] -= fa
+                    elif s_i >= 0:
+                        sums[s_i, cell, off_trac + a] += fa
+                    else:
+                        sums[s_j, cell, off_trac + a] -= fa
+
+
+@njit(cache=True, inline="always")
+def _cum(e0: float, e1: float, shift: float, kid: int, R: float, h: float,
+         cell_mode: bool) -> float:
+    """C(u - shift) at the cell midpoint, or its cell average (icdf1 difference / h)."""
+    if cell_mode:
+        return (icdf1(e1 - shift, kid, R) - icdf1(e0 - shift, kid, R)) / h
+    return cdf1(0.5 * (e0 + e1) - shift, kid, R)
+
+
+@njit(cache=True, inline="always")
+def _mid(e0: float, e1: float, shift: float, kid: int, R: float, h: float,
+         cell_mode: bool) -> float:
+    """psi1(u - shift) at the cell midpoint, or its cell average."""
+    if cell_mode:
+        return (cdf1(e1 - shift, kid, R) - cdf1(e0 - shift, kid, R)) / h
+    return psi1(0.5 * (e0 + e1) - shift, kid, R)

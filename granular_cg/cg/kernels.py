@@ -135,11 +135,9 @@ def psi1(z: float, kid: int, R: float) -> float:
     a = abs(z) / R
     if a >= 1.0:
         return 0.0
-    if kid == LUCY:
-        K = 105.0 / (16.0 * math.pi * R ** 3)
+    if kid == LUCY:  # 2 pi K R^2 = 105/(8 R)
         a2 = a * a
-        return 2.0 * math.pi * K * R * R * (0.1 - a2 / 2.0 + 1.5 * a2 * a2 - 1.6 * a2 * a2 * a
-                                            + 0.5 * a2 * a2 * a2)
+        return 13.125 / R * (0.1 + a2 * (-0.5 + a2 * (1.5 + a * (-1.6 + 0.5 * a))))
     if kid == GAUSS:
         w = R / 3.0
         return 2.0 * math.pi * _gauss_norm(R) * w * w * (math.exp(-z * z / (2 * w * w))
@@ -158,10 +156,10 @@ def psi1(z: float, kid: int, R: float) -> float:
 def _q1(z: float, kid: int, R: float) -> float:
     """int_0^z psi1 for 0 <= z <= R."""
     a = z / R
-    if kid == LUCY:
-        K = 105.0 / (16.0 * math.pi * R ** 3)
-        return 2.0 * math.pi * K * R ** 3 * a * (0.1 - a * a / 6.0 + 0.3 * a ** 4
-                                                 - 4.0 / 15.0 * a ** 5 + a ** 6 / 14.0)
+    if kid == LUCY:  # 2 pi K R^3 = 105/8
+        a2 = a * a
+        return 13.125 * a * (0.1 + a2 * (-1.0 / 6.0 + a2 * (0.3 + a * (-4.0 / 15.0
+                                                                       + a / 14.0))))
     if kid == GAUSS:
         w = R / 3.0
         B = 2.0 * math.pi * _gauss_norm(R) * w * w
