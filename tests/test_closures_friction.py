@@ -52,6 +52,7 @@ def test_depth_averages_of_known_profile() -> None:
     assert avg.F == pytest.approx(1.3 / math.sqrt(math.cos(math.radians(theta)) * H), rel=1e-12)
     assert avg.K == pytest.approx(0.9, rel=1e-12)
     assert avg.mu_base == pytest.approx(math.tan(math.radians(theta)), rel=1e-12)
+    assert avg.mu_depth == pytest.approx(math.tan(math.radians(theta)), rel=1e-12)
     assert avg.bagnold_n == pytest.approx(1.5, abs=1e-6)
     assert avg.u_slip == pytest.approx(0.1, abs=1e-6)
     assert avg.density == pytest.approx(0.58 * 6 / math.pi, rel=1e-12)

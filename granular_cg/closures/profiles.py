@@ -14,7 +14,9 @@ Definitions (z normal to the base, bulk fields only, integrals over the whole pr
 - shape factor ``alpha = M int rho u_x^2 dz / (int rho u_x dz)^2`` (mean(u^2)/mean(u)^2);
 - earth-pressure ratio ``K = int sigma_xx dz / int sigma_zz dz``;
 - basal friction ``mu_base = -sigma_xz / sigma_zz`` at ``z_base`` (compression-positive
-  stress: sigma_xz < 0 on a chute, so mu_base = tan(theta) in steady flow);
+  stress: sigma_xz < 0 on a chute, so mu_base = tan(theta) in steady flow), and its
+  depth-integrated counterpart ``mu_depth = -int sigma_xz dz / int sigma_zz dz`` (also
+  tan(theta) in steady flow; less sensitive to how the fields resolve the base);
 - velocity shape: ``u_x(z) = u_slip + U (1 - (1 - zeta)^n)``, ``zeta = (z - z_base)/h``,
   fitted on the flowing layer; Bagnold's profile has ``n = 3/2`` (Eq. 4.20).
 """
@@ -52,6 +54,7 @@ class DepthAverages:
     alpha: float
     K: float
     mu_base: float
+    mu_depth: float
     bagnold_n: float
     bagnold_n_err: float
     u_slip: float
@@ -158,11 +161,12 @@ def depth_averages(profile: xr.Dataset, *, z_base: float = 0.0,
     alpha = m * float(np.sum(px * ux * dz)) / mom**2 if mom != 0 else math.nan
     szz_int = float(np.sum(szz * dz))
     K = float(np.sum(sxx * dz)) / szz_int if szz_int != 0 else math.nan
+    mu_depth = -float(np.sum(sxz * dz)) / szz_int if szz_int != 0 else math.nan
     szz_b = interpolate_at(z, szz, z_base)
     mu_base = -interpolate_at(z, sxz, z_base) / szz_b if szz_b != 0 else math.nan
     z_s = surface_height(z, vf, surface_fraction)
     n, n_err, u_slip, _ = bagnold_fit((z - z_base) / h, ux_fit)
     return DepthAverages(theta_deg=theta, h=h, h_surface=z_s - z_base, mass_holdup=m,
                          density=rho_h, u=u, F=u / math.sqrt(gn * h), alpha=alpha, K=K,
-                         mu_base=mu_base, bagnold_n=n, bagnold_n_err=n_err, u_slip=u_slip,
-                         source=src)
+                         mu_base=mu_base, mu_depth=mu_depth, bagnold_n=n,
+                         bagnold_n_err=n_err, u_slip=u_slip, source=src)
