@@ -40,6 +40,7 @@ from granular_cg.io.contacts import (
 from granular_cg.io.lammps_dump import (
     BlockReader,
     Header,
+    open_binary,
     parse_header,
     parse_table,
     scan_snapshots,
@@ -47,7 +48,6 @@ from granular_cg.io.lammps_dump import (
 from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
 
 FORMATS = ("auto", "lammps", "mercury", "mdanalysis")
-MERCURY_SUFFIXES = (".data", ".fstat", ".restart")
 MDANALYSIS_SUFFIXES = (".xtc", ".trr", ".dcd", ".gro", ".pdb", ".xyz", ".nc", ".ncdf", ".h5md",
                        ".tpr", ".psf", ".crd", ".mol2", ".trz", ".lammpsdata")
 
@@ -408,10 +408,14 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
 
 
 def _detect_format(files: list[str]) -> str:
-    suffix = Path(files[0]).suffix.lower()
-    if suffix in MERCURY_SUFFIXES:
+    """LAMMPS text dumps by content (``ITEM:`` first), else by extension."""
+    first = files[0]
+    with open_binary(first) as f:
+        if f.read(64).lstrip().startswith(b"ITEM:"):
+            return "lammps"
+    if re.search(r"\.(data|fstat|restart)(\.\d+)?$", first):
         return "mercury"
-    if suffix in MDANALYSIS_SUFFIXES:
+    if Path(first).suffix.lower() in MDANALYSIS_SUFFIXES:
         return "mdanalysis"
     return "lammps"
 
