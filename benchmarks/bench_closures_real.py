@@ -8,6 +8,12 @@ of each stage.
 
     python benchmarks/bench_closures_real.py --out /tmp/bench_seg        # ~10-30 min
     python benchmarks/bench_closures_real.py --out /tmp/bench_seg --reuse  # refit only
+    python benchmarks/bench_closures_real.py --friction --out /tmp/bench_fric  # ~10 min
+
+``--friction`` runs a monodisperse chute (s = r = 1) at several angles and heights, coarse-
+grains each steady window and fits the friction law (Eq. 2.5-2.7): it prints the fitted
+parameters with their uncertainties, and per run h, F and the depth-integrated friction
+-sigma_xz/sigma_zz against tan(theta) (their ratio is 1 in steady flow).
 
 Expected signs (thesis): D_com > 0 (large particles at the surface), B_kin^1 > 0, B_con^1
 near 0.
@@ -34,6 +40,48 @@ def granflow(*args: str) -> float:
     return time.perf_counter() - t0
 
 
+def friction_benchmark(a: argparse.Namespace) -> None:
+    """Runs at several angles and heights -> coarse-grain -> fit-closure friction."""
+    import math
+
+    out = Path(a.out)
+    walls = {"run-chute": 0.0, "coarse-grain": 0.0}
+    fields = []
+    for theta in a.angles:
+        for h in a.heights:
+            run = out / f"theta{theta:g}_h{h:g}"
+            if not (a.reuse and (run / "manifest.json").exists()):
+                walls["run-chute"] += granflow(
+                    "run-chute", "--out", str(run), "--theta", str(theta),
+                    "--size-ratio", "1.0", "--density-ratio", "1.0",
+                    "--length", str(a.length), "--width", str(a.width), "--height", str(h),
+                    "--tc", str(a.tc), "--t-end", str(a.t_end), "--dump-every",
+                    str(a.dump_every), "--np", str(a.np), "-q")
+            nc = run / "steady.nc"
+            walls["coarse-grain"] += granflow(
+                "coarse-grain", str(run / "dump.*"), "--stattype", "Z", "--w", str(a.w),
+                "--tmin", str(a.t_end / 2), "--tmax", str(a.t_end), "-o", str(nc), "-q")
+            fields.append(str(nc))
+    law_path = out / "friction.json"
+    walls["fit-closure"] = granflow("fit-closure", "friction", *fields, "-o", str(law_path),
+                                    "--plot", str(out / "friction.png"))
+    law = json.loads(law_path.read_text())
+    print(f"\n{len(fields)} runs, L x W = {a.length} x {a.width}, tc = {a.tc}, "
+          f"t_end = {a.t_end}, steady window [{a.t_end / 2}, {a.t_end}]")
+    for k in ("delta1", "delta2", "A", "beta", "gamma"):
+        print(f"{k:7s} = {law[k]:9.4f} +- {law['uncertainty'].get(k) or float('nan'):.3g}")
+    print(f"{'theta':>6s} {'H':>5s} {'h':>7s} {'F':>7s} {'mu_depth/tan':>13s} kind")
+    for p in law["points"]:
+        mu = p.get("mu_depth")
+        ratio = mu / math.tan(math.radians(p["theta_deg"])) if mu is not None else float("nan")
+        h = p.get("h", p.get("h_stop"))
+        print(f"{p['theta_deg']:6.1f} {Path(p['source']).parent.name:>14s} {h:7.3f} "
+              f"{p.get('F', 0.0):7.4f} {ratio:13.4f} {p['kind']}")
+    total = sum(walls.values())
+    for k, v in walls.items():
+        print(f"wall {k:13s} {v:8.1f} s  ({v / total:.2%} of the pipeline)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default="/tmp/bench_closures_real")
@@ -48,7 +96,13 @@ def main() -> None:
     ap.add_argument("--w", type=float, default=0.5, help="coarse-graining width")
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--reuse", action="store_true", help="keep an existing run, refit only")
+    ap.add_argument("--friction", action="store_true",
+                    help="friction-law benchmark instead (several angles and heights)")
+    ap.add_argument("--angles", type=float, nargs="+", default=[21.0, 23.0, 25.0, 27.0])
+    ap.add_argument("--heights", type=float, nargs="+", default=[3.0, 6.0, 10.0])
     a = ap.parse_args()
+    if a.friction:
+        return friction_benchmark(a)
     out = Path(a.out)
     run = out / "run"
     tmin = a.tmin if a.tmin is not None else a.t_end / 2
