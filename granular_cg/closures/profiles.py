@@ -165,7 +165,10 @@ def depth_averages(profile: xr.Dataset, *, z_base: float = 0.0,
     szz_b = interpolate_at(z, szz, z_base)
     mu_base = -interpolate_at(z, sxz, z_base) / szz_b if szz_b != 0 else math.nan
     z_s = surface_height(z, vf, surface_fraction)
-    n, n_err, u_slip, _ = bagnold_fit((z - z_base) / h, ux_fit)
+    if np.nanmax(np.abs(ux_fit), initial=0.0) > 1e-3 * math.sqrt(gn * h):
+        n, n_err, u_slip, _ = bagnold_fit((z - z_base) / h, ux_fit)
+    else:  # arrested: no velocity profile to fit
+        n = n_err = u_slip = math.nan
     return DepthAverages(theta_deg=theta, h=h, h_surface=z_s - z_base, mass_holdup=m,
                          density=rho_h, u=u, F=u / math.sqrt(gn * h), alpha=alpha, K=K,
                          mu_base=mu_base, mu_depth=mu_depth, bagnold_n=n,
