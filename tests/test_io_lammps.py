@@ -253,3 +253,19 @@ def test_unknown_boundary_is_refused_with_help(tmp_path):
         _ = src.type_map
     src = open_source([str(tmp_path / "dump.0")], manifest=None, dt=1.0, boundary_types="none")
     assert src.type_map.species == {"1": (1,), "2": (2,)} and src.type_map.boundary == ()
+
+
+@pytest.mark.parametrize("suffix", ["", ".gz"])
+def test_time_item_before_timestep_as_lammps_writes_it(tmp_path, suffix):
+    """``dump_modify time yes``: LAMMPS puts ITEM: TIME first; it belongs to its snapshot."""
+    cols = [particles(8, seed=s) for s in range(3)]
+    text = ""
+    for k, c in enumerate(cols):
+        snap = snapshot_text(50 * k, c)
+        text += f"ITEM: TIME\n{0.25 * k + 1}\n" + snap
+    path = write(tmp_path / f"dump.all{suffix}", text)
+    src = open_source([str(path)], manifest=None, boundary_types="none")  # no dt needed
+    assert [r.time for r in src.refs] == [1.0, 1.25, 1.5]
+    for k, snap in enumerate(src):
+        _same(snap, cols[k])
+        assert snap.time == 0.25 * k + 1

@@ -39,6 +39,8 @@ import numpy as np
 from granular_cg.errors import InputError
 
 MARK = b"ITEM: TIMESTEP"
+TIME_ITEM = b"ITEM: TIME\n"
+_LOOKBACK = 128  # bytes before a mark searched for its ITEM: TIME
 _CHUNK = 8 << 20  # bytes per read when streaming a .gz file during the scan
 _HEADER_PEEK = 4096  # bytes after a mark that hold TIMESTEP and TIME values
 
@@ -74,23 +76,45 @@ def open_binary(path: str | os.PathLike) -> BinaryIO:
 
 
 def _header_values(path: str, head: bytes, index: int) -> tuple[int, float | None]:
-    """Timestep (and ``ITEM: TIME`` if present) from the first bytes of a snapshot."""
-    lines = head.split(b"\n", 4)
-    try:
-        timestep = int(lines[1])
-    except (IndexError, ValueError):
-        raise InputError(f"expected an integer timestep after ITEM: TIMESTEP, found "
-                         f"{lines[1][:40]!r}" if len(lines) > 1 else "file ends after "
-                         "ITEM: TIMESTEP", path=path, where=f"snapshot {index}") from None
-    time = None
-    if len(lines) > 3 and lines[2].strip() == b"ITEM: TIME":
-        try:
-            time = float(lines[3])
-        except ValueError:
-            raise InputError(f"expected a number after ITEM: TIME, found {lines[3][:40]!r}",
-                             path=path, where=f"snapshot {index} (timestep {timestep})"
-                             ) from None
+    """Timestep and ``ITEM: TIME`` (before or after the timestep) from a snapshot's start."""
+    lines = head.split(b"\n", 6)
+    timestep, time = None, None
+    k = 0
+    while k + 1 < len(lines):
+        item = lines[k].strip()
+        if item == b"ITEM: TIMESTEP":
+            try:
+                timestep = int(lines[k + 1])
+            except ValueError:
+                raise InputError(f"expected an integer timestep after ITEM: TIMESTEP, found "
+                                 f"{lines[k + 1][:40]!r}", path=path,
+                                 where=f"snapshot {index}") from None
+        elif item == b"ITEM: TIME":
+            try:
+                time = float(lines[k + 1])
+            except ValueError:
+                raise InputError(f"expected a number after ITEM: TIME, found "
+                                 f"{lines[k + 1][:40]!r}", path=path,
+                                 where=f"snapshot {index}") from None
+        else:
+            break
+        k += 2
+    if timestep is None:
+        raise InputError("file ends after ITEM: TIMESTEP", path=path, where=f"snapshot {index}")
     return timestep, time
+
+
+def _snapshot_start(buf: bytes | mmap.mmap, pos: int) -> int:
+    """Where the snapshot whose ``ITEM: TIMESTEP`` is at ``pos`` begins.
+
+    LAMMPS writes ``ITEM: TIME`` (``dump_modify time yes``) *before* ``ITEM: TIMESTEP``;
+    such an item right before the mark belongs to this snapshot.
+    """
+    k = buf.rfind(TIME_ITEM, max(0, pos - _LOOKBACK), pos)
+    if k < 0 or (k > 0 and buf[k - 1: k] != b"\n"):
+        return pos
+    between = buf[k + len(TIME_ITEM): pos]
+    return k if between.count(b"\n") == 1 and between.endswith(b"\n") else pos
 
 
 def _marks_in(buf: bytes | mmap.mmap, start: int, stop: int) -> Iterator[int]:
@@ -123,7 +147,7 @@ def scan_snapshots(path: str | os.PathLike) -> list[RawRef]:
 def _scan_plain(path: str) -> list[RawRef]:
     size = os.path.getsize(path)
     with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as mm:
-        starts = list(_marks_in(mm, 0, size))
+        starts = [_snapshot_start(mm, pos) for pos in _marks_in(mm, 0, size)]
         refs = []
         for k, pos in enumerate(starts):
             timestep, time = _header_values(path, mm[pos: pos + _HEADER_PEEK], k)
@@ -133,7 +157,7 @@ def _scan_plain(path: str) -> list[RawRef]:
 
 
 def _scan_gzip(path: str) -> list[RawRef]:
-    heads: list[tuple[int, bytes]] = []
+    heads: list[tuple[int, int, bytes]] = []  # (mark, start, header bytes) absolute offsets
     base = 0  # absolute offset of buf[0]
     buf = b""
     total = 0
@@ -151,16 +175,17 @@ def _scan_gzip(path: str) -> list[RawRef]:
                     last = pos
                     break
                 if not heads or base + pos > heads[-1][0]:
-                    heads.append((base + pos, buf[pos: pos + _HEADER_PEEK]))
+                    start = _snapshot_start(buf, pos)
+                    heads.append((base + pos, base + start, buf[start: start + _HEADER_PEEK]))
             if eof:
                 break
-            keep = min(last, max(0, len(buf) - _HEADER_PEEK))
+            keep = max(0, min(last, len(buf) - _HEADER_PEEK) - _LOOKBACK)
             base += keep
             buf = buf[keep:]
     refs = []
-    for k, (pos, head) in enumerate(heads):
+    for k, (_, pos, head) in enumerate(heads):
         timestep, time = _header_values(path, head, k)
-        end = heads[k + 1][0] if k + 1 < len(heads) else total
+        end = heads[k + 1][1] if k + 1 < len(heads) else total
         refs.append(RawRef(path, pos, end, timestep, time, k))
     return refs
 
