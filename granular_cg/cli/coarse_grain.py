@@ -69,12 +69,14 @@ def _range(name: str):
 @click.option("--jobs", type=int, default=1, help="Processes (0: one per core).")
 @click.option("--dask", "dask_address", default=None, metavar="ADDRESS|FILE",
               help="Dask scheduler address or scheduler file: map snapshots over the cluster.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
+              help="Also draw the fields (profiles for one resolved axis) to this PNG.")
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 gravity, jobs, dask_address, as_json, quiet):
+                 gravity, jobs, dask_address, plot_path, as_json, quiet):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -130,6 +132,10 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         if client is not None:
             client.close()
     write_netcdf(ds, output)
+    if plot_path:
+        from granular_cg.cg.plot import plot_fields
+
+        plot_fields(ds, plot_path)
     if as_json:
         click.echo(json.dumps(_summary(ds, output, files, _time.perf_counter() - started)))
 
