@@ -13,11 +13,27 @@ once (used by the regime-diagram bisection).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from granular_cg.errors import GranflowError
+
+
+@numba.vectorize(["float64(float64, float64, float64, float64, float64, float64, float64, "
+                  "float64, boolean)"], cache=True)
+def _width_kernel(x, W0, x_m, wc, slope, x_arc, x_end, R, derivative):  # pragma: no cover
+    """W(x) (or W'(x) when ``derivative``) of the rounded linear contraction, elementwise."""
+    if x < x_m:
+        return 0.0 if derivative else W0
+    if x < x_arc:
+        return slope if derivative else W0 + slope * (x - x_m)
+    if x <= x_end:
+        d = max(R * R - (x - x_end) ** 2, 1e-30 * R * R)
+        return (x - x_end) / math.sqrt(d) if derivative else wc + R - math.sqrt(d)
+    return 0.0 if derivative else wc
 
 
 @dataclass(frozen=True)
@@ -41,31 +57,43 @@ class Channel:
                                 f"x_c={self.x_c}")
         if not self.R > 0:
             raise GranflowError(f"regularisation radius R must be > 0, got {self.R}")
+        # derived geometry, computed once (width() is called in every Runge-Kutta stage)
+        wc = bc * self.W0
+        slope = (wc - self.W0) / (self.x_c - self.x_m)
+        phi_w = np.arctan(-slope)
+        tangent = self.R * np.tan(0.5 * phi_w)
+        object.__setattr__(self, "_wc", wc)
+        object.__setattr__(self, "_slope", slope)
+        object.__setattr__(self, "_x_arc", self.x_c - tangent * np.cos(phi_w))
+        object.__setattr__(self, "_x_end", self.x_c + tangent)
+        if np.any(self._x_arc <= self.x_m):
+            raise GranflowError(f"regularisation radius R = {self.R} is too large for the "
+                                "contraction: the rounding arc starts before x_m")
 
     @property
     def Wc(self) -> np.ndarray:
-        return np.asarray(self.Bc, dtype=float) * self.W0
+        return self._wc
 
     @property
     def slope(self) -> np.ndarray:
         """dW/dx of the straight contracting wall (<= 0)."""
-        return (self.Wc - self.W0) / (self.x_c - self.x_m)
-
-    @property
-    def _tangent(self) -> np.ndarray:
-        """Tangent length T = R tan(phi_w/2) of the fillet."""
-        return self.R * np.tan(0.5 * np.arctan(-self.slope))
+        return self._slope
 
     @property
     def x_arc(self) -> np.ndarray:
         """Start of the rounding arc on the contracting wall."""
-        phi_w = np.arctan(-self.slope)
-        return self.x_c - self._tangent * np.cos(phi_w)
+        return self._x_arc
 
     @property
     def x_end(self) -> np.ndarray:
         """The nozzle exit: end of the channel, lowest point of the arc."""
-        return self.x_c + self._tangent
+        return self._x_end
+
+    def width_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(W, W') at x, by a compiled elementwise kernel (the Runge-Kutta hot path)."""
+        args = (np.asarray(x, dtype=float), self.W0, self.x_m, self._wc, self._slope,
+                self._x_arc, self._x_end, self.R)
+        return _width_kernel(*args, False), _width_kernel(*args, True)
 
     def width(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(W, W', W'') at x (broadcast against Bc)."""

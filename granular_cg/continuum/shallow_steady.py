@@ -98,7 +98,7 @@ def gamma_rhs(x: np.ndarray, F: np.ndarray, Q: np.ndarray, ch: Channel,
               model: ShallowModel) -> np.ndarray:
     """Gamma(x, F) = (F^2+2)/2 W'/W + (3/2)(tan theta - mu)/h, so that
     ((F^2 - 1)/F) dF/dx = Gamma (Eq. 2.15, A.35)."""
-    W, Wp, _ = ch.width(x)
+    W, Wp = ch.width_slope(x)
     h = depth(F, W, Q, model.gn)
     return 0.5 * (F * F + 2.0) * Wp / W + 1.5 * model.net_slope(h, F) / h
 

@@ -1,0 +1,252 @@
+"""`granflow solve`: the continuum solvers (segregation, shallow-layer flow, regime diagram)."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from granular_cg.errors import GranflowError
+
+GEOMETRY_OPTIONS = [
+    click.option("--w0", type=float, default=20.0, show_default=True,
+                 help="Upstream channel width W0, in the friction law's length unit d."),
+    click.option("--x-entrance", type=float, default=6.0, show_default=True,
+                 help="Contraction entrance x_m, in units of W0."),
+    click.option("--x-exit", type=float, default=11.0, show_default=True,
+                 help="Contraction exit (corner) x_c, in units of W0."),
+    click.option("--radius", type=float, default=0.05, show_default=True,
+                 help="Radius of the arc rounding the exit corner (regularisation of the "
+                      "critical nozzle, App. A.1.5), in units of W0."),
+]
+
+
+def geometry_options(f):
+    for opt in reversed(GEOMETRY_OPTIONS):
+        f = opt(f)
+    return f
+
+
+def _model(theta: float, friction: str | None):
+    from granular_cg.continuum.friction import load_friction_law
+    from granular_cg.continuum.shallow_steady import ShallowModel
+
+    law = load_friction_law(friction) if friction else None
+    return ShallowModel(theta, law)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+def solve() -> None:
+    """Continuum solvers: segregation (Ch. 4, 5), shallow-layer flow (Ch. 2) and regimes.
+
+    Every command writes a self-describing NetCDF file (-o), atomically, and optionally a
+    PNG figure (--plot).
+    """
+
+
+@solve.command("segregation")
+@click.option("--size-ratio", "size_ratio", type=float, default=1.4, show_default=True,
+              help="s = d2/d1.")
+@click.option("--density-ratio", "density_ratio", type=float, default=1.0, show_default=True,
+              help="r = rho2/rho1 (intrinsic densities).")
+@click.option("--a", "a", type=float, default=3.0, show_default=True,
+              help="Pressure-scaling exponent a of Eq. 4.3 (3: volume scaling).")
+@click.option("--sr", type=float, default=1.0, show_default=True,
+              help="Segregation-rate scale S = (L/HU)(g_n/c) gamma-dot; the S_r of Eq. 4.9 "
+                   "is S (s^a - r). For --shear bagnold it is M of Eq. 4.21.")
+@click.option("--phi0", type=float, default=0.5, show_default=True,
+              help="Inflow volume fraction of species 1.")
+@click.option("--inflow", type=click.Choice(["homogeneous", "graded"]), default="homogeneous",
+              show_default=True, help="Homogeneous mixture, or normally graded (small "
+                                      "particles on top; species-1 flux share phi0).")
+@click.option("--shear", type=click.Choice(["linear", "bagnold"]), default="linear",
+              show_default=True, help="u = alpha + 2(1-alpha) z with constant shear rate "
+                                      "(Eq. 4.10, 4.19), or the Bagnold rate (Eq. 4.20, 4.21).")
+@click.option("--alpha", type=float, default=0.0, show_default=True,
+              help="Basal slip fraction of the velocity profile, in [0, 1].")
+@click.option("--closure", type=click.Choice(["pressure-scaling", "stress-fraction"]),
+              default="pressure-scaling", show_default=True,
+              help="Flux of Eq. 4.9, or the Ch. 5 closure f^1 = 1 + B1 phi^2 (Eq. 5.12).")
+@click.option("--B1", "B1", type=float, default=0.0, show_default=True,
+              help="B^1 of the stress-fraction closure (Table 5.1).")
+@click.option("--length", type=float, default=None,
+              help="Downstream extent. [default: twice the triple-point distance, or 2]")
+@click.option("--nx", type=int, default=200, show_default=True, help="Cells in x.")
+@click.option("--nz", type=int, default=100, show_default=True,
+              help="Cells across the depth (uniform in psi for the steady problem, in z for "
+                   "the unsteady one).")
+@click.option("--method", type=click.Choice(["numerical", "analytic"]), default="numerical",
+              show_default=True, help="Finite volumes, or the exact shock solution (steady, "
+                                      "homogeneous inflow, linear shear) on the same grid.")
+@click.option("--unsteady", is_flag=True, help="Solve the (x, z, t) problem instead.")
+@click.option("--t-end", type=float, default=5.0, show_default=True,
+              help="End time of --unsteady (in L/U).")
+@click.option("--frames", type=int, default=20, show_default=True,
+              help="Output frames of --unsteady.")
+@click.option("--phi-initial", type=float, default=None,
+              help="Initial fill of --unsteady. [default: phi0]")
+@click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
+@click.option("--limiter", type=click.Choice(["mc", "minmod", "vanleer", "none"]),
+              default="mc", show_default=True, help="Slope limiter (none: first order).")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="NetCDF file to write.")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, closure, B1,
+                length, nx, nz, method, unsteady, t_end, frames, phi_initial, cfl, limiter,
+                output, plot, quiet) -> None:
+    """Bidisperse segregation in a chute flow (thesis Eq. 4.9-4.21, 5.12).
+
+    Writes phi (volume fraction of species 1) on x and z (and t with --unsteady), the
+    analytic shocks z_shock1..3 and phi_analytic when they apply.
+
+    \b
+    Example:
+      granflow solve segregation --size-ratio 1.4 --density-ratio 1 --a 3 --sr 1 \\
+          --phi0 0.5 --inflow homogeneous --shear linear --alpha 0 -o seg.nc
+    """
+    from granular_cg.continuum.output import write_netcdf
+    from granular_cg.continuum.segregation_solve import (
+        SegregationProblem,
+        solve_segregation_steady,
+        solve_segregation_unsteady,
+    )
+
+    p = SegregationProblem(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr,
+                           phi0=phi0, inflow=inflow, shear=shear, alpha=alpha, closure=closure,
+                           B1=B1, length=length, nx=nx, nz=nz, cfl=cfl, limiter=limiter)
+    if unsteady:
+        if method == "analytic":
+            raise GranflowError("--method analytic is the steady solution; drop --unsteady")
+        ds = solve_segregation_unsteady(p, t_end, frames,
+                                        phi0 if phi_initial is None else phi_initial, quiet)
+    else:
+        ds = solve_segregation_steady(p, method, quiet)
+    write_netcdf(ds, output)
+    if plot:
+        from granular_cg.continuum.plots import plot_segregation
+
+        plot_segregation(ds, plot)
+
+
+@solve.command("shallow")
+@click.option("--froude", type=float, required=True, help="Inflow Froude number F0.")
+@click.option("--bc", type=float, required=True, help="Nozzle width ratio Bc = Wc/W0.")
+@click.option("--theta", type=float, default=26.0, show_default=True,
+              help="Chute inclination in degrees.")
+@click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
+              help="Friction-law JSON (as `fit-closure friction` writes). [default: inviscid, "
+                   "mu = tan theta]")
+@click.option("--h0", type=float, default=None,
+              help="Inflow depth. [default: the friction law's normal depth at F0, or 1 "
+                   "when inviscid]")
+@geometry_options
+@click.option("--nx", type=int, default=501, show_default=True,
+              help="Output points (steady) or cells (--unsteady).")
+@click.option("--steps", type=int, default=4000, show_default=True,
+              help="RK4 steps of the steady march.")
+@click.option("--unsteady", is_flag=True, help="Solve Eq. 2.2 in time instead.")
+@click.option("--t-end", type=float, default=None,
+              help="End time of --unsteady. [default: 40 passages at the inflow velocity, "
+                   "or earlier when steady, see --steady-tol]")
+@click.option("--steady-tol", type=float, default=1e-9, show_default=True,
+              help="--unsteady stops at a frame where max|d(hW)/dt|/max(hW) is below this "
+                   "(0: run to --t-end).")
+@click.option("--frames", type=int, default=20, show_default=True, help="Output frames.")
+@click.option("--k", "K", type=float, default=1.0, show_default=True,
+              help="Earth-pressure coefficient K of Eq. 2.2 (--unsteady).")
+@click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
+@click.option("--limiter", type=click.Choice(["minmod", "mc", "vanleer", "none"]),
+              default="minmod", show_default=True, help="Slope limiter.")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="NetCDF file to write.")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, steps,
+            unsteady, t_end, steady_tol, frames, K, cfl, limiter, output, plot, quiet) -> None:
+    """Width-averaged shallow granular flow through a contraction (thesis Ch. 2).
+
+    Writes h, u and froude on x (and t with --unsteady), the width W(x), and the regime
+    (smooth, nozzle-controlled, steady or upstream-moving shock) as an attribute.
+    Lengths are in the friction law's unit d, g = 1.
+
+    \b
+    Example:
+      granflow solve shallow --froude 3 --bc 0.6 --theta 26 --friction friction.json \\
+          -o shallow.nc
+    """
+    from granular_cg.continuum.output import write_netcdf
+    from granular_cg.continuum.shallow_solve import (
+        ShallowProblem,
+        solve_shallow_steady,
+        solve_shallow_transient,
+    )
+
+    p = ShallowProblem(froude=froude, bc=bc, model=_model(theta, friction), h0=h0, w0=w0,
+                       x_entrance=x_entrance, x_exit=x_exit, radius=radius)
+    if unsteady:
+        if t_end is None:
+            t_end = 40.0 * float(p.channel.x_end) / max(p.inflow_velocity, 1e-12)
+        ds = solve_shallow_transient(p, nx, t_end, frames, K=K, cfl=cfl, limiter=limiter,
+                                     steady_tol=steady_tol, quiet=quiet)
+    else:
+        ds = solve_shallow_steady(p, nx, steps)
+    write_netcdf(ds, output)
+    if plot:
+        from granular_cg.continuum.plots import plot_shallow
+
+        plot_shallow(ds, plot)
+
+
+@solve.command("regimes")
+@click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
+              help="Friction-law JSON; without it only the inviscid curves are computed.")
+@click.option("--theta", type=float, default=26.0, show_default=True,
+              help="Chute inclination in degrees.")
+@click.option("--h0", type=float, default=None,
+              help="Inflow depth for the frictional curves. [default: normal depth at F0]")
+@geometry_options
+@click.option("--froude-min", type=float, default=0.05, show_default=True)
+@click.option("--froude-max", type=float, default=4.0, show_default=True)
+@click.option("--n-froude", type=int, default=80, show_default=True,
+              help="Points of the Froude grid.")
+@click.option("--n-bc", type=int, default=200, show_default=True,
+              help="Points of the Bc grid of the regime map.")
+@click.option("--steps", type=int, default=1200, show_default=True,
+              help="RK4 steps per march of the frictional curves.")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="NetCDF file to write.")
+@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
+def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, froude_max,
+            n_froude, n_bc, steps, output, plot) -> None:
+    """Demarcation curves of the (F0, Bc) plane (thesis Fig. 2.3, 2.6).
+
+    Writes bc_critical (smooth/non-smooth boundary), bc_critical_inviscid, bc_shock_inviscid
+    and, with --friction, bc_critical_frictional and bc_shock_frictional, each over froude
+    with its model and equation in the attributes; plus the regime map over (froude, bc).
+
+    \b
+    Example:
+      granflow solve regimes --friction friction.json -o regimes.nc --plot regimes.png
+    """
+    from granular_cg.continuum.output import finish, write_netcdf
+    from granular_cg.continuum.regimes import plot_regimes, regime_dataset
+
+    if not 0 < froude_min < froude_max:
+        raise GranflowError(f"need 0 < --froude-min < --froude-max, got {froude_min}, "
+                            f"{froude_max}")
+    if n_froude < 2 or n_bc < 2:
+        raise GranflowError("need --n-froude >= 2 and --n-bc >= 2")
+    if h0 is not None and not h0 > 0:
+        raise GranflowError(f"--h0 must be > 0, got {h0}")
+    if not w0 > 0:
+        raise GranflowError(f"--w0 (channel width) must be > 0, got {w0}")
+    model = _model(theta, friction)
+    geometry = {"W0": w0, "x_m": x_entrance * w0, "x_c": x_exit * w0, "R": radius * w0}
+    from granular_cg.continuum.channel import Channel
+
+    Channel(w0, geometry["x_m"], geometry["x_c"], 0.5, geometry["R"])  # validates geometry
+    ds = regime_dataset(np.linspace(froude_min, froude_max, n_froude),
+                        np.linspace(0.0, 1.0, n_bc + 1)[1:], model, geometry, h0, n=steps)
+    write_netcdf(finish(ds, ds.attrs["title"]), output)
+    if plot:
+        plot_regimes(ds, plot)

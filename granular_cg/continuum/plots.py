@@ -1,0 +1,68 @@
+"""PNG figures of the continuum solutions (matplotlib, written atomically)."""
+
+from __future__ import annotations
+
+import xarray as xr
+
+from granular_cg.io.atomic import atomic_path
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: str) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=120, bbox_inches="tight")
+
+
+def plot_segregation(ds: xr.Dataset, path: str) -> None:
+    """phi(x, z) (last frame when unsteady) with the analytic shocks when present."""
+    plt = _pyplot()
+    phi = ds["phi"].isel(t=-1) if "t" in ds["phi"].dims else ds["phi"]
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    m = ax.pcolormesh(ds["x"], ds["z"], phi.transpose("z", "x"), vmin=0, vmax=1,
+                      cmap="viridis", shading="auto")
+    fig.colorbar(m, ax=ax, label="phi (species 1)")
+    for k in ("z_shock1", "z_shock2", "z_shock3"):
+        if k in ds:
+            ax.plot(ds["x"], ds[k], "w--", lw=1)
+    ax.set_xlabel("x")
+    ax.set_ylabel("z")
+    title = "segregation"
+    if "t" in ds["phi"].dims:
+        title += f", t = {float(ds['t'][-1]):.3g}"
+    ax.set_title(title)
+    _save(fig, path)
+    plt.close(fig)
+
+
+def plot_shallow(ds: xr.Dataset, path: str) -> None:
+    """h(x) and F(x) (last frame when unsteady), with the steady profile when present."""
+    plt = _pyplot()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    h = ds["h"].isel(t=-1) if "t" in ds["h"].dims else ds["h"]
+    F = ds["froude"].isel(t=-1) if "t" in ds["froude"].dims else ds["froude"]
+    a1.plot(ds["x"], h, "C0-", label="h")
+    a2.plot(ds["x"], F, "C0-", label="F")
+    if "h_steady" in ds:
+        a1.plot(ds["x"], ds["h_steady"], "k--", lw=1, label="steady ODE")
+        a2.plot(ds["x"], ds["froude_steady"], "k--", lw=1, label="steady ODE")
+    a2.axhline(1.0, color="0.6", lw=0.8)
+    for a in (a1, a2):
+        a.axvspan(float(ds.attrs["x_m"]), float(ds.attrs["x_end"]), color="0.92")
+        a.legend(fontsize=8)
+    a1.set_ylabel("h")
+    a2.set_ylabel("F")
+    a2.set_xlabel("x")
+    a1.set_title(str(ds.attrs.get("regime", ds.attrs.get("steady_regime", ""))), fontsize=9)
+    _save(fig, path)
+    plt.close(fig)
+
+
+__all__ = ["plot_segregation", "plot_shallow"]

@@ -1,0 +1,197 @@
+"""The regime diagram of shallow granular flow through a contraction (thesis Fig. 2.3, 2.6).
+
+Each demarcation curve is a nozzle width ratio Bc as a function of the upstream Froude number
+F0 (the flow enters the channel at x = 0; with the default normal-depth inflow the flow is
+uniform up to the contraction, so F0 = F_m and the F0 and F_m planes coincide).
+
+Inviscid (mu = tan theta), closed forms:
+
+- ``bc_critical_inviscid``: a smooth flow is just critical at the nozzle,
+  Bc = F0 (3/(2 + F0^2))^(3/2) (Eq. 2.14). Above it: smooth supercritical flow (i) for
+  F0 > 1, smooth subcritical flow (ii) for F0 < 1; below it the nozzle chokes.
+- ``bc_shock_inviscid`` (F0 > 1): a steady shock stands at the contraction entrance and the
+  subcritical flow behind it is critical at the nozzle: H = (-1 + sqrt(1 + 8 F0^2))/2,
+  F1 = F0 H^(-3/2), Bc = F1 (3/(2 + F1^2))^(3/2) (Eq. 2.27 with S = 0, H1 = H, 2.28-2.30; the
+  printed Eq. 2.29-2.30 lose the factor 8 and the power 3/2). Below it a shock cannot stand in
+  the contraction and moves upstream (iii); between it and ``bc_critical_inviscid`` smooth
+  supercritical flow, steady shocks in the contraction and upstream shocks all exist
+  (i/iii/iv).
+
+Frictional (mu of Eq. 2.7), numerically with the RK4 march of Eq. 2.11:
+
+- ``bc_critical_frictional``: the smallest Bc for which the flow entering at (F0, h0) passes
+  the (regularised) critical point smoothly instead of choking, found by bisection on Bc.
+- ``bc_shock_frictional`` (F0 > 1): Bc for which the critical-nozzle subcritical branch,
+  marched upstream to the contraction entrance, arrives at the conjugate state of the
+  incoming flow there (steady shock at x_m, Eq. 2.28 with s = 0), by bisection on Bc.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.continuum.channel import Channel
+from granular_cg.continuum.shallow_steady import (
+    ShallowModel,
+    bc_for_entrance_state,
+    conjugate_ratio,
+    critical_bc,
+    march,
+    mass_flux,
+    nozzle_relation,
+)
+from granular_cg.errors import GranflowError
+
+REGIME_CODES = {1: "supercritical smooth (i)", 2: "subcritical smooth (ii)",
+                3: "upstream moving or steady shocks (iii)",
+                4: "multiple steady states: smooth, shock in the contraction, upstream shocks "
+                   "(i/iii/iv)"}
+
+
+def bc_shock_inviscid(F0: np.ndarray) -> np.ndarray:
+    """Bc of a steady inviscid shock at the contraction entrance with a critical nozzle behind
+    it; nan for F0 <= 1."""
+    F0 = np.asarray(F0, dtype=float)
+    H = conjugate_ratio(F0)
+    F1 = F0 / H ** 1.5
+    return np.where(F0 > 1.0, nozzle_relation(F1), np.nan)
+
+
+def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float, x_c: float,
+                      R: float, h0: float | None = None, *, n: int = 1200,
+                      iterations: int = 36) -> tuple[np.ndarray, np.ndarray]:
+    """(bc_critical_frictional, bc_shock_frictional) on the Froude grid F0."""
+    if model.law is None:
+        raise GranflowError("frictional regime curves need a friction law (--friction)")
+    F0 = np.asarray(F0, dtype=float)
+    h_in = model.normal_depth(F0) if h0 is None else np.full(F0.shape, float(h0))
+    if np.any(h_in <= 0):
+        raise GranflowError("the normal depth h_stop (F + gamma)/beta is not positive for "
+                            "every Froude number of the grid: raise --froude-min or give --h0")
+    crit = critical_bc(F0, h_in, 0.0, model, W0, x_m, x_c, R, n=n, iterations=iterations)
+    shock = np.full(F0.shape, np.nan)
+    sup = F0 > 1.0
+    if np.any(sup):
+        Fs, hs = F0[sup], h_in[sup]
+        ch = Channel(W0, x_m, x_c, np.ones(Fs.shape), R)
+        Q = mass_flux(Fs, hs, W0, model.gn)
+        up = march(Fs, np.zeros(Fs.shape), np.full(Fs.shape, float(x_m)), Q, ch, model,
+                   n=max(50, n // 4))
+        Fm = up.F[-1]  # nan where the inflow already chokes upstream of the contraction
+        F1 = Fm / conjugate_ratio(Fm) ** 1.5
+        shock[sup] = bc_for_entrance_state(F1, Q, model, W0, x_m, x_c, R, "sub", n=n,
+                                           iterations=iterations)
+    return crit, shock
+
+
+def classify(froude: np.ndarray, bc: np.ndarray, crit: np.ndarray, shock: np.ndarray
+             ) -> np.ndarray:
+    """Regime codes (REGIME_CODES) on the (froude, bc) grid from the demarcation curves."""
+    F = np.asarray(froude)[:, None]
+    B = np.asarray(bc)[None, :]
+    c = np.asarray(crit)[:, None]
+    s = np.asarray(shock)[:, None]
+    smooth = B >= c
+    code = np.where(F > 1, np.where(smooth, 1, np.where(B >= np.nan_to_num(s, nan=-1), 4, 3)),
+                    np.where(smooth, 2, 3))
+    return np.where(np.isnan(c) & (F > 1), 3, code).astype(np.int8)
+
+
+def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel | None,
+                   geometry: dict[str, float], h0: float | None = None, *, n: int = 1200,
+                   iterations: int = 36) -> xr.Dataset:
+    """All demarcation curves over ``froude`` and the regime map over (froude, bc)."""
+    froude = np.asarray(froude, dtype=float)
+    if np.any(froude <= 0):
+        raise GranflowError("Froude numbers of the regime diagram must be > 0")
+    crit_i = nozzle_relation(froude)
+    shock_i = bc_shock_inviscid(froude)
+    common = {"units": "1", "independent_variable": "froude (upstream Froude number F0)"}
+    data = {
+        "bc_critical_inviscid": (("froude",), crit_i, {
+            **common, "long_name": "critical nozzle width ratio Bc, smooth/non-smooth boundary",
+            "model": "inviscid", "equation": "Bc = F0 (3/(2 + F0^2))^(3/2) (thesis Eq. 2.14)",
+            "description": "above: smooth flow (supercritical (i) for F0 > 1, subcritical (ii) "
+                           "for F0 < 1); below: the nozzle chokes"}),
+        "bc_shock_inviscid": (("froude",), shock_i, {
+            **common, "long_name": "Bc of a steady shock at the contraction entrance",
+            "model": "inviscid",
+            "equation": "H = (-1 + sqrt(1 + 8 F0^2))/2, F1 = F0 H^(-3/2), "
+                        "Bc = F1 (3/(2 + F1^2))^(3/2) (thesis Eq. 2.27 with S = 0, 2.28-2.30)",
+            "description": "F0 > 1 only; below: shocks move upstream (iii); between this curve "
+                           "and bc_critical: multiple steady states (i/iii/iv)"}),
+    }
+    crit, shock, label = crit_i, shock_i, "inviscid"
+    if model is not None and model.law is not None:
+        crit_f, shock_f = frictional_curves(froude, model, geometry["W0"], geometry["x_m"],
+                                            geometry["x_c"], geometry["R"], h0, n=n,
+                                            iterations=iterations)
+        data["bc_critical_frictional"] = (("froude",), crit_f, {
+            **common, "long_name": "critical nozzle width ratio Bc with basal friction",
+            "model": "frictional",
+            "equation": "bisection on Bc between choking and smooth passage of the regularised "
+                        "critical point, RK4 march of thesis Eq. 2.11 with mu(h, F) of Eq. 2.7",
+            "description": "nan where even Bc = 1 chokes"})
+        data["bc_shock_frictional"] = (("froude",), shock_f, {
+            **common, "long_name": "Bc of a steady shock at the contraction entrance with "
+                                   "basal friction",
+            "model": "frictional",
+            "equation": "conjugate state of Eq. 2.28 (s = 0) at x_m matched by the "
+                        "critical-nozzle subcritical branch of Eq. 2.11 (bisection on Bc)",
+            "description": "F0 > 1 only"})
+        crit, shock, label = crit_f, shock_f, "frictional"
+    data["bc_critical"] = (("froude",), crit, {
+        **common, "long_name": "smooth/non-smooth boundary in the (F0, Bc) plane",
+        "model": label, "description": f"copy of bc_critical_{label}"})
+    regime = classify(froude, bc_grid, crit, shock)
+    data["regime"] = (("froude", "bc"), regime, {
+        "long_name": "flow regime", "model": label,
+        "flag_values": np.array(sorted(REGIME_CODES), dtype=np.int8),
+        "flag_meanings": " ".join(v.split(" (")[0].replace(" ", "_").replace(",", "")
+                                  .replace(":", "") for _, v in sorted(REGIME_CODES.items())),
+        "flag_descriptions": "; ".join(f"{k}: {v}" for k, v in sorted(REGIME_CODES.items()))})
+    ds = xr.Dataset(data, coords={
+        "froude": ("froude", froude, {"long_name": "upstream Froude number F0 = u0/sqrt(g_n h0)",
+                                      "units": "1"}),
+        "bc": ("bc", np.asarray(bc_grid, dtype=float),
+               {"long_name": "nozzle width ratio Bc = Wc/W0", "units": "1"})})
+    ds.attrs.update({
+        "title": "regime diagram of shallow granular flow through a contraction (thesis Fig. 2.6)",
+        "conventions": "CF-1.8; lengths in the friction law's unit d, g = 1",
+        **{f"geometry_{k}": v for k, v in geometry.items()},
+        "inflow_depth": "normal depth h_stop(theta)(F0 + gamma)/beta (Eq. 2.5)" if h0 is None
+        else f"{h0}",
+    })
+    if model is not None:
+        ds.attrs.update(model.attrs())
+    return ds
+
+
+def plot_regimes(ds: xr.Dataset, path: str) -> None:
+    """Draw the demarcation curves in the (Bc, F0) plane as in thesis Fig. 2.6."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from granular_cg.io.atomic import atomic_path
+
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.pcolormesh(ds["bc"], ds["froude"], ds["regime"], cmap="Pastel1", shading="auto",
+                  vmin=1, vmax=9)
+    styles = {"bc_critical_inviscid": ("k-", 2.5), "bc_shock_inviscid": ("k--", 2.5),
+              "bc_critical_frictional": ("C3-", 1.2), "bc_shock_frictional": ("C3--", 1.2)}
+    for name, (style, lw) in styles.items():
+        if name in ds:
+            ax.plot(ds[name], ds["froude"], style, lw=lw, label=name)
+    ax.set_xlabel("Bc = Wc/W0")
+    ax.set_ylabel("F0")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(float(ds["froude"].min()), float(ds["froude"].max()))
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("regimes: i supercritical, ii subcritical, iii shocks, i/iii/iv multiple",
+                 fontsize=9)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=120, bbox_inches="tight")
+    plt.close(fig)

@@ -1,0 +1,138 @@
+"""`granflow solve shallow`: steady (Eq. 2.11) or unsteady (Eq. 2.2) contraction flow as a
+self-describing xarray Dataset."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.continuum.channel import Channel
+from granular_cg.continuum.output import finish
+from granular_cg.continuum.shallow_steady import ShallowModel, steady_solution
+from granular_cg.continuum.shallow_unsteady import froude, solve_shallow_unsteady
+from granular_cg.errors import GranflowError
+
+
+@dataclass(frozen=True)
+class ShallowProblem:
+    """Inflow (F0, h0), channel geometry (lengths in units of W0 where noted) and model."""
+
+    froude: float
+    bc: float
+    model: ShallowModel
+    h0: float | None = None
+    w0: float = 20.0
+    x_entrance: float = 6.0   # in W0
+    x_exit: float = 11.0      # in W0
+    radius: float = 0.05      # in W0
+
+    def __post_init__(self) -> None:
+        if not self.froude > 0:
+            raise GranflowError(f"--froude must be > 0, got {self.froude}")
+        if not 0 < self.bc <= 1:
+            raise GranflowError(f"--bc (nozzle width ratio Wc/W0) must be in (0, 1], "
+                                f"got {self.bc}")
+        if not self.w0 > 0:
+            raise GranflowError(f"--w0 (channel width) must be > 0, got {self.w0}")
+        if self.h0 is not None and not self.h0 > 0:
+            raise GranflowError(f"--h0 (inflow depth) must be > 0, got {self.h0}")
+
+    @property
+    def channel(self) -> Channel:
+        return Channel(self.w0, self.x_entrance * self.w0, self.x_exit * self.w0, self.bc,
+                       self.radius * self.w0)
+
+    @property
+    def inflow_depth(self) -> float:
+        if self.h0 is not None:
+            return float(self.h0)
+        if self.model.law is None:
+            return 1.0
+        h = float(self.model.normal_depth(self.froude))
+        if not h > 0:
+            raise GranflowError("the normal depth of the friction law is not positive at this "
+                                "Froude number: give --h0")
+        return h
+
+    @property
+    def inflow_velocity(self) -> float:
+        return self.froude * float(np.sqrt(self.model.gn * self.inflow_depth))
+
+    def attrs(self) -> dict[str, object]:
+        ch = self.channel
+        return {"froude_inflow": self.froude, "bc": self.bc, "h0": self.inflow_depth,
+                "u0": self.inflow_velocity, "W0": self.w0, "x_m": ch.x_m, "x_c": ch.x_c,
+                "x_end": float(ch.x_end), "fillet_radius": ch.R,
+                "h0_source": "given" if self.h0 is not None else (
+                    "normal depth h_stop (F0 + gamma)/beta (Eq. 2.5)" if self.model.law
+                    else "unit depth (inviscid flows scale with h0)"),
+                **self.model.attrs()}
+
+
+def _coords(x: np.ndarray, W: np.ndarray) -> dict:
+    return {"x": ("x", x, {"long_name": "downslope position", "units": "d"}),
+            "W": ("x", W, {"long_name": "channel width W(x)", "units": "d"})}
+
+
+def _var(name: str, data, dims=("x",), **extra) -> tuple:
+    meta = {"h": {"long_name": "flow depth (width-averaged)", "units": "d"},
+            "u": {"long_name": "depth- and width-averaged downslope velocity",
+                  "units": "sqrt(g d)"},
+            "froude": {"long_name": "Froude number u/sqrt(g cos(theta) h)", "units": "1"}}
+    return dims, data, {**meta[name.split("_")[0]], **extra}
+
+
+def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000) -> xr.Dataset:
+    """The steady profile (RK4 of Eq. 2.11, nozzle control, steady shocks)."""
+    if nx < 2 or steps < 16:
+        raise GranflowError(f"need --nx >= 2 and --steps >= 16, got {nx}, {steps}")
+    sol = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, n=steps)
+    eq = "RK4 march of dF/dx (thesis Eq. 2.11, A.25), h = (Q/(W F sqrt(g_n)))^(2/3) (Eq. 2.10)"
+    ds = xr.Dataset({"h": _var("h", sol.h, equation=eq), "u": _var("u", sol.u, equation=eq),
+                     "froude": _var("froude", sol.F, equation=eq)},
+                    coords=_coords(sol.x, sol.W))
+    ds.attrs.update({**p.attrs(), "regime": sol.regime, "shock_x": sol.shock_x,
+                     "mass_flux_Q": sol.Q, "rk4_steps": steps, "method": "steady",
+                     **{k: v for k, v in sol.info.items()},
+                     "shock_condition": "h_d/h_u = (-1 + sqrt(1 + 8 F_u^2))/2 "
+                                        "(Rankine-Hugoniot, Eq. 2.17-2.19 with s = 0)"})
+    return finish(ds, "steady width-averaged shallow granular flow through a contraction "
+                      "(thesis Ch. 2)")
+
+
+def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: int, *,
+                            K: float = 1.0, cfl: float = 0.45, limiter: str = "minmod",
+                            steady_tol: float = 0.0, quiet: bool = True) -> xr.Dataset:
+    """The unsteady problem (Eq. 2.2) from half the inflow depth and velocity; the steady
+    ODE profile is added as h_steady/froude_steady for comparison."""
+    res = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, nx,
+                                 t_end, K=K, n_out=frames, cfl=cfl, limiter=limiter,
+                                 steady_tol=steady_tol, quiet=quiet)
+    F = froude(res.h, res.u, p.model.gn)
+    eq = "(hW)_t + (huW)_x = 0, (huW)_t + (hu^2W)_x + g_n K W (h^2)_x/2 = g_n h W (tan theta - mu)"
+    ds = xr.Dataset({"h": _var("h", res.h, ("t", "x"), equation=eq),
+                     "u": _var("u", res.u, ("t", "x"), equation=eq),
+                     "froude": _var("froude", F, ("t", "x"), equation=eq),
+                     "mass": (("t",), res.mass, {"long_name": "int h W dx", "units": "d^3"}),
+                     "mass_inflow": (("t",), res.inflow, {"long_name": "cumulative mass in",
+                                                          "units": "d^3"}),
+                     "mass_outflow": (("t",), res.outflow, {"long_name": "cumulative mass out",
+                                                            "units": "d^3"})},
+                    coords={**_coords(res.x, res.W),
+                            "t": ("t", res.t, {"long_name": "time", "units": "sqrt(d/g)"})})
+    if K == 1.0:
+        st = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=4 * nx + 1)
+        ds["h_steady"] = _var("h", np.interp(res.x, st.x, st.h), equation="Eq. 2.11 (RK4)")
+        ds["froude_steady"] = _var("froude", np.interp(res.x, st.x, st.F),
+                                   equation="Eq. 2.11 (RK4)")
+        ds.attrs.update({"steady_regime": st.regime, "steady_shock_x": st.shock_x})
+    ds.attrs.update({**p.attrs(), "method": "unsteady", "equation": eq + " (thesis Eq. 2.2)",
+                     "scheme": "well-balanced HLL finite volumes, MUSCL, SSP-RK2",
+                     "K": K, "cfl": cfl, "limiter": limiter, "steps": res.steps,
+                     "final_residual": res.residual,
+                     "boundaries": "inflow h0, u0 at x = 0; free outflow (zero gradient if "
+                                   "supercritical, critical free overfall if subcritical)"})
+    return finish(ds, "unsteady width-averaged shallow granular flow through a contraction "
+                      "(thesis Eq. 2.2)")
