@@ -203,7 +203,9 @@ class BlockReader:
         self._f: BinaryIO | None = None
         self._gz = False
 
-    def read(self, path: str, offset: int, end: int) -> bytes:
+    def read(self, path: str, offset: int, end: int) -> bytearray:
+        """Bytes ``[offset, end)`` followed by one NUL (the sentinel :func:`parse_table`
+        needs, so that the rows are parsed in place without a copy)."""
         if path != self._path or self._f is None:
             self.close()
             self._f = open_binary(path)
@@ -213,10 +215,11 @@ class BlockReader:
             self._f.close()
             self._f = open_binary(path)
         self._f.seek(offset)
-        data = self._f.read(end - offset)
-        if len(data) != end - offset:
+        data = bytearray(end - offset + 1)
+        got = self._f.readinto(memoryview(data)[:-1])
+        if got != end - offset:
             raise InputError(f"file shrank or is corrupt: expected {end - offset} bytes at "
-                             f"offset {offset}, read {len(data)}", path=path)
+                             f"offset {offset}, read {got}", path=path)
         return data
 
     def close(self) -> None:
@@ -450,9 +453,14 @@ def parse_table(block: bytes, header: Header, wanted: dict[str, int], *, path: s
         slot[header.columns.index(name)] = k
     nrows = header.count
     out = np.empty((nrows, len(wanted)), dtype=np.float64)
-    buf = np.empty(len(block) + 1, dtype=np.uint8)  # NUL sentinel after the data
-    buf[:-1] = np.frombuffer(block, dtype=np.uint8)
-    buf[-1] = 0
+    n_text = len(block)
+    if block[-1:] == b"\0":  # from BlockReader: the sentinel is there already
+        buf = np.frombuffer(block, dtype=np.uint8)
+        n_text -= 1
+    else:
+        buf = np.empty(len(block) + 1, dtype=np.uint8)  # NUL sentinel after the data
+        buf[:-1] = np.frombuffer(block, dtype=np.uint8)
+        buf[-1] = 0
     cap = max(1024, nrows * len(wanted) // 8)
     fb_pos = np.empty(cap, dtype=np.int64)
     fb_len = np.empty(cap, dtype=np.int64)
@@ -460,15 +468,15 @@ def parse_table(block: bytes, header: Header, wanted: dict[str, int], *, path: s
     status, row, col, pos, nfb = _parse_rows(buf, header.body, nrows, ncols, slot, out,
                                              fb_pos, fb_len, fb_out)
     if status == _FALLBACK:  # very many long numbers: let numpy parse the whole block
-        return _parse_table_slow(block, header, wanted, path=path, where=where)
+        return _parse_table_slow(block[:n_text], header, wanted, path=path, where=where)
     if status != _OK:
-        _raise_table_error(block, header, status, row, col, pos, path=path, where=where,
-                           what=what)
+        _raise_table_error(block[:n_text], header, status, row, col, pos, path=path,
+                           where=where, what=what)
     flat = out.reshape(-1)
     for k in range(nfb):
         a = int(fb_pos[k])
         flat[fb_out[k]] = float(block[a: a + int(fb_len[k])])
-    rest = block[pos:].strip()
+    rest = block[pos:n_text].strip()
     if rest:
         raise InputError(f"more {what} rows than announced: the header says {nrows}, found "
                          f"extra text at line {_line_of(block, pos)}: {rest[:60]!r}",

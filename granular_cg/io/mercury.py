@@ -296,13 +296,14 @@ class MercurySource(SnapshotSource):
         path = ref.contacts_path
         assert path is not None
         block = self._fstat.read(path, ref.contacts_offset, ref.contacts_end)
+        text = block[:-1]  # without the reader's NUL sentinel
         where = f"block {ref.contacts_index} (time {ref.time:g})"
         body = 0
         while block[body:body + 1] == b"#":  # the block's comment lines
             e = block.find(b"\n", body)
             body = len(block) if e < 0 else e + 1
-        rows = block.count(b"\n", body) + (0 if block.endswith(b"\n") or body >= len(block)
-                                           else 1)
+        rows = text.count(b"\n", body) + (0 if text.endswith(b"\n") or body >= len(text)
+                                          else 1)
         header = Header(ref.timestep, ref.time, rows, snap.box_lo, snap.box_hi, snap.periodic,
                         FSTAT_COLUMNS, body)
         want = {c: k for k, c in enumerate(["i", "j", "cx", "cy", "cz", "delta", "fn", "ft",
