@@ -17,4 +17,13 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.1.0+unknown"
 
-__all__ = ["__version__"]
+__all__ = ["__version__", "coarse_grain_files"]
+
+
+def __getattr__(name: str):
+    """Lazy access to the main entry points (keeps ``import granular_cg`` light)."""
+    if name == "coarse_grain_files":
+        from granular_cg.cg.api import coarse_grain_files
+
+        return coarse_grain_files
+    raise AttributeError(f"module 'granular_cg' has no attribute {name!r}")

@@ -179,3 +179,19 @@ def test_cli_path_list_file(tmp_path):
     res = invoke(f"@{lst}", "--boundary-types", "none", "-o", str(tmp_path / "f.nc"), "--json")
     assert res.exit_code == 0, res.output
     assert json.loads(res.output)["n_frames"] == 3
+
+
+def test_python_api_matches_cli(tmp_path):
+    import granular_cg
+
+    for k in range(3):
+        write_dump(tmp_path / f"dump.{k * 100}", [(k * 100, ROWS)])
+    ds = granular_cg.coarse_grain_files(str(tmp_path / "dump.*"), boundary_types="none",
+                                        n=12, w=0.4)
+    out = tmp_path / "f.nc"
+    res = invoke(str(tmp_path / "dump.*"), "--boundary-types", "none", "--n", "12", "--w",
+                 "0.4", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    cli_ds = xr.open_dataset(out)
+    np.testing.assert_allclose(cli_ds.density.values, ds.density.values, rtol=1e-14)
+    assert ds.sizes["time"] == 3
