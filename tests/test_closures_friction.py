@@ -182,3 +182,27 @@ def test_cli_friction_with_arrested_runs(tmp_path) -> None:
         assert getattr(law, k) == pytest.approx(v, abs=1e-6), k
     kinds = [p["kind"] for p in json.loads(out.read_text())["points"]]
     assert kinds.count("h_stop") == 4 and kinds.count("flowing") == 8
+
+
+def test_friction_json_read_by_solve_shallow(tmp_path) -> None:
+    """What fit-closure friction writes, solve shallow reads (same parameters, same law)."""
+    import xarray as xr
+
+    from granular_cg.cli.main import cli
+
+    flow, hs = law_points()
+    fit = fit_friction_law(flow, hs)
+    path = tmp_path / "friction.json"
+    save_friction_law(friction_report(fit, flow, hs, ["synthetic"]), path)
+    out = tmp_path / "shallow.nc"
+    res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "3", "--bc", "0.6",
+                                   "--theta", "26", "--friction", str(path), "-o", str(out),
+                                   "--nx", "51", "--steps", "400", "-q"])
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        for k, v in TRUE.items():
+            assert float(ds.attrs[f"friction_{k}"]) == pytest.approx(v, abs=1e-6), k
+        # inflow depth = the law's normal depth at F0 = 3: h_stop(26) (3 + gamma)/beta
+        h_stop = float(h_stop_model(26.0, TRUE["delta1"], TRUE["delta2"], TRUE["A"]))
+        assert float(ds.attrs["h0"]) == pytest.approx(h_stop * (3 + TRUE["gamma"]) / TRUE["beta"],
+                                                      rel=1e-6)
