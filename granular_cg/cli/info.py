@@ -1,0 +1,494 @@
+"""``granflow info``: what a dump, contact file, manifest, JSON result or fields file holds.
+
+Each file is recognised by its content (not only its name):
+
+- LAMMPS/LIGGGHTS particle dumps (``ITEM: ATOMS``, plain or ``.gz``): snapshots, timestep and
+  time range, particles per snapshot and per atom type (with species and boundary from the
+  manifest beside it), columns, box and periodicity;
+- contact dumps (``ITEM: ENTRIES``): snapshots, contacts per snapshot, columns and the contact
+  layout they are read with;
+- ``manifest.json`` of ``run-chute``: engine, parameters, species, boundary, box, dumps;
+- NetCDF (fields of ``coarse-grain``, maps and solutions): dimensions, coordinates, variables
+  with units and long names, global attributes;
+- other JSON results (friction law, segregation fits): their top-level entries;
+- MercuryDPM and MDAnalysis inputs: snapshots, times and the first snapshot's particles.
+"""
+
+from __future__ import annotations
+
+import glob
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from granular_cg.cli.inputs import expand_cli_paths
+from granular_cg.errors import InputError
+
+NETCDF_MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
+_PEEK = 65536
+
+
+# --------------------------------------------------------------------------------------------
+# recognising a file
+# --------------------------------------------------------------------------------------------
+
+
+def expand_info_paths(args: Iterable[str]) -> list[str]:
+    """Paths from arguments, ``@list`` files and ``-``; quoted globs expanded (natural order)."""
+    from granular_cg.io.stream import natural_key
+
+    out: list[str] = []
+    for p in expand_cli_paths(args):
+        if glob.has_magic(p):
+            hits = sorted(glob.glob(p), key=natural_key)
+            if not hits:
+                raise InputError("no file matches the pattern", path=p)
+            out.extend(hits)
+        else:
+            out.append(p)
+    for p in out:
+        if not os.path.isfile(p):
+            what = "a directory, expected a file" if os.path.isdir(p) else "no such file"
+            raise InputError(what, path=p)
+    return list(dict.fromkeys(out))
+
+
+def kind_of(path: str) -> str:
+    """``dump``, ``contacts``, ``manifest``, ``json``, ``netcdf``, ``mercury``, ``mdanalysis``."""
+    from granular_cg.io.lammps_dump import open_binary
+    from granular_cg.io.stream import MDANALYSIS_SUFFIXES
+
+    with open(path, "rb") as f:
+        magic = f.read(8)
+    if any(magic.startswith(m) for m in NETCDF_MAGIC):
+        return "netcdf"
+    try:
+        with open_binary(path) as f:
+            head = f.read(_PEEK)
+    except OSError as exc:
+        raise InputError(f"cannot read the file ({exc})", path=path) from None
+    text = head.lstrip()
+    if text.startswith(b"ITEM:"):
+        return "contacts" if b"ITEM: ENTRIES" in head else "dump"
+    if text.startswith(b"{"):
+        return "manifest" if _looks_like_manifest(path) else "json"
+    name = os.path.basename(path)
+    if any(name.endswith(s) or f"{s}." in name for s in (".data", ".fstat", ".restart")):
+        return "mercury"
+    if Path(path).suffix.lower() in MDANALYSIS_SUFFIXES:
+        return "mdanalysis"
+    raise InputError("not a file granflow reads: expected a LAMMPS/LIGGGHTS dump (ITEM: "
+                     "TIMESTEP ...), a contact dump, a manifest or result JSON, a NetCDF "
+                     "file, MercuryDPM .data/.fstat/.restart or an MDAnalysis trajectory",
+                     path=path)
+
+
+def _load_json(path: str) -> Any:
+    try:
+        return json.loads(Path(path).read_text())
+    except json.JSONDecodeError as exc:
+        raise InputError(f"not valid JSON (line {exc.lineno}, column {exc.colno}): {exc.msg}",
+                         path=path) from None
+
+
+def _looks_like_manifest(path: str) -> bool:
+    data = _load_json(path)
+    return isinstance(data, dict) and "dumps" in data and "species" in data
+
+
+# --------------------------------------------------------------------------------------------
+# LAMMPS text dumps
+# --------------------------------------------------------------------------------------------
+
+
+def _headers(path: str) -> list[Any]:
+    """The header of every snapshot of a dump (particles or contacts), rows unparsed."""
+    from granular_cg.io.lammps_dump import BlockReader, is_gzip, scan_snapshots
+
+    refs = scan_snapshots(path)
+    contacts = _is_contact_file(path)
+    out = []
+    if is_gzip(path):
+        reader = BlockReader()
+        for r in refs:
+            out.append(_parse(reader.read(path, r.offset, r.end), path, r.index, contacts))
+        return out
+    with open(path, "rb") as f:
+        for r in refs:
+            f.seek(r.offset)
+            size = min(r.end - r.offset, _PEEK)
+            try:
+                head = _parse(f.read(size), path, r.index, contacts)
+            except InputError:
+                if size == r.end - r.offset:
+                    raise
+                f.seek(r.offset)
+                head = _parse(f.read(r.end - r.offset), path, r.index, contacts)
+            out.append(head)
+    return out
+
+
+def _is_contact_file(path: str) -> bool:
+    from granular_cg.io.lammps_dump import open_binary
+
+    with open_binary(path) as f:
+        return b"ITEM: ENTRIES" in f.read(_PEEK)
+
+
+def _parse(block: bytes, path: str, index: int, contacts: bool) -> Any:
+    from granular_cg.io.lammps_dump import parse_header
+
+    if contacts:
+        return parse_header(block, path=path, index=index, count_item="NUMBER OF ENTRIES",
+                            rows_item="ENTRIES")
+    return parse_header(block, path=path, index=index)
+
+
+def _time_summary(headers: list[Any], dt: float | None) -> dict[str, Any]:
+    steps = np.array([h.timestep for h in headers], dtype=np.int64)
+    out: dict[str, Any] = {"n_snapshots": len(headers), "timestep_first": int(steps.min()),
+                           "timestep_last": int(steps.max())}
+    if len(steps) > 1:
+        d = np.diff(np.sort(steps))
+        out["timestep_interval"] = int(d[0]) if np.all(d == d[0]) else "irregular"
+    times = [h.time for h in headers]
+    if all(t is not None for t in times):
+        out.update(time_first=float(min(times)), time_last=float(max(times)),
+                   time_source="ITEM: TIME")
+    elif dt is not None:
+        out.update(time_first=float(steps.min() * dt), time_last=float(steps.max() * dt),
+                   time_source=f"timestep x dt (dt = {dt:g} from the manifest)")
+    else:
+        out["time_source"] = "unknown (no ITEM: TIME, no manifest with dt)"
+    return out
+
+
+def _counts(headers: list[Any]) -> dict[str, int]:
+    n = np.array([h.count for h in headers], dtype=np.int64)
+    return {"min": int(n.min()), "max": int(n.max()), "total": int(n.sum())}
+
+
+def _box(header: Any) -> dict[str, Any]:
+    return {"lo": [float(v) for v in header.box_lo], "hi": [float(v) for v in header.box_hi],
+            "periodic": [bool(p) for p in header.periodic]}
+
+
+def _type_counts(path: str, ref: Any, header: Any) -> dict[str, int]:
+    """Particles per atom type in one snapshot (parses only the ``type`` column)."""
+    from granular_cg.io.lammps_dump import BlockReader, parse_header, parse_table
+
+    if "type" not in header.columns:
+        return {}
+    block = BlockReader().read(path, ref.offset, ref.end)
+    full = parse_header(block, path=path, index=ref.index)
+    types = parse_table(block, full, {"type": 0}, path=path, index=ref.index)[:, 0]
+    values, counts = np.unique(types.astype(np.int64), return_counts=True)
+    return {str(int(t)): int(c) for t, c in zip(values, counts, strict=True)}
+
+
+def _roles(manifest: dict | None) -> dict[str, str]:
+    """Atom type -> ``species 1`` / ``boundary`` from a manifest."""
+    roles: dict[str, str] = {}
+    if not manifest:
+        return roles
+    for sp in manifest.get("species") or []:
+        for t in sp.get("types", []):
+            roles[str(t)] = f"species {sp.get('label')}"
+    for t in (manifest.get("boundary") or {}).get("types", []):
+        roles[str(t)] = "boundary"
+    return roles
+
+
+def _files_label(paths: list[str]) -> str:
+    return paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} files)"
+
+
+def _set_headers(paths: list[str]) -> list[Any]:
+    """Headers of every snapshot of one or several files, in timestep order."""
+    heads = [h for p in paths for h in _headers(p)]
+    return sorted(heads, key=lambda h: h.timestep)
+
+
+def describe_dump(paths: str | list[str]) -> dict[str, Any]:
+    """Snapshots, times, particles per snapshot and per type, columns and box of dumps.
+
+    Several files are described as one set (the snapshots of a run split over files).
+    """
+    from granular_cg.io import manifest as mf
+    from granular_cg.io.lammps_dump import scan_snapshots
+
+    paths = [paths] if isinstance(paths, str) else list(paths)
+    man, man_path = mf.load_manifest("auto", beside=os.path.dirname(paths[0]) or ".")
+    headers = _set_headers(paths)
+    first, last = headers[0], headers[-1]
+    roles = _roles(man)
+    per_type = _type_counts(paths[0], scan_snapshots(paths[0])[0], _headers(paths[0])[0])
+    info: dict[str, Any] = {"path": _files_label(paths), "kind": "dump",
+                            "format": "LAMMPS text dump", "n_files": len(paths),
+                            **_time_summary(headers, mf.manifest_dt(man)),
+                            "particles": _counts(headers), "columns": first.columns,
+                            "box": _box(first)}
+    info["types_first_snapshot"] = {t: {"count": c, "role": roles.get(t, "unknown")}
+                                    for t, c in per_type.items()}
+    if not np.allclose(first.box_lo, last.box_lo) or not np.allclose(first.box_hi, last.box_hi):
+        info["box_last"] = _box(last)
+    info["manifest"] = man_path or "none beside the file"
+    return info
+
+
+def describe_contacts(paths: str | list[str]) -> dict[str, Any]:
+    """Snapshots, contacts per snapshot, columns and the layout of contact dumps."""
+    from granular_cg.io import manifest as mf
+    from granular_cg.io.contacts import detect_layout, parse_contact_columns
+
+    paths = [paths] if isinstance(paths, str) else list(paths)
+    man, man_path = mf.load_manifest("auto", beside=os.path.dirname(paths[0]) or ".")
+    headers = _set_headers(paths)
+    first = headers[0]
+    layout = parse_contact_columns(mf.manifest_contact_columns(man))
+    source = "manifest dumps.contact_columns" if layout is not None else "header names"
+    layout = layout or detect_layout(first.columns)
+    return {"path": _files_label(paths), "kind": "contacts", "format": "LAMMPS local dump",
+            "n_files": len(paths), **_time_summary(headers, mf.manifest_dt(man)),
+            "contacts": _counts(headers), "columns": first.columns,
+            "layout": layout.description if layout else
+            "not recognised: pass --contact-columns to coarse-grain",
+            "layout_from": source if layout else "none", "box": _box(first),
+            "manifest": man_path or "none beside the file"}
+
+
+# --------------------------------------------------------------------------------------------
+# manifest, JSON, NetCDF, other formats
+# --------------------------------------------------------------------------------------------
+
+
+def describe_manifest(path: str) -> dict[str, Any]:
+    """Engine, physics parameters, species, boundary, box and dumps of a run manifest."""
+    m = _load_json(path)
+    keep = ("theta", "size_ratio", "density_ratio", "phi", "length", "width", "height", "tc",
+            "restitution", "friction", "t_end", "dump_every", "np")
+    params = {k: v for k, v in (m.get("parameters") or {}).items() if k in keep}
+    runs = m.get("runs") or []
+    species = [{k: s.get(k) for k in ("label", "types", "diameter", "density", "count",
+                                      "volume_fraction")} for s in m.get("species") or []]
+    boundary = {k: v for k, v in (m.get("boundary") or {}).items() if k != "description"}
+    return {"path": path, "kind": "manifest", "engine": m.get("engine"),
+            "granflow_version": m.get("granflow_version"), "parameters": params,
+            "dt": m.get("dt"), "theta_deg": m.get("theta_deg"), "gravity": m.get("gravity"),
+            "species": species, "boundary": boundary, "box": m.get("box"),
+            "dumps": {k: v for k, v in (m.get("dumps") or {}).items()
+                      if k in ("particles", "contacts", "every_steps", "every_time")},
+            "runs": [{k: r.get(k) for k in ("deck", "np", "start_step", "end_step")}
+                     for r in runs]}
+
+
+def describe_json(path: str) -> dict[str, Any]:
+    """Top-level entries of a result JSON (scalars as values, containers by size)."""
+    data = _load_json(path)
+    if not isinstance(data, dict):
+        return {"path": path, "kind": "json", "top_level": type(data).__name__}
+    entries: dict[str, Any] = {}
+    for k, v in data.items():
+        if isinstance(v, (int, float, str, bool)) or v is None:
+            entries[k] = v
+        elif isinstance(v, dict):
+            entries[k] = f"object with {len(v)} entries"
+        else:
+            entries[k] = f"list of {len(v)}"
+    return {"path": path, "kind": "json", "entries": entries}
+
+
+def _attr(v: Any) -> Any:
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def describe_netcdf(path: str) -> dict[str, Any]:
+    """Dimensions, coordinates, variables (dims, units, long_name) and attributes."""
+    import xarray as xr
+
+    try:
+        ds = xr.open_dataset(path, engine="netcdf4")
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot open as NetCDF ({exc})", path=path) from None
+    with ds:
+        def var(v: Any) -> dict[str, Any]:
+            d = {"dims": list(v.dims), "dtype": str(v.dtype)}
+            for key in ("units", "long_name"):
+                if key in v.attrs:
+                    d[key] = _attr(v.attrs[key])
+            return d
+
+        coords = {}
+        for name, c in ds.coords.items():
+            entry = var(c)
+            if c.ndim == 1 and c.size:
+                vals = c.values
+                if vals.dtype.kind in "OSU":
+                    entry["values"] = [str(x) for x in vals]
+                else:
+                    entry["range"] = [_attr(vals.min()), _attr(vals.max())]
+                entry["n"] = int(c.size)
+            coords[str(name)] = entry
+        return {"path": path, "kind": "netcdf",
+                "dims": {str(k): int(v) for k, v in ds.sizes.items()}, "coords": coords,
+                "variables": {str(k): var(v) for k, v in ds.data_vars.items()},
+                "attrs": {str(k): _attr(v) for k, v in ds.attrs.items()}}
+
+
+def describe_other(path: str, fmt: str) -> dict[str, Any]:
+    """MercuryDPM / MDAnalysis input through the readers: snapshots and the first one."""
+    from granular_cg.io.stream import open_source
+
+    src = open_source([path], contacts=None, format=fmt)
+    times = src.times
+    snap = src.first()
+    types, counts = np.unique(snap.types, return_counts=True)
+    return {"path": path, "kind": fmt, "n_snapshots": len(src),
+            "time_first": float(times.min()), "time_last": float(times.max()),
+            "particles_first_snapshot": len(snap),
+            "types_first_snapshot": {str(int(t)): {"count": int(c)}
+                                     for t, c in zip(types, counts, strict=True)},
+            "box": {"lo": snap.box_lo.tolist(), "hi": snap.box_hi.tolist(),
+                    "periodic": [bool(p) for p in snap.periodic]}}
+
+
+def describe(path: str) -> dict[str, Any]:
+    """What ``path`` holds, as a JSON-serialisable dict (``kind`` says which file it is)."""
+    kind = kind_of(path)
+    if kind == "dump":
+        return describe_dump(path)
+    if kind == "contacts":
+        return describe_contacts(path)
+    if kind == "manifest":
+        return describe_manifest(path)
+    if kind == "json":
+        return describe_json(path)
+    if kind == "netcdf":
+        return describe_netcdf(path)
+    return describe_other(path, kind)
+
+
+def describe_all(paths: list[str], *, combined: bool = False) -> list[dict[str, Any]]:
+    """One description per file; with ``combined`` the dumps (and the contact dumps) of each
+    directory are described together, as the snapshots of one run."""
+    if not combined:
+        return [describe(p) for p in paths]
+    groups: dict[tuple[str, str], list[str]] = {}
+    order: list[tuple[str, str]] = []
+    for p in paths:
+        kind = kind_of(p)
+        key = (kind, os.path.dirname(p)) if kind in ("dump", "contacts") else (kind, p)
+        if key not in groups:
+            groups[key] = []
+            order.append(key)
+        groups[key].append(p)
+    out = []
+    for kind, _ in order:
+        files = groups[(kind, _)]
+        if kind == "dump":
+            out.append(describe_dump(files))
+        elif kind == "contacts":
+            out.append(describe_contacts(files))
+        else:
+            out.append(describe(files[0]))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# text rendering
+# --------------------------------------------------------------------------------------------
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list) and all(isinstance(x, (int, float)) for x in v):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    if isinstance(v, list) and all(isinstance(x, str) for x in v):
+        return " ".join(v)
+    if isinstance(v, (dict, list)):
+        return json.dumps(v, default=str)
+    return str(v)
+
+
+def _variable_line(name: str, v: dict[str, Any]) -> str:
+    """``name(dims) [units]: long_name`` plus the values or range of a 1D coordinate."""
+    text = f"{name}({', '.join(v['dims'])})"
+    if "units" in v:
+        text += f" [{v['units']}]"
+    if "long_name" in v:
+        text += f": {v['long_name']}"
+    if "values" in v:
+        text += f"; values {_fmt(v['values'])}"
+    elif "range" in v:
+        text += f"; {v['n']} values in [{_fmt(v['range'][0])}, {_fmt(v['range'][1])}]"
+    return text
+
+
+def render(info: dict[str, Any]) -> str:
+    """A human-readable block: one ``key: value`` line per entry, nested entries indented."""
+    lines = [f"{info['path']} ({info['kind']})"]
+
+    def walk(d: dict[str, Any], indent: int) -> None:
+        for k, v in d.items():
+            if k in ("path", "kind"):
+                continue
+            pad = "  " * indent
+            if k in ("coords", "variables") and info["kind"] == "netcdf":
+                lines.append(f"{pad}{k}:")
+                lines.extend(f"{pad}  {_variable_line(n, e)}" for n, e in v.items())
+            elif isinstance(v, dict) and v and indent < 2:
+                lines.append(f"{pad}{k}:")
+                walk(v, indent + 1)
+            elif isinstance(v, str) and len(v) > 200:
+                lines.append(f"{pad}{k}: {v[:200]}... ({len(v)} characters)")
+            else:
+                lines.append(f"{pad}{k}: {_fmt(v)}")
+
+    walk(info, 1)
+    return "\n".join(lines)
+
+
+@click.command("info", context_settings={"show_default": True})
+@click.argument("paths", nargs=-1, required=True)
+@click.option("--combined", is_flag=True,
+              help="Describe the dumps (and contact dumps) of each directory together, as "
+              "the snapshots of one run, instead of file by file.")
+@click.option("--json", "as_json", is_flag=True,
+              help="Print a JSON array (one object per file or set) to stdout.")
+def info(paths: tuple[str, ...], combined: bool, as_json: bool) -> None:
+    """Print what dumps, contact files, manifests, result JSON and NetCDF files hold.
+
+    PATHS are files or quoted glob patterns (expanded here), '@list.txt' for a file
+    listing one path per line, or '-' to read the paths from stdin. The kind of each file
+    is recognised from its content.
+
+    \b
+    Dumps: snapshots, timestep and time range, particles per snapshot and per atom
+      type (species and boundary from manifest.json beside the dump), columns, box.
+    Contact dumps: snapshots, contacts per snapshot, columns, contact layout.
+    Manifests: engine, parameters, species, boundary, box, dumps, runs.
+    NetCDF: dimensions, coordinates, variables (dims, units, long_name), attributes.
+    Other JSON (friction law, segregation fit): the top-level entries.
+
+    \b
+    Examples:
+      granflow info runs/s1.4/manifest.json runs/s1.4/steady.nc
+      granflow info 'runs/s1.4/dump.*' --combined
+      granflow info 'runs/*/steady.nc' --json | jq '.[].dims'
+    """
+    files = expand_info_paths(paths)
+    results = describe_all(files, combined=combined)
+    if as_json:
+        click.echo(json.dumps(results, indent=1, default=str))
+    else:
+        click.echo("\n\n".join(render(r) for r in results))
