@@ -107,6 +107,8 @@ def plot_map(ds: xr.Dataset, path: str | os.PathLike) -> None:
         s = np.linspace(float(ds["s"].min()), float(ds["s"].max()), 100)
         ax.plot(s, s ** float(ds.attrs["a"]), "k-", label=rf"$s^a=r$, $a={ds.attrs['a']:.3g}$")
         ax.legend(fontsize=8)
+    r = ds["r"].values
+    ax.set_ylim(0.9 * float(r.min()), 1.1 * float(r.max()))
     ax.set_xlabel("size ratio s")
     ax.set_ylabel("density ratio r")
     _save(fig, path)
