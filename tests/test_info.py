@@ -156,7 +156,7 @@ def test_paths_from_list_file_and_stdin(rundir, tmp_path):
     ("hello world\n", "not a file granflow reads"),
     ("ITEM: TIMESTEP\nabc\n", "expected an integer timestep"),
     ("ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp fm\n0 1\n",
-     "BOX BOUNDS"),
+     "truncated header"),
     ("{not json", "not valid JSON"),
 ])
 def test_bad_files_exit_2_with_the_file_named(tmp_path, content, expect):
