@@ -71,6 +71,10 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
                               command_line=command_line,
                               contact_columns=engine.contact_columns,
                               pair_style=engine.pair_style)
+    if engine.contact_other_columns:
+        manifest["dumps"]["contact_other_columns"] = engine.contact_other_columns
+    if engine.name == "liggghts":
+        manifest["dumps"]["time_item"] = False  # LIGGGHTS dumps have no ITEM: TIME
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"

@@ -15,6 +15,7 @@ class Engine:
     name: str
     pair_style: str
     contact_columns: dict
+    contact_other_columns: dict
     log_name: str
     chute_deck: Callable  # (params, layout, species) -> str
     resume_deck: Callable  # (params, layout, species, restart_file, restart_step) -> str
@@ -31,7 +32,8 @@ def _lammps() -> Engine:
     from granular_cg.dem import lammps, lammps_deck
 
     return Engine(name="lammps", pair_style=lammps.PAIR_STYLE,
-                  contact_columns=lammps.CONTACT_COLUMNS, log_name="log.lammps",
+                  contact_columns=lammps.CONTACT_COLUMNS,
+                  contact_other_columns=lammps.CONTACT_OTHER_COLUMNS, log_name="log.lammps",
                   chute_deck=lammps_deck.chute_deck, resume_deck=lammps_deck.resume_deck,
                   command=lammps.command, environment=lammps.environment,
                   version=lammps.version, executable=lammps.executable)
@@ -41,7 +43,8 @@ def _liggghts() -> Engine:
     from granular_cg.dem import liggghts, liggghts_deck
 
     return Engine(name="liggghts", pair_style=liggghts.PAIR_STYLE,
-                  contact_columns=liggghts.CONTACT_COLUMNS, log_name="log.liggghts",
+                  contact_columns=liggghts.CONTACT_COLUMNS,
+                  contact_other_columns=liggghts.CONTACT_OTHER_COLUMNS, log_name="log.liggghts",
                   chute_deck=liggghts_deck.chute_deck, resume_deck=liggghts_deck.resume_deck,
                   command=liggghts.command, environment=liggghts.environment,
                   version=liggghts.version, executable=liggghts.executable)

@@ -27,6 +27,7 @@ PAIR_STYLE = "gran/hooke/history"
 #: columns of the contact dump as written by the deck (names set by dump_modify colname)
 CONTACT_COLUMNS = {"id1": "id1", "id2": "id2", "fn": ["fnx", "fny", "fnz"],
                    "ft": ["ftx", "fty", "ftz"]}
+CONTACT_OTHER_COLUMNS: dict = {}
 
 
 @dataclass(frozen=True)

@@ -20,10 +20,11 @@ NAME = "liggghts"
 PAIR_STYLE = "gran model hooke/stiffness tangential history"
 #: compute pair/gran/local pos id force delta, as dumped by the deck
 CONTACT_COLUMNS = {"id1": "c_cpair[7]", "id2": "c_cpair[8]",
-                   "f": ["c_cpair[10]", "c_cpair[11]", "c_cpair[12]"],
-                   "periodic": "c_cpair[9]", "delta": "c_cpair[13]",
-                   "x1": ["c_cpair[1]", "c_cpair[2]", "c_cpair[3]"],
-                   "x2": ["c_cpair[4]", "c_cpair[5]", "c_cpair[6]"]}
+                   "f": ["c_cpair[10]", "c_cpair[11]", "c_cpair[12]"]}
+#: the other columns of that dump, for users (manifest dumps.contact_other_columns)
+CONTACT_OTHER_COLUMNS = {"x1": ["c_cpair[1]", "c_cpair[2]", "c_cpair[3]"],
+                         "x2_wrapped": ["c_cpair[4]", "c_cpair[5]", "c_cpair[6]"],
+                         "periodic_flag": "c_cpair[9]", "overlap": "c_cpair[13]"}
 DEFAULT_BINARY = "/usr/bin/liggghts"
 
 
