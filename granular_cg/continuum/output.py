@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any
 
@@ -31,7 +32,8 @@ def finish(ds: xr.Dataset, title: str) -> xr.Dataset:
     """Add the global provenance attributes every granflow output carries."""
     ds.attrs = clean_attrs({
         "title": title, "conventions": "CF-1.8", "granflow_version": __version__,
-        "command_line": " ".join(sys.argv), **ds.attrs})
+        "command_line": " ".join([os.path.basename(sys.argv[0]), *sys.argv[1:]]),
+        **ds.attrs})
     for var in ds.variables.values():
         var.attrs = clean_attrs(var.attrs)
     return ds

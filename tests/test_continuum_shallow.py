@@ -1,0 +1,168 @@
+"""Shallow-layer contraction flow: inviscid closed forms (Eq. 2.13, 2.14), RK4 order, the
+regularised critical nozzle (App. A.1.5), the unsteady HLL scheme against the steady ODE and
+Rankine-Hugoniot (Eq. 2.17-2.19)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from granular_cg.continuum.channel import Channel
+from granular_cg.continuum.friction import FrictionLaw
+from granular_cg.continuum.shallow_steady import (
+    ShallowModel,
+    conjugate_ratio,
+    critical_bc,
+    critical_froude_inviscid,
+    critical_point,
+    inviscid_froude,
+    march,
+    mass_flux,
+    nozzle_relation,
+    steady_solution,
+    upstream_froude_from_nozzle,
+    width_relation,
+)
+from granular_cg.continuum.shallow_unsteady import froude, solve_shallow_unsteady
+from granular_cg.errors import GranflowError
+
+LAW = FrictionLaw(20.8, 32.8, 3.07, 0.63, 0.0, 1.0)
+INVISCID = ShallowModel(26.0)
+FRICTION = ShallowModel(26.0, LAW)
+
+
+def channel(bc, W0=1.0, R=0.05):
+    return Channel(W0, 6 * W0, 11 * W0, bc, R * W0)
+
+
+@pytest.mark.parametrize("bc", [0.05, 0.3, 0.6, 0.9, 0.999])
+def test_nozzle_relation_holds_on_both_branches(bc):
+    sub = critical_froude_inviscid(bc, "sub")
+    sup = critical_froude_inviscid(bc, "super")
+    assert sub < 1 < sup
+    for F0 in (sub, sup):
+        assert abs(F0 * (3 / (2 + F0 ** 2)) ** 1.5 - bc) < 1e-10  # Eq. 2.14
+        # Eq. 2.13 evaluated at the critical nozzle F = 1 is Eq. 2.14
+        assert abs(width_relation(1.0, F0) - bc) < 1e-10
+
+
+def test_rk4_is_fourth_order_against_the_closed_form():
+    ch = channel(0.8)
+    for F0, branch in ((3.0, "super"), (0.3, "sub")):
+        Q = mass_flux(F0, 1.0, 1.0, INVISCID.gn)
+        exact = inviscid_froude(float(ch.Wc), F0, branch)
+        err = []
+        for n in (30, 60, 120):
+            m = march(np.float64(F0), np.float64(0.0), ch.x_end, np.float64(Q), ch, INVISCID,
+                      n=n)
+            assert not m.choked
+            err.append(abs(float(m.F[-1]) - exact))
+        orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
+        assert np.all(orders > 3.5), (err, orders)
+
+
+def test_critical_point_slope_is_that_of_eq_a34():
+    ch = channel(0.5, R=0.1)
+    cp = critical_point(np.float64(1.0), ch, INVISCID)
+    W, _, Wpp = ch.width(np.float64(cp.x))
+    R = ch.R
+    assert float(Wpp) == pytest.approx(1 / R)
+    assert float(cp.slope_sub) == pytest.approx(math.sqrt(3 / (4 * float(W) * R)), rel=1e-12)
+    assert float(cp.slope_super) == pytest.approx(-float(cp.slope_sub))
+
+
+def test_width_is_continuous_with_a_tangent_fillet():
+    ch = channel(0.4, R=0.2)
+    x = np.linspace(6.5, float(ch.x_end), 20001)  # past the kink at x_m
+    W, Wp, _ = ch.width(x)
+    assert np.max(np.abs(np.diff(W))) < 1e-3
+    assert np.max(np.abs(np.diff(Wp))) < 0.02  # W' continuous through the tangent points
+    assert float(W[-1]) == pytest.approx(0.4) and float(Wp[-1]) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_bisection_and_nozzle_iteration_reproduce_eq_2_14():
+    F0 = np.array([0.3, 0.7, 1.6, 3.0])
+    bc = critical_bc(F0, np.ones(4), 0.0, INVISCID, 1.0, 6.0, 11.0, 0.02, n=300,
+                     iterations=30)
+    assert np.allclose(bc, nozzle_relation(F0), atol=2e-4)
+    for b, branch in ((0.6, "sub"), (0.6, "super")):
+        F = upstream_froude_from_nozzle(channel(b, R=0.02), INVISCID, branch, lambda F: 1.0,
+                                        n=600)
+        assert F == pytest.approx(critical_froude_inviscid(b, branch), rel=2e-4)
+
+
+def test_uniform_frictional_flow_is_an_exact_steady_state():
+    ch = channel(1.0, W0=20.0)
+    h0 = float(FRICTION.normal_depth(2.0))
+    assert float(LAW.mu(h0, 2.0)) == pytest.approx(FRICTION.tan_theta, rel=1e-14)
+    sol = steady_solution(2.0, h0, ch, FRICTION, nx=51, n=200)
+    assert np.max(np.abs(sol.F - 2.0)) < 1e-12
+    u0 = 2.0 * math.sqrt(FRICTION.gn * h0)
+    res = solve_shallow_unsteady(ch, FRICTION, h0, u0, 40, 20.0, h_init=h0, u_init=u0)
+    assert np.max(np.abs(res.h[-1] / h0 - 1)) < 1e-12
+
+
+def test_well_balanced_at_rest_in_a_contraction():
+    ch = channel(0.4, W0=20.0)
+    res = solve_shallow_unsteady(ch, INVISCID, 2.0, 0.0, 100, 40.0, h_init=2.0, u_init=0.0,
+                                 n_out=1)
+    upstream = res.x < 100.0  # the outflow disturbance travels < sqrt(g h) t ~ 55
+    assert np.max(np.abs(res.h[-1][upstream] - 2.0)) < 1e-12
+    assert np.max(np.abs(res.u[-1][upstream])) < 1e-12
+
+
+def test_unsteady_supercritical_flow_reaches_the_steady_ode_profile():
+    W0, F0, bc = 20.0, 3.0, 0.6
+    ch = channel(bc, W0=W0)
+    h0 = float(FRICTION.normal_depth(F0))
+    u0 = F0 * math.sqrt(FRICTION.gn * h0)
+    st = steady_solution(F0, h0, ch, FRICTION, nx=2001, n=3000)
+    assert st.regime.startswith("supercritical smooth")
+    errors = []
+    for nx in (50, 100):
+        res = solve_shallow_unsteady(ch, FRICTION, h0, u0, nx, 300.0, steady_tol=1e-10)
+        assert res.residual < 1e-8
+        mass = res.mass - res.mass[0] - (res.inflow - res.outflow)
+        assert np.max(np.abs(mass)) < 1e-9 * res.mass.max()
+        errors.append(np.mean(np.abs(res.h[-1] - np.interp(res.x, st.x, st.h))) / h0)
+    assert errors[1] < 5e-4
+    assert errors[0] / errors[1] > 3.0  # second order in L1
+
+
+def test_captured_steady_shock_satisfies_rankine_hugoniot():
+    W0, F0, bc = 20.0, 2.0, 0.5
+    ch = channel(bc, W0=W0)
+    h0 = float(FRICTION.normal_depth(F0))
+    u0 = F0 * math.sqrt(FRICTION.gn * h0)
+    st = steady_solution(F0, h0, ch, FRICTION, nx=2001, n=3000)
+    assert "steady shock" in st.regime
+    nx = 80
+    res = solve_shallow_unsteady(ch, FRICTION, h0, u0, nx, 800.0)
+    h, u = res.h[-1], res.u[-1]
+    i = int(np.argmax(np.abs(np.diff(h))))
+    a, b = i - 2, i + 3
+    dx = res.x[1] - res.x[0]
+    assert abs(res.x[i] + dx / 2 - st.shock_x) < 2 * dx
+    # Eq. 2.17 (s = 0): mass flux continuous; Eq. 2.19: conjugate depths
+    assert h[b] * u[b] * res.W[b] == pytest.approx(h[a] * u[a] * res.W[a], rel=0.01)
+    Fu = float(froude(h[a], u[a], FRICTION.gn))
+    assert h[b] / h[a] == pytest.approx(float(conjugate_ratio(Fu)), rel=0.05)
+
+
+def test_conjugate_ratio_solves_the_momentum_jump():
+    F = np.linspace(1.0, 5.0, 9)
+    H = conjugate_ratio(F)
+    assert np.allclose(F ** 2, 0.5 * H * (1 + H), rtol=1e-13)  # Eq. 2.19 with s = 0
+
+
+def test_bad_geometry_and_parameters_are_rejected():
+    with pytest.raises(GranflowError, match="Bc"):
+        Channel(1.0, 6.0, 11.0, 1.2, 0.05)
+    with pytest.raises(GranflowError, match="W0"):
+        Channel(-1.0, 6.0, 11.0, 0.5, 0.05)
+    with pytest.raises(GranflowError, match="theta"):
+        ShallowModel(40.0, LAW)
+    with pytest.raises(GranflowError, match="inflow"):
+        solve_shallow_unsteady(channel(0.5), INVISCID, -1.0, 1.0, 10, 1.0)
