@@ -31,9 +31,9 @@ def falling_run(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def flowing_run(tmp_path_factory):
-    """A tiny chute flowing for 40 time units, dumped every 0.2."""
+    """A tiny chute flowing for 80 time units, dumped every 0.2."""
     return run_chute(tmp_path_factory.mktemp("flow") / "run", "--length", "8",
-                     "--height", "6", "--t-end", "40", "--dump-every", "0.2")
+                     "--height", "6", "--t-end", "80", "--dump-every", "0.2")
 
 
 def test_mass_balance_per_snapshot(falling_run):
@@ -65,7 +65,7 @@ def test_lithostatic_balance(flowing_run):
     """sigma_zz = int_z^top rho g cos(theta), sigma_xz = -int_z^top rho g sin(theta)."""
     src = open_source(str(flowing_run / "dump.*"))
     ds = coarse_grain(src, CoarseGrain(Kernel.make("lucy", w=0.5), "Z", n=60,
-                                       time=TimeSpec.from_options(10, 40, None, None)))
+                                       time=TimeSpec.from_options(40, 80, None, None)))
     bulk = ds.isel(time=0).sel(species="bulk")
     z, rho = bulk.z.values, bulk.density.values
     dz = z[1] - z[0]
@@ -89,8 +89,8 @@ def test_cli_on_run(flowing_run, tmp_path):
 
     out = tmp_path / "steady.nc"
     result = CliRunner().invoke(cli, ["coarse-grain", str(flowing_run / "dump.*"),
-                                      "--stattype", "Z", "--n", "40", "--tmin", "30",
-                                      "--tmax", "40", "-o", str(out), "-q", "--json"])
+                                      "--stattype", "Z", "--n", "40", "--tmin", "70",
+                                      "--tmax", "80", "-o", str(out), "-q", "--json"])
     assert result.exit_code == 0, result.output
     ds = xr.open_dataset(out)
     assert list(ds.species.values) == ["bulk", "1", "2"]

@@ -1,20 +1,23 @@
-"""The coarse-graining engine: snapshots in, labelled fields out.
+"""The coarse-graining engine: snapshots in, labelled fields out, memory bounded.
 
-A :class:`CoarseGrain` is configured once (kernel, grid, time averaging), then :meth:`run`
-streams the snapshots of a source (one in memory at a time), adds each snapshot's kernel sums
-(:func:`granular_cg.cg.accumulate.snapshot_sums`) into the frames it contributes to with its
-time weight, and derives the fields of every frame (:func:`granular_cg.cg.fields.derive`).
+A :class:`CoarseGrain` is configured once (kernel, grid, time averaging). :func:`plan` indexes
+the snapshots, fixes the frames and the weight of every snapshot in every frame
+(:mod:`granular_cg.cg.timeavg`). :func:`iter_frames` then streams the snapshots in time order
+in small chunks (one snapshot in memory at a time per worker), adds each snapshot's kernel sums
+(:func:`granular_cg.cg.accumulate.snapshot_sums`) into the frames it contributes to, and yields
+every frame as soon as its last snapshot is in: memory is bounded by the frames a time window
+spans, whatever the number of snapshots.
 
-Work is split by snapshots: :meth:`partial` computes the frame sums of any subset of snapshots,
-and partial results add up (``--jobs`` uses processes, ``--dask`` a Dask cluster), so parallel
-results equal serial ones to round-off.
+Chunks are independent (their sums add), so ``jobs > 1`` maps them over processes and a Dask
+client's ``map`` over a cluster; the reduction adds the same numbers in the same order per
+frame chunk, so parallel results equal serial ones to round-off.
 """
 
 from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -32,17 +35,10 @@ from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
 
 DEFAULT_CELLS = {1: 100, 2: 50, 3: 20}
+#: snapshots per chunk of work sent to a process or Dask worker
+CHUNK = 8
 
-
-@dataclass
-class Partial:
-    """Frame sums of a subset of snapshots: add partials to reduce."""
-
-    sums: np.ndarray  # (n_frames, n_species, nx, ny, nz, NCOMP)
-    n_snapshots: int = 0
-
-    def __add__(self, other: Partial) -> Partial:
-        return Partial(self.sums + other.sums, self.n_snapshots + other.n_snapshots)
+Mapper = Callable[..., Iterable[Any]]
 
 
 @dataclass
@@ -75,48 +71,6 @@ class CoarseGrain:
     def setup(self, grid: Grid, type_map: TypeMap) -> Setup:
         return Setup(grid, self.kernel, type_map, self.values, self.averaging)
 
-    # -- map -----------------------------------------------------------------------------
-    def partial(self, setup: Setup, snapshots: Iterable[Snapshot], weights: Any,
-                columns: Sequence[int], n_frames: int,
-                progress: Callable[[int], None] | None = None) -> Partial:
-        """Frame sums of the snapshots whose global positions are ``columns``.
-
-        ``weights`` is the sparse (frames x snapshots) matrix of :func:`weight_matrix`.
-        """
-        out = np.zeros((n_frames, *setup.empty().shape))
-        count = 0
-        for col, snap in zip(columns, snapshots, strict=True):
-            w = weights[:, col]
-            rows, vals = w.nonzero()[0], w.toarray().ravel()
-            rows = rows[vals[rows] != 0]
-            if len(rows):
-                one = snapshot_sums(snap, setup)
-                for k in rows:
-                    out[k] += vals[k] * one
-                count += 1
-            if progress is not None:
-                progress(1)
-        return Partial(out, count)
-
-    # -- reduce --------------------------------------------------------------------------
-    def dataset(self, partial: Partial, setup: Setup, frames: np.ndarray,
-                attrs: dict[str, Any]) -> xr.Dataset:
-        """Derive the fields of every frame and label them (time, species, space, i, j)."""
-        labels = setup.type_map.labels
-        g = self.gravity
-        frames_ds = [derive(partial.sums[k], setup.grid, labels, g) for k in range(len(frames))]
-        if frames_ds:
-            ds = xr.concat(frames_ds, dim="time", data_vars="all", coords="minimal",
-                           join="override", compat="override")
-        else:
-            ds = derive(setup.empty(), setup.grid, labels, g).expand_dims(time=0)
-        ds = ds.assign_coords(time=("time", np.asarray(frames, float),
-                                    {"long_name": "time of the frame", "units": "t"}))
-        ds.attrs.update(self.attrs(setup))
-        ds.attrs.update(attrs)
-        ds.attrs["n_snapshots_used"] = partial.n_snapshots
-        return ds
-
     def attrs(self, setup: Setup) -> dict[str, Any]:
         g = setup.grid
         return {
@@ -143,6 +97,23 @@ class CoarseGrain:
         }
 
 
+@dataclass
+class Plan:
+    """What a run will do: the snapshots it uses (time order), frames and weights."""
+
+    cg: CoarseGrain
+    setup: Setup
+    refs: list[Any]  # used snapshot refs, in time order
+    frames: np.ndarray  # frame times
+    weights: Any  # sparse csc (frames x used snapshots)
+    last: np.ndarray  # position of the last snapshot of each frame
+    first_snapshot: Snapshot | None = None
+
+    def frame_dataset(self, k: int, sums: np.ndarray) -> xr.Dataset:
+        """Fields of frame ``k`` (no time dimension)."""
+        return derive(sums, self.setup.grid, self.setup.type_map.labels, self.cg.gravity)
+
+
 def snapshot_times(source: Any) -> np.ndarray:
     """Time of every snapshot of ``source`` from its index (ITEM: TIME, else timestep x dt)."""
     times = []
@@ -160,74 +131,155 @@ def snapshot_times(source: Any) -> np.ndarray:
     return np.asarray(times)
 
 
-def _run_chunk(cg: CoarseGrain, setup: Setup, source: Any, weights: Any,
-               columns: Sequence[int], n_frames: int) -> Partial:
-    snaps = (source.read(source.refs[c]) for c in columns)
-    return cg.partial(setup, snaps, weights, columns, n_frames)
+def plan(source: Any, cg: CoarseGrain) -> Plan:
+    """Index the snapshots of ``source``, fix frames and weights, and the grid."""
+    times = snapshot_times(source)
+    if len(times) == 0:
+        raise InputError("no snapshots to coarse-grain")
+    order = np.argsort(times, kind="stable")
+    ts = times[order]
+    if np.any(np.diff(ts) == 0):
+        dup = ts[np.flatnonzero(np.diff(ts) == 0)[0]]
+        raise InputError(f"two snapshots at the same time t={dup}")
+    frames = frame_times(cg.time, ts)
+    if len(frames) == 0:
+        raise InputError(_no_frames_message(cg.time, ts))
+    W = weight_matrix(cg.time, ts, frames).tocsc()
+    used = np.flatnonzero(np.diff(W.indptr) > 0)
+    W = W[:, used].tocsr()
+    last = np.array([W.indices[W.indptr[k]:W.indptr[k + 1]].max(initial=-1)
+                     for k in range(W.shape[0])])
+    refs = [source.refs[int(order[u])] for u in used]
+    first = source.read(refs[0])
+    if cg.gravity is None and getattr(source, "gravity", None) is not None:
+        cg = replace(cg, gravity=tuple(source.gravity))
+    setup = cg.setup(cg.grid_for(first), source.type_map)
+    return Plan(cg, setup, refs, frames, W.tocsc(), last, first)
+
+
+@dataclass
+class Partial:
+    """Sums of one chunk of snapshots for the frames ``first .. first + len(sums) - 1``."""
+
+    first: int
+    sums: np.ndarray
+    n_snapshots: int
+
+
+def run_chunk(setup: Setup, source: Any, refs: Sequence[Any], weights: Any,
+              first_snapshot: Snapshot | None = None) -> Partial:
+    """Sums of ``refs`` (consecutive used snapshots) into the frames they feed.
+
+    ``weights`` is the (frames x len(refs)) sparse slice of the plan's weights.
+    """
+    W = weights.tocsc()
+    rows = W.indices
+    first = int(rows.min()) if len(rows) else 0
+    nloc = int(rows.max()) - first + 1 if len(rows) else 0
+    out = np.zeros((nloc, *setup.empty().shape))
+    one = setup.empty()
+    for c, ref in enumerate(refs):
+        lo, hi = W.indptr[c], W.indptr[c + 1]
+        if hi == lo:
+            continue
+        snap = first_snapshot if (c == 0 and first_snapshot is not None) else source.read(ref)
+        one[...] = 0.0
+        snapshot_sums(snap, setup, one)
+        for k, w in zip(W.indices[lo:hi], W.data[lo:hi], strict=True):
+            out[k - first] += w * one
+    return Partial(first, out, len(refs))
+
+
+def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = None,
+                progress: Callable[[int], None] | None = None,
+                chunk: int = CHUNK) -> Iterator[tuple[int, np.ndarray]]:
+    """Yield ``(k, sums)`` for every frame in order, each as soon as it is complete."""
+    n = len(p.refs)
+    size = 1 if (jobs <= 1 and mapper is None) else max(1, chunk)
+    bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
+    tasks = ((p.setup, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
+              else None) for a, b in bounds)
+    pending: dict[int, np.ndarray] = {}
+    next_frame = 0
+    for (a, b), part in zip(bounds, _map(tasks, jobs, mapper), strict=True):
+        for j in range(part.sums.shape[0]):
+            k = part.first + j
+            if k in pending:
+                pending[k] += part.sums[j]
+            else:
+                pending[k] = part.sums[j].copy()
+        if progress is not None:
+            progress(b - a)
+        while next_frame < len(p.frames) and p.last[next_frame] < b:
+            yield next_frame, pending.pop(next_frame, np.zeros(p.setup.empty().shape))
+            next_frame += 1
+
+
+def _map(tasks: Iterator[tuple], jobs: int, mapper: Mapper | None) -> Iterator[Partial]:
+    if mapper is not None:
+        yield from mapper(run_chunk, *zip(*tasks, strict=True))
+        return
+    if jobs <= 1:
+        for t in tasks:
+            yield run_chunk(*t)
+        return
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        yield from pool.map(run_chunk, *zip(*tasks, strict=True))
 
 
 def coarse_grain(source: Any, cg: CoarseGrain, *, jobs: int = 1,
                  progress: Callable[[int], None] | None = None,
                  attrs: dict[str, Any] | None = None,
-                 mapper: Callable[..., list[Partial]] | None = None) -> xr.Dataset:
-    """Coarse-grain every snapshot of ``source`` (see :mod:`granular_cg.io.stream`).
+                 mapper: Mapper | None = None) -> xr.Dataset:
+    """Coarse-grain every snapshot of ``source`` into an in-memory Dataset.
 
-    ``jobs > 1`` splits the snapshots into contiguous chunks over processes; ``mapper``
-    (e.g. a Dask client's map) replaces the process pool.
+    For output larger than memory use :func:`coarse_grain_to_netcdf`, which writes frames
+    as they complete.
     """
-    times = snapshot_times(source)
-    if len(times) == 0:
-        raise InputError("no snapshots to coarse-grain")
-    order = np.argsort(times, kind="stable")
-    if np.any(np.diff(times[order]) == 0):
-        dup = times[order][np.flatnonzero(np.diff(times[order]) == 0)[0]]
-        raise InputError(f"two snapshots at the same time t={dup}")
-    times_sorted = times[order]
-    frames = frame_times(cg.time, times_sorted)
-    if len(frames) == 0:
-        raise InputError(_no_frames_message(cg.time, times_sorted))
-    W = weight_matrix(cg.time, times_sorted, frames)
-    used = np.flatnonzero(np.asarray(abs(W).sum(axis=0)).ravel() > 0)
-    first = source.read(source.refs[order[used[0]]])
-    if cg.gravity is None and getattr(source, "gravity", None) is not None:
-        cg = replace(cg, gravity=tuple(source.gravity))
-    setup = cg.setup(cg.grid_for(first), source.type_map)
-    Wg = _to_global_columns(W, order)
-    columns = [int(order[u]) for u in used]
-    if jobs <= 1 and mapper is None:
-        snaps = (first if k == 0 else source.read(source.refs[c])
-                 for k, c in enumerate(columns))
-        total = cg.partial(setup, snaps, Wg, columns, len(frames), progress)
-    else:
-        chunks = [list(c) for c in np.array_split(columns, max(1, jobs)) if len(c)]
-        args = [(cg, setup, source, Wg, ch, len(frames)) for ch in chunks]
-        if mapper is None:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                parts = list(pool.map(_run_chunk, *zip(*args, strict=True)))
-        else:
-            parts = mapper(_run_chunk, *zip(*args, strict=True))
-        total = parts[0]
-        for p in parts[1:]:
-            total = total + p
-        if progress is not None:
-            progress(len(columns))
-    attrs = dict(attrs or {})
-    attrs.setdefault("inputs", json.dumps(sorted({str(getattr(r, "path", "")) for r in
-                                                  source.refs})))
+    p = plan(source, cg)
+    frames = [p.frame_dataset(k, s) for k, s in iter_frames(p, source, jobs=jobs,
+                                                             mapper=mapper,
+                                                             progress=progress)]
+    ds = xr.concat(frames, dim="time", data_vars="all", coords="minimal", join="override",
+                   compat="override")
+    return finish(ds.assign_coords(time=("time", p.frames)), p, source, attrs)
+
+
+def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike, *,
+                           jobs: int = 1, progress: Callable[[int], None] | None = None,
+                           attrs: dict[str, Any] | None = None,
+                           mapper: Mapper | None = None) -> dict[str, Any]:
+    """Coarse-grain into a NetCDF file, frame by frame (memory bounded); returns a summary."""
+    from granular_cg.io.netcdf import FrameWriter
+
+    p = plan(source, cg)
+    with FrameWriter(path) as writer:
+        for k, sums in iter_frames(p, source, jobs=jobs, mapper=mapper, progress=progress):
+            frame = p.frame_dataset(k, sums).expand_dims(time=[p.frames[k]])
+            if k == 0:
+                writer.start(finish(frame, p, source, attrs), len(p.frames))
+            writer.write(k, frame)
+    return {"n_frames": len(p.frames), "n_snapshots_used": len(p.refs),
+            "stattype": p.setup.grid.stattype, "kernel": cg.kernel.name, "w": cg.kernel.w,
+            "dims": writer.dims, "variables": writer.variables}
+
+
+def finish(ds: xr.Dataset, p: Plan, source: Any, attrs: dict[str, Any] | None) -> xr.Dataset:
+    """Time and species coordinates, and the global attributes."""
+    ds = ds.assign_coords(time=ds.time.assign_attrs(long_name="time of the frame", units="t"))
+    ds.attrs.update(p.cg.attrs(p.setup))
+    extra = dict(attrs or {})
+    extra.setdefault("inputs", json.dumps(sorted({str(getattr(r, "path", ""))
+                                                  for r in source.refs})))
     manifest = getattr(source, "manifest", None)
     if manifest:
-        attrs.setdefault("manifest", json.dumps(manifest))
+        extra.setdefault("manifest", json.dumps(manifest))
         if "theta_deg" in manifest:
-            attrs.setdefault("theta_deg", float(manifest["theta_deg"]))
-    ds = cg.dataset(total, setup, frames, attrs)
+            extra.setdefault("theta_deg", float(manifest["theta_deg"]))
+    ds.attrs.update(extra)
+    ds.attrs["n_snapshots_used"] = len(p.refs)
+    ds.attrs["n_frames"] = len(p.frames)
     return _species_coords(ds, source)
-
-
-def _to_global_columns(W: Any, order: np.ndarray) -> Any:
-    """Reindex the columns of W from time order to the source's snapshot order."""
-    inv = np.empty_like(order)
-    inv[order] = np.arange(len(order))
-    return W[:, inv].tocsc()
 
 
 def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
@@ -241,18 +293,15 @@ def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
 def _species_coords(ds: xr.Dataset, source: Any) -> xr.Dataset:
     """Add intrinsic_density(species) and diameter(species) from the manifest if known."""
     manifest = getattr(source, "manifest", None) or {}
-    species = manifest.get("species") or []
-    by_label = {str(s.get("label")): s for s in species}
-    labels = [str(v) for v in ds.species.values]
-    rho_p, diam = [], []
-    for lab in labels[1:]:
-        s = by_label.get(lab, {})
-        rho_p.append(float(s.get("density", np.nan)))
-        diam.append(float(s.get("diameter", np.nan)))
-    phi = [float(by_label.get(lab, {}).get("volume_fraction", np.nan)) for lab in labels[1:]]
-    w = np.asarray(phi) if np.all(np.isfinite(phi)) and sum(phi) > 0 else None
-    bulk_rho = float(np.average(rho_p, weights=w)) if w is not None else np.nan
-    bulk_d = float(np.average(diam, weights=w)) if w is not None else np.nan
+    by_label = {str(s.get("label")): s for s in manifest.get("species") or []}
+    labels = [str(v) for v in ds.species.values][1:]
+    rho_p = [float(by_label.get(lab, {}).get("density", np.nan)) for lab in labels]
+    diam = [float(by_label.get(lab, {}).get("diameter", np.nan)) for lab in labels]
+    phi = np.array([float(by_label.get(lab, {}).get("volume_fraction", np.nan))
+                    for lab in labels])
+    ok = np.all(np.isfinite(phi)) and phi.sum() > 0
+    bulk_rho = float(np.average(rho_p, weights=phi)) if ok else np.nan
+    bulk_d = float(np.average(diam, weights=phi)) if ok else np.nan
     return ds.assign_coords(
         intrinsic_density=("species", [bulk_rho, *rho_p],
                            {"long_name": "intrinsic (material) density", "units": "m d^-3"}),

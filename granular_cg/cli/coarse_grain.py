@@ -34,6 +34,18 @@ def _range(name: str):
               help="Atom types of the boundary (frozen base), or 'none'.")
 @click.option("--format", "fmt", type=click.Choice(["auto", "lammps", "mercury", "mdanalysis"]),
               default="auto", help="Input format (auto: by file extension).")
+@click.option("--topology", default=None, help="MDAnalysis: topology file for the trajectory.")
+@click.option("--mda-format", default=None, help="MDAnalysis: force the trajectory format.")
+@click.option("--radius", "radius_opt", default=None, metavar="R|TYPE:R,...",
+              help="MDAnalysis: particle radius, one value or per atom type.")
+@click.option("--mass", "mass_opt", default=None, metavar="M|TYPE:M,...",
+              help="MDAnalysis: particle mass, one value or per atom type.")
+@click.option("--density", "density_opt", default=None, metavar="RHO|TYPE:RHO,...",
+              help="MDAnalysis/MercuryDPM: intrinsic density (mass from radius).")
+@click.option("--restart", default="auto", metavar="PATH|auto",
+              help="MercuryDPM: the .restart file with species and domain.")
+@click.option("--periodic", default=None, metavar="AXES",
+              help="MDAnalysis: periodic axes, e.g. 'xy' (default: manifest, else xyz).")
 @click.option("--kernel", type=click.Choice(["lucy", "gauss", "heaviside"]), default="lucy",
               help="Spatial kernel.")
 @click.option("--w", "w", type=float, default=None,
@@ -74,7 +86,8 @@ def _range(name: str):
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
-                 boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
+                 boundary_types, fmt, topology, mda_format, radius_opt, mass_opt, density_opt,
+                 restart, periodic, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
                  gravity, jobs, dask_address, plot_path, as_json, quiet):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
@@ -95,10 +108,9 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     coordination_number. Stress is compression-positive.
     """
     from granular_cg.cg.engine import CoarseGrain, environment_jobs
-    from granular_cg.cg.engine import coarse_grain as run
+    from granular_cg.cg.engine import coarse_grain_to_netcdf as run
     from granular_cg.cg.kernels import Kernel
     from granular_cg.cg.timeavg import TimeSpec
-    from granular_cg.io.netcdf import write_netcdf
     from granular_cg.io.stream import open_source
     from granular_cg.progress import progress_bar
 
@@ -114,7 +126,9 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          contact_columns=contact_columns,
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
-                         format=fmt)
+                         format=fmt, **_reader_options(fmt, files, topology, mda_format,
+                                                       radius_opt, mass_opt, density_opt,
+                                                       restart, periodic))
     cg = CoarseGrain(kern, stattype.upper(), n=n, counts=(nx, ny, nz),
                      ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
                      time=tspec, gravity=gravity)
@@ -124,20 +138,61 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     mapper, client = _dask_mapper(dask_address)
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
-            ds = run(source, cg, jobs=environment_jobs(jobs), progress=bar.update,
-                     attrs=attrs, mapper=mapper)
+            summary = run(source, cg, output, jobs=environment_jobs(jobs), progress=bar.update,
+                          attrs=attrs, mapper=mapper)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     finally:
         if client is not None:
             client.close()
-    write_netcdf(ds, output)
     if plot_path:
+        import xarray as xr
+
         from granular_cg.cg.plot import plot_fields
 
-        plot_fields(ds, plot_path)
+        with xr.open_dataset(output) as ds:
+            plot_fields(ds, plot_path)
     if as_json:
-        click.echo(json.dumps(_summary(ds, output, files, _time.perf_counter() - started)))
+        summary.update(output=output, n_inputs=len(files),
+                       seconds=round(_time.perf_counter() - started, 3))
+        click.echo(json.dumps(summary))
+
+
+def _per_type(text: str | None, what: str) -> float | dict[int, float] | None:
+    """'0.5' -> 0.5; '1:0.5,2:0.7' -> {1: 0.5, 2: 0.7}."""
+    if text is None:
+        return None
+    try:
+        if ":" not in text:
+            return float(text)
+        return {int(k): float(v) for k, v in (item.split(":") for item in text.split(","))}
+    except ValueError as exc:
+        raise GranflowError(f"--{what}: expected a number or TYPE:VALUE,..., got {text!r}"
+                            ) from exc
+
+
+def _reader_options(fmt: str, files: list[str], topology, mda_format, radius, mass, density,
+                    restart, periodic) -> dict:
+    """Options of the MercuryDPM and MDAnalysis readers, only when given."""
+    from granular_cg.io.stream import FORMATS, _detect_format, expand_paths
+
+    kind = fmt if fmt in FORMATS and fmt != "auto" else _detect_format(expand_paths(files))
+    opts: dict = {}
+    if kind == "mdanalysis":
+        opts = {"topology": topology, "mda_format": mda_format,
+                "radius": _per_type(radius, "radius"), "mass": _per_type(mass, "mass"),
+                "density": _per_type(density, "density"), "periodic": periodic}
+    elif kind == "mercury":
+        opts = {"restart": restart, "density": _per_type(density, "density")}
+    given = {k: v for k, v in opts.items() if v is not None and not (k == "restart" and
+                                                                       v == "auto")}
+    ignored = [n for n, v in (("--topology", topology), ("--mda-format", mda_format),
+                              ("--radius", radius), ("--mass", mass), ("--periodic", periodic))
+               if v is not None and kind != "mdanalysis"]
+    if ignored:
+        raise GranflowError(f"{', '.join(ignored)} apply to MDAnalysis trajectories only, "
+                            f"not to {kind} input")
+    return given
 
 
 def _dask_mapper(address: str | None):
@@ -160,20 +215,13 @@ def _dask_mapper(address: str | None):
         raise GranflowError(f"cannot reach the Dask scheduler {address!r} ({exc})") from exc
 
     def mapper(func, *iterables):
+        """Submit every chunk, then yield the results in order, releasing each."""
         futures = client.map(func, *iterables, pure=False)
-        return client.gather(futures)
+        for fut in futures:
+            yield fut.result()
+            fut.release()
 
     return mapper, client
-
-
-def _summary(ds, output: str, files: list[str], seconds: float) -> dict:
-    return {
-        "output": output, "n_inputs": len(files), "n_frames": int(ds.sizes["time"]),
-        "n_snapshots_used": int(ds.attrs.get("n_snapshots_used", 0)),
-        "stattype": ds.attrs.get("stattype"), "kernel": ds.attrs.get("kernel"),
-        "w": ds.attrs.get("w"), "dims": {k: int(v) for k, v in ds.sizes.items()},
-        "variables": sorted(ds.data_vars), "seconds": round(seconds, 3),
-    }
 
 
 __all__ = ["coarse_grain", "InputError"]

@@ -46,3 +46,62 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, *, compress: bool = Tr
                 encoding[name] = {"zlib": True, "complevel": 4}
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+
+
+class FrameWriter:
+    """Write a time series of frames to NetCDF one frame at a time (memory bounded).
+
+    Usage: ``with FrameWriter(path) as w: w.start(first_frame, n_frames); w.write(k, frame)``.
+    ``first_frame`` carries the coordinates and attributes of the file (time of length 1);
+    every frame has the same variables. The file appears at ``path`` only on success.
+    """
+
+    def __init__(self, path: str | os.PathLike, *, compress: bool = True) -> None:
+        self.path = path
+        self.compress = compress
+        self.nc = None
+        self.dims: dict[str, int] = {}
+        self.variables: list[str] = []
+
+    def __enter__(self) -> FrameWriter:
+        self._ctx = atomic_path(self.path)
+        self.tmp = self._ctx.__enter__()
+        return self
+
+    def __exit__(self, *exc: Any) -> bool | None:
+        if self.nc is not None:
+            self.nc.close()
+            self.nc = None
+        return self._ctx.__exit__(*exc)
+
+    def start(self, template: xr.Dataset, n_frames: int) -> None:
+        import netCDF4
+
+        template = clean_attrs(template)
+        nc = netCDF4.Dataset(self.tmp, "w", format="NETCDF4")
+        self.nc = nc
+        for dim, size in template.sizes.items():
+            nc.createDimension(dim, n_frames if dim == "time" else size)
+            self.dims[dim] = n_frames if dim == "time" else int(size)
+        for name, var in template.variables.items():
+            self._define(nc, str(name), var)
+        nc.setncatts(template.attrs)
+        self.variables = sorted(str(v) for v in template.data_vars)
+
+    def _define(self, nc: Any, name: str, var: xr.Variable) -> None:
+        if var.dtype.kind in "UO":
+            out = nc.createVariable(name, str, var.dims)
+            out[:] = np.asarray(var.values, dtype=object)
+        else:
+            zlib = self.compress and name not in var.dims
+            out = nc.createVariable(name, var.dtype, var.dims, zlib=zlib, complevel=4,
+                                    fill_value=np.nan if var.dtype.kind == "f" else None)
+            if "time" not in var.dims:
+                out[:] = var.values
+        out.setncatts(var.attrs)
+
+    def write(self, k: int, frame: xr.Dataset) -> None:
+        """Store frame ``k`` (a dataset with time of length one)."""
+        for name, var in frame.variables.items():
+            if "time" in var.dims:
+                self.nc[str(name)][k] = np.asarray(var.values)[0]
