@@ -12,10 +12,11 @@ Inviscid (mu = tan theta), closed forms:
 - ``bc_shock_inviscid`` (F0 > 1): a steady shock stands at the contraction entrance and the
   subcritical flow behind it is critical at the nozzle: H = (-1 + sqrt(1 + 8 F0^2))/2,
   F1 = F0 H^(-3/2), Bc = F1 (3/(2 + F1^2))^(3/2) (Eq. 2.27 with S = 0, H1 = H, 2.28-2.30; the
-  printed Eq. 2.29-2.30 lose the factor 8 and the power 3/2). Below it a shock cannot stand in
-  the contraction and moves upstream (iii); between it and ``bc_critical_inviscid`` smooth
-  supercritical flow, steady shocks in the contraction and upstream shocks all exist
-  (i/iii/iv).
+  printed Eq. 2.29-2.30 lose the factor 8 and the power 3/2). Above it a shock cannot stand
+  in the contraction, so only the smooth supercritical flow remains (i); between
+  ``bc_critical_inviscid`` and it smooth supercritical flow, steady shocks in the contraction
+  and upstream shocks all exist (i/iii/iv); below ``bc_critical_inviscid`` the nozzle chokes
+  and shocks run upstream (iii).
 
 Frictional (mu of Eq. 2.7), numerically with the RK4 march of Eq. 2.11:
 
@@ -87,15 +88,21 @@ def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float
 
 def classify(froude: np.ndarray, bc: np.ndarray, crit: np.ndarray, shock: np.ndarray
              ) -> np.ndarray:
-    """Regime codes (REGIME_CODES) on the (froude, bc) grid from the demarcation curves."""
+    """Regime codes (REGIME_CODES) on the (froude, bc) grid from the demarcation curves.
+
+    F0 < 1: smooth subcritical (ii) for Bc >= bc_critical, else choked (iii).
+    F0 > 1: below bc_critical the nozzle chokes (iii); above it smooth supercritical flow
+    exists, alone (i) when Bc is also above bc_shock (a shock cannot stand in the
+    contraction), with steady shocks in the contraction and upstream shocks (i/iii/iv) when
+    bc_critical <= Bc < bc_shock."""
     F = np.asarray(froude)[:, None]
     B = np.asarray(bc)[None, :]
     c = np.asarray(crit)[:, None]
-    s = np.asarray(shock)[:, None]
+    s = np.nan_to_num(np.asarray(shock)[:, None], nan=-1.0)
     smooth = B >= c
-    code = np.where(F > 1, np.where(smooth, 1, np.where(B >= np.nan_to_num(s, nan=-1), 4, 3)),
-                    np.where(smooth, 2, 3))
-    return np.where(np.isnan(c) & (F > 1), 3, code).astype(np.int8)
+    sup = np.where(smooth, np.where(B < s, 4, 1), 3)
+    code = np.where(F > 1, sup, np.where(smooth, 2, 3))
+    return np.where(np.isnan(c), 3, code).astype(np.int8)
 
 
 def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel | None,
@@ -119,8 +126,8 @@ def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel 
             "model": "inviscid",
             "equation": "H = (-1 + sqrt(1 + 8 F0^2))/2, F1 = F0 H^(-3/2), "
                         "Bc = F1 (3/(2 + F1^2))^(3/2) (thesis Eq. 2.27 with S = 0, 2.28-2.30)",
-            "description": "F0 > 1 only; below: shocks move upstream (iii); between this curve "
-                           "and bc_critical: multiple steady states (i/iii/iv)"}),
+            "description": "F0 > 1 only; above: only smooth supercritical flow (i); between "
+                           "bc_critical and this curve: multiple steady states (i/iii/iv)"}),
     }
     crit, shock, label = crit_i, shock_i, "inviscid"
     if model is not None and model.law is not None:

@@ -28,6 +28,8 @@ from granular_cg.continuum.friction import FrictionLaw
 from granular_cg.errors import GranflowError
 
 GRAVITY = 1.0
+#: smallest nozzle ratio searched by the bisections (narrower nozzles need finer marches)
+BC_MIN = 0.02
 
 
 @dataclass(frozen=True)
@@ -334,10 +336,10 @@ def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowMod
     """Bc for which the critical-nozzle branch, marched upstream to the contraction entrance,
     arrives there with F = F_target (vectorised bisection; the nozzle flow is then joined
     smoothly, or through a steady shock, to the given upstream state). nan where no Bc in
-    (0, 1] does it."""
+    [BC_MIN, 1] does it."""
     F_target = np.asarray(F_target, dtype=float)
     Q = np.broadcast_to(np.asarray(Q, dtype=float), F_target.shape)
-    lo = np.full(F_target.shape, 1e-3)
+    lo = np.full(F_target.shape, BC_MIN)
     hi = np.ones(F_target.shape)
 
     def too_high(bc: np.ndarray) -> np.ndarray:
@@ -363,7 +365,7 @@ def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model:
     over the inflow states. nan where even Bc = 1 chokes."""
     F_start = np.asarray(F_start, dtype=float)
     h_start = np.asarray(h_start, dtype=float)
-    lo = np.full(F_start.shape, 1e-4)
+    lo = np.full(F_start.shape, BC_MIN)
     hi = np.ones(F_start.shape)
     top = _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, hi, n)
     for _ in range(iterations):
