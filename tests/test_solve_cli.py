@@ -1,0 +1,114 @@
+"""`granflow solve ...` end to end: files, names others rely on, attributes, bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from granular_cg.cli.main import cli
+
+FRICTION = {"law": "pouliquen-weinhart", "delta1": 20.8, "delta2": 32.8, "A": 3.07,
+            "beta": 0.63, "gamma": 0.0, "d": 1.0}
+
+
+def run(*args):
+    result = CliRunner().invoke(cli, ["solve", *map(str, args)])
+    return result
+
+
+@pytest.fixture
+def friction(tmp_path):
+    p = tmp_path / "friction.json"
+    p.write_text(json.dumps(FRICTION))
+    return p
+
+
+def test_segregation_numerical_and_analytic_on_the_same_grid(tmp_path):
+    common = ["--size-ratio", 1.4, "--density-ratio", 1, "--a", 3, "--sr", 1, "--phi0", 0.5,
+              "--inflow", "homogeneous", "--shear", "linear", "--alpha", 0, "--nx", 40,
+              "--nz", 40, "-q"]
+    r1 = run("segregation", *common, "-o", tmp_path / "num.nc", "--plot", tmp_path / "s.png")
+    r2 = run("segregation", *common, "--method", "analytic", "-o", tmp_path / "ana.nc")
+    assert r1.exit_code == 0, r1.output
+    assert r2.exit_code == 0, r2.output
+    num, ana = xr.open_dataset(tmp_path / "num.nc"), xr.open_dataset(tmp_path / "ana.nc")
+    assert num["phi"].dims == ("x", "z") and ana["phi"].dims == ("x", "z")
+    assert np.array_equal(num["x"], ana["x"]) and np.array_equal(num["z"], ana["z"])
+    assert np.allclose(ana["phi"], num["phi_analytic"])
+    assert float(np.abs(num["phi"] - ana["phi"]).mean()) < 0.02
+    assert num.attrs["x_triple"] == pytest.approx((0.5 + 0.5 * 1.4 ** 3) / (1.4 ** 3 - 1))
+    assert num["phi"].attrs["units"] == "1" and "long_name" in num["phi"].attrs
+    assert (tmp_path / "s.png").stat().st_size > 1000
+
+
+def test_segregation_unsteady_has_time(tmp_path):
+    r = run("segregation", "--unsteady", "--nx", 20, "--nz", 10, "--t-end", 0.5, "--frames", 2,
+            "--inflow", "graded", "--length", 1.0, "-q", "-o", tmp_path / "u.nc")
+    assert r.exit_code == 0, r.output
+    ds = xr.open_dataset(tmp_path / "u.nc")
+    assert ds["phi"].dims == ("t", "x", "z") and ds.sizes["t"] == 3
+
+
+def test_shallow_writes_h_u_froude_on_x(tmp_path, friction):
+    r = run("shallow", "--froude", 3, "--bc", 0.6, "--theta", 26, "--friction", friction,
+            "--nx", 101, "--steps", 800, "-o", tmp_path / "sh.nc", "--plot", tmp_path / "sh.png")
+    assert r.exit_code == 0, r.output
+    ds = xr.open_dataset(tmp_path / "sh.nc")
+    for v in ("h", "u", "froude"):
+        assert ds[v].dims == ("x",) and np.all(np.isfinite(ds[v]))
+    assert ds["froude"][0] == pytest.approx(3.0)
+    assert ds.attrs["regime"].startswith("supercritical smooth")
+    Q = ds["h"] * ds["u"] * ds["W"]
+    assert float(Q.max() - Q.min()) < 1e-9 * float(Q.mean())  # mass flux constant
+
+
+def test_shallow_unsteady(tmp_path):
+    r = run("shallow", "--froude", 3, "--bc", 0.8, "--unsteady", "--nx", 40, "--t-end", 60,
+            "--frames", 3, "-q", "-o", tmp_path / "shu.nc")
+    assert r.exit_code == 0, r.output
+    ds = xr.open_dataset(tmp_path / "shu.nc")
+    assert ds["h"].dims == ("t", "x") and "h_steady" in ds
+
+
+def test_regimes_curves_over_froude(tmp_path, friction):
+    r = run("regimes", "--friction", friction, "--n-froude", 4, "--froude-min", 0.5,
+            "--froude-max", 3.0, "--n-bc", 20, "--steps", 200, "-o", tmp_path / "rg.nc",
+            "--plot", tmp_path / "rg.png")
+    assert r.exit_code == 0, r.output
+    ds = xr.open_dataset(tmp_path / "rg.nc")
+    for v in ("bc_critical", "bc_critical_inviscid", "bc_shock_inviscid",
+              "bc_critical_frictional", "bc_shock_frictional"):
+        assert ds[v].dims == ("froude",)
+    assert ds["bc_critical_inviscid"].attrs["model"] == "inviscid"
+    assert ds["bc_critical_frictional"].attrs["model"] == "frictional"
+    assert ds["bc_critical"].attrs["model"] == "frictional"
+    assert (tmp_path / "rg.png").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["segregation", "--phi0", 1.5], "phi0"),
+    (["segregation", "--phi0", -0.1], "phi0"),
+    (["segregation", "--alpha", 2], "alpha"),
+    (["segregation", "--method", "analytic", "--inflow", "graded"], "analytic"),
+    (["shallow", "--froude", 3, "--bc", 1.2], "Bc"),
+    (["shallow", "--froude", 3, "--bc", 0.5, "--w0", -2], "width"),
+    (["shallow", "--froude", -1, "--bc", 0.5], "froude"),
+    (["regimes", "--w0", -1], "width"),
+])
+def test_bad_parameters_exit_2_and_write_nothing(tmp_path, args, message):
+    out = tmp_path / "out.nc"
+    r = run(*args, "-o", out)
+    assert r.exit_code == 2
+    assert message.lower() in r.output.lower()
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_bad_friction_file_is_named(tmp_path):
+    bad = tmp_path / "f.json"
+    bad.write_text('{"delta1": 20}')
+    r = run("shallow", "--froude", 3, "--bc", 0.5, "--friction", bad, "-o", tmp_path / "o.nc")
+    assert r.exit_code == 2 and "f.json" in r.output and "missing keys" in r.output
