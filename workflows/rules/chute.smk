@@ -1,0 +1,54 @@
+# The two rules every granflow workflow starts with: run-chute for each run of the grid and
+# coarse-grain of its steady window. Include after common.smk, once RUNS is defined:
+# run name -> the run-chute options that vary over the grid (e.g. {"size_ratio": 1.4}).
+#
+# Layout of the results (config 'outdir', default 'results', relative to --directory):
+#   runs/<run>/            run-chute output (deck, manifest.json, dump.*, contacts.*, restarts)
+#   steady/<run>.nc        coarse-grained steady profile, steady/<run>.json its summary
+#   logs/<rule>/<run>.log  output of each step
+
+if not RUNS:
+    raise ValueError("the config defines an empty grid: no runs to make")
+
+
+wildcard_constraints:
+    run="|".join(sorted(RUNS)),
+
+
+rule run_chute:
+    """One DEM run of the grid; MPI ranks from config chute.np (resource 'tasks')."""
+    output:
+        directory(OUT + "/runs/{run}"),
+    log:
+        OUT + "/logs/run_chute/{run}.log",
+    threads: ranks() * omp_threads()
+    resources:
+        tasks=ranks(),
+        runtime=runtime("run_chute", 120),
+    params:
+        physics=lambda wc: options(RUNS[wc.run]),
+        common=options(section("chute", drop=("np", "omp"))),
+        omp=omp_threads(),
+    shell:
+        "{GRANFLOW} run-chute --out {output} {params.physics} {params.common} "
+        "--np {resources.tasks} --omp {params.omp} -q > {log} 2>&1"
+
+
+rule coarse_grain:
+    """The steady window of one run -> depth profile (stattype Z) in NetCDF."""
+    input:
+        OUT + "/runs/{run}",
+    output:
+        fields=OUT + "/steady/{run}.nc",
+        summary=OUT + "/steady/{run}.json",
+    log:
+        OUT + "/logs/coarse_grain/{run}.log",
+    threads: int(section("coarse_grain").get("jobs", 1))
+    resources:
+        runtime=runtime("coarse_grain", 30),
+    params:
+        window="--tmin {} --tmax {}".format(*steady_window()),
+        options=options(section("coarse_grain", drop=("jobs",))),
+    shell:
+        "{GRANFLOW} coarse-grain '{input}/dump.*' {params.window} {params.options} "
+        "--jobs {threads} -o {output.fields} -q --json > {output.summary} 2> {log}"

@@ -1,0 +1,54 @@
+# Helpers shared by the granflow workflows: option strings from the config sections, ranks,
+# wall times and the steady window. Include first; then define RUNS and include chute.smk.
+
+import shlex
+
+GRANFLOW = config.get("granflow", "granflow")
+OUT = config.get("outdir", "results")
+
+
+def fmt(value):
+    """A grid value as it appears in run names: 1.4 -> '1.4', 2.0 -> '2'."""
+    return f"{float(value):g}"
+
+
+def options(mapping):
+    """'--key value' of a config mapping (underscores become dashes; None/False skipped;
+    True is a bare flag; lists repeat the flag, e.g. fix: [A=3, beta=0.1])."""
+    parts = []
+    for key, value in (mapping or {}).items():
+        if value is None or value is False:
+            continue
+        flag = "--" + str(key).replace("_", "-")
+        if value is True:
+            parts.append(flag)
+        elif isinstance(value, (list, tuple)):
+            for v in value:
+                parts.extend([flag, str(v)])
+        else:
+            parts.extend([flag, str(value)])
+    return " ".join(shlex.quote(p) for p in parts)
+
+
+def section(name, drop=()):
+    return {k: v for k, v in (config.get(name) or {}).items() if k not in drop}
+
+
+def ranks():
+    """MPI ranks per DEM job (config chute.np): the 'tasks' resource of run_chute."""
+    return int(section("chute").get("np", 1))
+
+
+def omp_threads():
+    return int(section("chute").get("omp", 1))
+
+
+def runtime(rule_name, default):
+    return int((config.get("runtime_minutes") or {}).get(rule_name, default))
+
+
+def steady_window():
+    """(tmin, tmax) of the steady averages: config 'steady', default the second half."""
+    t_end = float(section("chute").get("t_end", 200.0))
+    steady = section("steady")
+    return float(steady.get("tmin", t_end / 2)), float(steady.get("tmax", t_end))
