@@ -70,7 +70,7 @@ def friction_benchmark(a: argparse.Namespace) -> None:
           f"t_end = {a.t_end}, steady window [{a.t_end / 2}, {a.t_end}]")
     for k in ("delta1", "delta2", "A", "beta", "gamma"):
         print(f"{k:7s} = {law[k]:9.4f} +- {law['uncertainty'].get(k) or float('nan'):.3g}")
-    print(f"{'theta':>6s} {'H':>5s} {'h':>7s} {'F':>7s} {'mu_depth/tan':>13s} kind")
+    print(f"{'theta':>6s} {'run':>14s} {'h':>7s} {'F':>7s} {'mu_depth/tan':>13s} kind")
     for p in law["points"]:
         mu = p.get("mu_depth")
         ratio = mu / math.tan(math.radians(p["theta_deg"])) if mu is not None else float("nan")
