@@ -216,8 +216,9 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="NetCDF file to write.")
 @click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, froude_max,
-            n_froude, n_bc, steps, output, plot) -> None:
+            n_froude, n_bc, steps, output, plot, quiet) -> None:
     """Demarcation curves of the (F0, Bc) plane (thesis Fig. 2.3, 2.6).
 
     Writes bc_critical (smooth/non-smooth boundary), bc_critical_inviscid, bc_shock_inviscid
@@ -246,7 +247,8 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
 
     Channel(w0, geometry["x_m"], geometry["x_c"], 0.5, geometry["R"])  # validates geometry
     ds = regime_dataset(np.linspace(froude_min, froude_max, n_froude),
-                        np.linspace(0.0, 1.0, n_bc + 1)[1:], model, geometry, h0, n=steps)
+                        np.linspace(0.0, 1.0, n_bc + 1)[1:], model, geometry, h0, n=steps,
+                        quiet=quiet)
     write_netcdf(finish(ds, ds.attrs["title"]), output)
     if plot:
         plot_regimes(ds, plot)

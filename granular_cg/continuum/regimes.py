@@ -43,6 +43,7 @@ from granular_cg.continuum.shallow_steady import (
     nozzle_relation,
 )
 from granular_cg.errors import GranflowError
+from granular_cg.progress import progress_bar
 
 REGIME_CODES = {1: "supercritical smooth (i)", 2: "subcritical smooth (ii)",
                 3: "upstream moving or steady shocks (iii)",
@@ -61,7 +62,8 @@ def bc_shock_inviscid(F0: np.ndarray) -> np.ndarray:
 
 def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float, x_c: float,
                       R: float, h0: float | None = None, *, n: int = 1200,
-                      iterations: int = 36) -> tuple[np.ndarray, np.ndarray]:
+                      iterations: int = 36, quiet: bool = True
+                      ) -> tuple[np.ndarray, np.ndarray]:
     """(bc_critical_frictional, bc_shock_frictional) on the Froude grid F0."""
     if model.law is None:
         raise GranflowError("frictional regime curves need a friction law (--friction)")
@@ -70,9 +72,18 @@ def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float
     if np.any(h_in <= 0):
         raise GranflowError("the normal depth h_stop (F + gamma)/beta is not positive for "
                             "every Froude number of the grid: raise --froude-min or give --h0")
-    crit = critical_bc(F0, h_in, 0.0, model, W0, x_m, x_c, R, n=n, iterations=iterations)
-    shock = np.full(F0.shape, np.nan)
     sup = F0 > 1.0
+    bar = progress_bar(total=iterations * (1 + int(np.any(sup))), quiet=quiet,
+                       desc="regime curves", unit="bisection")
+    with bar:
+        crit = critical_bc(F0, h_in, 0.0, model, W0, x_m, x_c, R, n=n, iterations=iterations,
+                           progress=bar)
+        shock = _shock_curve(F0, h_in, sup, model, W0, x_m, x_c, R, n, iterations, bar)
+    return crit, shock
+
+
+def _shock_curve(F0, h_in, sup, model, W0, x_m, x_c, R, n, iterations, bar) -> np.ndarray:
+    shock = np.full(F0.shape, np.nan)
     if np.any(sup):
         Fs, hs = F0[sup], h_in[sup]
         ch = Channel(W0, x_m, x_c, np.ones(Fs.shape), R)
@@ -82,8 +93,8 @@ def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float
         Fm = up.F[-1]  # nan where the inflow already chokes upstream of the contraction
         F1 = Fm / conjugate_ratio(Fm) ** 1.5
         shock[sup] = bc_for_entrance_state(F1, Q, model, W0, x_m, x_c, R, "sub", n=n,
-                                           iterations=iterations)
-    return crit, shock
+                                           iterations=iterations, progress=bar)
+    return shock
 
 
 def classify(froude: np.ndarray, bc: np.ndarray, crit: np.ndarray, shock: np.ndarray
@@ -107,7 +118,7 @@ def classify(froude: np.ndarray, bc: np.ndarray, crit: np.ndarray, shock: np.nda
 
 def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel | None,
                    geometry: dict[str, float], h0: float | None = None, *, n: int = 1200,
-                   iterations: int = 36) -> xr.Dataset:
+                   iterations: int = 36, quiet: bool = True) -> xr.Dataset:
     """All demarcation curves over ``froude`` and the regime map over (froude, bc)."""
     froude = np.asarray(froude, dtype=float)
     if np.any(froude <= 0):
@@ -133,7 +144,7 @@ def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel 
     if model is not None and model.law is not None:
         crit_f, shock_f = frictional_curves(froude, model, geometry["W0"], geometry["x_m"],
                                             geometry["x_c"], geometry["R"], h0, n=n,
-                                            iterations=iterations)
+                                            iterations=iterations, quiet=quiet)
         data["bc_critical_frictional"] = (("froude",), crit_f, {
             **common, "long_name": "critical nozzle width ratio Bc with basal friction",
             "model": "frictional",

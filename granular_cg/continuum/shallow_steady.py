@@ -332,7 +332,7 @@ def upstream_froude_from_nozzle(ch: Channel, model: ShallowModel, branch: str,
 
 def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowModel,
                           W0: float, x_m: float, x_c: float, R: float, branch: str, *,
-                          n: int = 1200, iterations: int = 40) -> np.ndarray:
+                          n: int = 1200, iterations: int = 40, progress=None) -> np.ndarray:
     """Bc for which the critical-nozzle branch, marched upstream to the contraction entrance,
     arrives there with F = F_target (vectorised bisection; the nozzle flow is then joined
     smoothly, or through a steady shock, to the given upstream state). nan where no Bc in
@@ -354,12 +354,14 @@ def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowMod
         mid = 0.5 * (lo + hi)
         th = too_high(mid)
         lo, hi = np.where(th, lo, mid), np.where(th, mid, hi)
+        if progress is not None:
+            progress.update()
     return np.where(ends[0] != ends[1], 0.5 * (lo + hi), np.nan)
 
 
 def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model: ShallowModel,
                 W0: float, x_m: float, x_c: float, R: float, *, n: int = 1200,
-                iterations: int = 40) -> np.ndarray:
+                iterations: int = 40, progress=None) -> np.ndarray:
     """Bc at which a flow entering at x_start with (F_start, h_start) just passes the critical
     point smoothly: bisection between choking (Bc too small) and smooth passage, vectorised
     over the inflow states. nan where even Bc = 1 chokes."""
@@ -372,6 +374,8 @@ def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model:
         mid = 0.5 * (lo + hi)
         ch = _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, mid, n)
         lo, hi = np.where(ch, mid, lo), np.where(ch, hi, mid)
+        if progress is not None:
+            progress.update()
     return np.where(top, np.nan, 0.5 * (lo + hi))
 
 
