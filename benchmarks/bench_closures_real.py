@@ -10,6 +10,9 @@ of each stage.
     python benchmarks/bench_closures_real.py --out /tmp/bench_seg --reuse  # refit only
     python benchmarks/bench_closures_real.py --friction --out /tmp/bench_fric  # ~10 min
 
+``--map`` runs the chute at several (s, r) (``--pairs``) and fits the exponent a of the
+no-segregation line s^a = r (thesis Fig. 4.4: a = 3) with ``fit-closure segregation-map``.
+
 ``--friction`` runs a monodisperse chute (s = r = 1) at several angles and heights, coarse-
 grains each steady window and fits the friction law (Eq. 2.5-2.7): it prints the fitted
 parameters with their uncertainties, and per run h, F and the depth-integrated friction
@@ -82,6 +85,41 @@ def friction_benchmark(a: argparse.Namespace) -> None:
         print(f"wall {k:13s} {v:8.1f} s  ({v / total:.2%} of the pipeline)")
 
 
+def map_benchmark(a: argparse.Namespace) -> None:
+    """Runs at several (s, r) -> fit-closure segregation-map (D_com from the dumps)."""
+    out = Path(a.out)
+    walls = {"run-chute": 0.0}
+    runs = []
+    for pair in a.pairs:
+        s, r = (float(v) for v in pair.split(","))
+        run = out / f"s{s:g}_r{r:g}"
+        if not (a.reuse and (run / "manifest.json").exists()):
+            walls["run-chute"] += granflow(
+                "run-chute", "--out", str(run), "--size-ratio", str(s), "--density-ratio",
+                str(r), "--length", str(a.length), "--width", str(a.width), "--height",
+                str(a.height), "--tc", str(a.tc), "--t-end", str(a.t_end), "--dump-every",
+                str(a.dump_every), "--np", str(a.np), "-q")
+        runs.append(str(run))
+    tmin = a.tmin if a.tmin is not None else a.t_end / 2
+    for method in ("tanh", "linear"):
+        js = out / f"phase_{method}.json"
+        walls[f"map ({method})"] = granflow(
+            "fit-closure", "segregation-map", *runs, "-o", str(out / f"phase_{method}.nc"),
+            "--json", str(js), "--plot", str(out / f"phase_{method}.png"), "--method", method,
+            "--tmin", str(tmin))
+        rep = json.loads(js.read_text())
+        print(f"a ({method}) = {rep['a']:.3f} +- {rep['uncertainty']['a'] or float('nan'):.2g}"
+              f"   thesis 3   ratio {rep['a'] / 3:.3g}")
+    print(f"\n{len(runs)} runs, L x W x H = {a.length} x {a.width} x {a.height}, tc = {a.tc}, "
+          f"t_end = {a.t_end}, window [{tmin}, {a.t_end}]")
+    for p in rep["points"]:
+        print(f"s = {p['s']:.3f}  r = {p['r']:.3f}  s^3/r = {p['s'] ** 3 / p['r']:.3f}  "
+              f"D_com = {p['D_com']:+.4f}")
+    total = sum(walls.values())
+    for k, v in walls.items():
+        print(f"wall {k:13s} {v:8.1f} s  ({v / total:.2%} of the pipeline)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default="/tmp/bench_closures_real")
@@ -100,7 +138,14 @@ def main() -> None:
                     help="friction-law benchmark instead (several angles and heights)")
     ap.add_argument("--angles", type=float, nargs="+", default=[21.0, 23.0, 25.0, 27.0])
     ap.add_argument("--heights", type=float, nargs="+", default=[3.0, 6.0, 10.0])
+    ap.add_argument("--map", action="store_true",
+                    help="segregation-map benchmark instead (several s, r)")
+    ap.add_argument("--pairs", nargs="+", default=["1.4,1", "1.4,2", "1.4,2.744", "1.4,3.5",
+                                                   "1.2,1", "1.2,1.728", "1,1.4"],
+                    help="S,R pairs of --map")
     a = ap.parse_args()
+    if a.map:
+        return map_benchmark(a)
     if a.friction:
         return friction_benchmark(a)
     out = Path(a.out)
