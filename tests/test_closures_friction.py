@@ -206,3 +206,15 @@ def test_friction_json_read_by_solve_shallow(tmp_path) -> None:
         h_stop = float(h_stop_model(26.0, TRUE["delta1"], TRUE["delta2"], TRUE["A"]))
         assert float(ds.attrs["h0"]) == pytest.approx(h_stop * (3 + TRUE["gamma"]) / TRUE["beta"],
                                                       rel=1e-6)
+
+
+def test_xz_fields_are_averaged_to_a_depth_profile(tmp_path) -> None:
+    from granular_cg.closures.fields import open_fields
+
+    ds = synthetic_fields(theta=25.0, H=12.0, u_mean=1.3, ntimes=1)
+    xz = ds.expand_dims(x=[0.5, 1.5, 2.5]).transpose("time", "species", "x", "z", ...)
+    path = tmp_path / "xz.nc"
+    xz.to_netcdf(path)
+    avg = depth_averages(steady_profile(open_fields(path)))
+    assert avg.h == pytest.approx(12.0, rel=1e-12)
+    assert avg.u == pytest.approx(1.3, rel=1e-12)

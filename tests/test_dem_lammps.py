@@ -299,3 +299,25 @@ def test_granflow_readers_take_the_run_directory(chute, manifest):
     c = read_table(chute / "contacts.4000")
     fn, ft = c.vector("fnx", "fny", "fnz"), c.vector("ftx", "fty", "ftz")
     np.testing.assert_allclose(snap.contacts.force, fn + ft, rtol=1e-12, atol=1e-12)
+
+
+def test_short_insertion_fails_loudly(tmp_path, monkeypatch):
+    """create_atoms random ... overlap inserts fewer atoms than asked with only a warning:
+    the deck counts them and stops with granflow's own ERROR line."""
+    from granular_cg.dem import layout
+
+    monkeypatch.setattr(layout, "INSERT_FRACTION", 0.6)  # beyond random sequential packing
+    out = tmp_path / "short"
+    result = CliRunner().invoke(cli, ["run-chute", "--out", str(out), "-q", "--tc", "0.05",
+                                      "--length", "8", "--width", "5", "--height", "4"])
+    assert result.exit_code == 1
+    assert "ERROR: granflow: only" in result.output and "inserted" in result.output
+
+
+def test_mpi_library_is_found_whatever_ld_library_path(monkeypatch):
+    monkeypatch.setenv("LD_LIBRARY_PATH", "/nonexistent/lib")
+    env = lammps.environment()
+    first = Path(env["LD_LIBRARY_PATH"].split(":")[0])
+    assert (first / "libmpi.so.12").exists()
+    assert env["LD_LIBRARY_PATH"].endswith("/nonexistent/lib")
+    assert lammps.locate().lmp.name == "lmp" and lammps.locate().mpiexec is not None

@@ -25,7 +25,7 @@ from numba import njit
 from granular_cg.cg.kernels import cdf1, icdf1, psi1, psi2, psi3
 
 #: Gauss-Legendre nodes on [0, 1] for branch-line integrals with two or three resolved axes
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(6)
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(3)
 GL_NODES = 0.5 * (_GL_X + 1.0)
 GL_WEIGHTS = 0.5 * _GL_W
 

@@ -79,6 +79,12 @@ def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...
     command_line = ["granflow", *sys.argv[1:]] if sys.argv else []
     if resume:
         source = ctx.get_parameter_source
+        ignored = [name for name in ("engine", "species", *options)
+                   if name not in ("t_end", "omp") and source(name).name != "DEFAULT"]
+        if ignored and not quiet:
+            click.echo("run-chute --resume: physics options come from the run's manifest; "
+                       f"ignoring {', '.join('--' + n.replace('_', '-') for n in ignored)}",
+                       err=True)
         t_end = options["t_end"] if source("t_end").name != "DEFAULT" else None
         np = nprocs if source("nprocs").name != "DEFAULT" else None
         omp = options["omp"] if source("omp").name != "DEFAULT" else None

@@ -39,8 +39,19 @@ def open_fields(path: str | os.PathLike, *, need: tuple[str, ...] = ()) -> xr.Da
     except (OSError, ValueError) as exc:
         raise InputError(f"cannot read as NetCDF fields ({exc})", path=path) from exc
     check_fields(ds, source=path, need=need)
-    ds.attrs.setdefault("source", path)
+    ds = depth_profile(ds)
+    ds.attrs["source"] = path
     return ds
+
+
+def depth_profile(ds: xr.Dataset) -> xr.Dataset:
+    """Average resolved ``x``/``y`` axes away (a uniform chute flow: stattype XZ, YZ, XYZ)."""
+    extra = [d for d in ("x", "y") if d in ds.dims]
+    if not extra:
+        return ds
+    out = ds.mean(extra, keep_attrs=True)
+    out.attrs["closures_note"] = f"averaged over {', '.join(extra)} to a depth profile"
+    return out
 
 
 def check_fields(ds: xr.Dataset, *, source: str, need: tuple[str, ...] = ()) -> None:

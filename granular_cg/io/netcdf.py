@@ -94,7 +94,12 @@ class FrameWriter:
             out[:] = np.asarray(var.values, dtype=object)
         else:
             zlib = self.compress and name not in var.dims
+            # one frame per chunk: a frame is final once written, so nothing stays cached
+            chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, var.shape,
+                                                                     strict=True)]
+                      if "time" in var.dims else None)
             out = nc.createVariable(name, var.dtype, var.dims, zlib=zlib, complevel=4,
+                                    chunksizes=chunks,
                                     fill_value=np.nan if var.dtype.kind == "f" else None)
             if "time" not in var.dims:
                 out[:] = var.values

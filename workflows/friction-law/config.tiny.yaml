@@ -1,5 +1,5 @@
-# A tiny friction-law workflow that runs end to end on a laptop in a few minutes: six soft
-# monodisperse chutes of ~100 particles over 16 time units. Too small and too short for a
+# A tiny friction-law workflow that runs end to end on a laptop in a few minutes: four soft
+# monodisperse chutes of ~100 particles over 12 time units. Too small and too short for a
 # meaningful law and no run arrests: delta1, delta2 and A are held at literature-like
 # values (Weinhart et al. 2012) so that beta and gamma are determined; the pipeline is the
 # same as config.yaml's.
@@ -7,7 +7,7 @@
 outdir: results
 
 grid:
-  theta: [22.0, 26.0, 30.0]
+  theta: [22.0, 28.0]
   height: [3.0, 5.0]
 
 chute:
@@ -16,13 +16,13 @@ chute:
   length: 6.0
   width: 4.0
   tc: 0.05
-  t_end: 16.0
+  t_end: 12.0
   dump_every: 0.5
   np: 1
 
 steady:
-  tmin: 8.0
-  tmax: 16.0
+  tmin: 6.0
+  tmax: 12.0
 
 coarse_grain:
   stattype: Z
