@@ -129,8 +129,12 @@ class HomogeneousShocks:
         return np.where(psi < lo_s, 1.0, np.where(psi < hi_s, self.phi0, 0.0))
 
 
+
 def shocks_in_z(sol: HomogeneousShocks, x: np.ndarray, profile: VelocityProfile
                 ) -> dict[str, np.ndarray]:
-    """The shock curves z1(x), z2(x), z3(x) in physical depth (Eq. 4.19 map)."""
-    return {k.replace("psi", "z"): profile.z(np.where(np.isnan(v), 0.0, v)) + np.where(
-        np.isnan(v), np.nan, 0.0) for k, v in sol.shocks(x).items()}
+    """The shock curves z_shock1..3(x) in physical height, mapped with z(psi) (Eq. 4.19)."""
+    out = {}
+    for k, v in sol.shocks(x).items():
+        out[k.replace("psi", "z_shock")] = np.where(np.isnan(v), np.nan,
+                                                    profile.z(np.nan_to_num(v)))
+    return out

@@ -8,7 +8,7 @@ import numpy as np
 import xarray as xr
 
 from granular_cg.continuum.output import finish
-from granular_cg.continuum.segregation_analytic import HomogeneousShocks
+from granular_cg.continuum.segregation_analytic import HomogeneousShocks, shocks_in_z
 from granular_cg.continuum.segregation_flux import (
     SegregationClosure,
     VelocityProfile,
@@ -149,15 +149,13 @@ def _add_analytic(ds: xr.Dataset, exact: HomogeneousShocks, x: np.ndarray, pe: n
                   profile: VelocityProfile) -> None:
     ds["phi_analytic"] = (("x", "z"), np.stack([exact.cell_average_psi(xx, pe) for xx in x]),
                           {**PHI_ATTRS, "equation": "exact shocks, thesis Eq. 4.16-4.19"})
-    sh = exact.shocks(x)
-    names = {"psi1": "shock bounding pure species 1", "psi2": "shock bounding pure species 2",
-             "psi3": "flat shock between the pure layers after the triple point"}
-    for k, v in sh.items():
-        zz = np.where(np.isnan(v), np.nan, profile.z(np.nan_to_num(v)))
-        ds[k.replace("psi", "z_shock")] = (("x",), zz, {"long_name": names[k] + " (height)",
-                                                        "units": "H"})
-        ds[k.replace("psi", "psi_shock")] = (("x",), v, {"long_name": names[k] + " (psi)",
+    names = {"1": "shock bounding pure species 1", "2": "shock bounding pure species 2",
+             "3": "flat shock between the pure layers after the triple point"}
+    for k, v in exact.shocks(x).items():
+        ds[k.replace("psi", "psi_shock")] = (("x",), v, {"long_name": names[k[-1]] + " (psi)",
                                                          "units": "1"})
+    for k, v in shocks_in_z(exact, x, profile).items():
+        ds[k] = (("x",), v, {"long_name": names[k[-1]] + " (height)", "units": "H"})
     ds.attrs["x_triple"] = exact.x_triple
     ds.attrs["psi_triple"] = exact.psi_triple
     ds.attrs["x_triple_equation"] = "x_t = (phi0 + (1 - phi0) s^a)/|S_r|, psi = phi0"
