@@ -1,0 +1,127 @@
+"""The Snakemake workflows of workflows/, end to end on their tiny configurations.
+
+Each workflow runs once per module (``snakemake --cores 2`` on a temporary directory, about
+a minute each); the tests check the final outputs and their consistency with the
+intermediate ones, and that the MPI ranks resource reaches run-chute.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1] / "workflows"
+
+pytestmark = [pytest.mark.lammps, pytest.mark.slow,
+              pytest.mark.skipif(shutil.which("snakemake") is None,
+                                 reason="snakemake is not installed")]
+
+
+def snakemake(name: str, workdir: Path, *extra: str) -> subprocess.CompletedProcess:
+    cmd = ["snakemake", "-s", str(ROOT / name / "Snakefile"), "--configfile",
+           str(ROOT / name / "config.tiny.yaml"), "--directory", str(workdir), "--cores", "2",
+           *extra]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+
+
+def run_workflow(name: str, workdir: Path) -> Path:
+    res = snakemake(name, workdir)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-5000:]
+    return workdir / "results"
+
+
+def tiny(name: str) -> dict:
+    return yaml.safe_load((ROOT / name / "config.tiny.yaml").read_text())
+
+
+@pytest.fixture(scope="module")
+def segmap(tmp_path_factory) -> Path:
+    return run_workflow("segregation-map", tmp_path_factory.mktemp("segmap"))
+
+
+@pytest.fixture(scope="module")
+def friction(tmp_path_factory) -> Path:
+    return run_workflow("friction-law", tmp_path_factory.mktemp("friction"))
+
+
+def test_segregation_map_covers_the_grid(segmap):
+    grid = tiny("segregation-map")["grid"]
+    n = len(grid["size_ratio"]) * len(grid["density_ratio"])
+    fit = json.loads((segmap / "segregation_map.json").read_text())
+    assert len(fit["points"]) == n
+    got = sorted((round(p["s"], 9), round(p["r"], 9)) for p in fit["points"])
+    want = sorted((s, r) for s in grid["size_ratio"] for r in grid["density_ratio"])
+    assert got == pytest.approx(want)
+    assert math.isfinite(fit["a"]) and fit["a"] > 0
+    assert (segmap / "segregation_map.png").stat().st_size > 0
+
+
+def test_segregation_map_carries_each_runs_dcom(segmap):
+    """D_com of every point is the one fit-closure segregation wrote for that run."""
+    fit = json.loads((segmap / "segregation_map.json").read_text())
+    with xr.open_dataset(segmap / "segregation_map.nc") as ds:
+        assert ds.sizes["run"] == len(fit["points"])
+        for p in fit["points"]:
+            seg = json.loads((segmap.parent / p["source"]).read_text())
+            assert p["D_com"] == seg["D_com"]
+            cell = ds["D_com_map"].sel(size_ratio=p["s"], density_ratio=p["r"],
+                                       method="nearest")
+            assert float(cell) == pytest.approx(p["D_com"], abs=1e-15)
+
+
+def test_segregation_direction_large_rise_heavy_sink(segmap):
+    """Large (s > 1) particles end higher than heavy (r > 1) ones of equal size."""
+    d = {(round(p["s"], 6), round(p["r"], 6)): p["D_com"]
+         for p in json.loads((segmap / "segregation_map.json").read_text())["points"]}
+    assert d[(1.5, 1.0)] > d[(1.0, 3.0)]
+
+
+def test_steady_window_uses_the_snapshots_of_the_config(segmap):
+    cfg = tiny("segregation-map")
+    every, (tmin, tmax) = cfg["chute"]["dump_every"], (cfg["steady"]["tmin"],
+                                                      cfg["steady"]["tmax"])
+    for summary in sorted((segmap / "steady").glob("*.json")):
+        s = json.loads(summary.read_text())
+        assert s["n_snapshots_used"] == round((tmax - tmin) / every) + 1
+        assert s["dims"]["z"] == cfg["coarse_grain"]["n"]
+
+
+def test_friction_law_fit_and_regimes(friction):
+    cfg = tiny("friction-law")
+    law = json.loads((friction / "friction.json").read_text())
+    fixed = dict(item.split("=") for item in cfg["fit_friction"]["fix"])
+    for k, v in fixed.items():
+        assert law[k] == pytest.approx(float(v))
+    assert math.isfinite(law["beta"]) and law["beta"] > 0 and math.isfinite(law["gamma"])
+    n = len(cfg["grid"]["theta"]) * len(cfg["grid"]["height"])
+    assert len(law["points"]) == n
+    with xr.open_dataset(friction / "regimes.nc") as ds:
+        F0 = ds["froude"].values
+        opts = cfg["solve_regimes"]
+        assert len(F0) == opts["n_froude"]
+        assert (F0.min(), F0.max()) == pytest.approx((opts["froude_min"], opts["froude_max"]))
+        # the inviscid critical nozzle, Eq. 2.14: Bc = F0 (3 / (2 + F0^2))^(3/2)
+        np.testing.assert_allclose(ds["bc_critical_inviscid"].values,
+                                   F0 * (3 / (2 + F0**2)) ** 1.5, rtol=1e-10)
+        fr = ds["bc_critical_frictional"].values
+        assert np.isfinite(fr).any() and np.nanmax(fr) <= 1 + 1e-12
+        assert ds.attrs["friction_delta1"] == pytest.approx(float(fixed["delta1"]))
+
+
+def test_rerun_is_a_no_op_and_ranks_reach_run_chute(segmap, tmp_path):
+    res = snakemake("segregation-map", segmap.parent, "-n")
+    assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
+    res = snakemake("segregation-map", tmp_path, "-n", "-p", "--set-resources",
+                    "run_chute:tasks=3")
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout + res.stderr
+    runs = [ln for ln in out.splitlines() if "granflow run-chute" in ln]
+    assert len(runs) == 4 and all("--np 3" in ln for ln in runs)
