@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import time
@@ -49,12 +48,14 @@ def run_cli(run: Path, args: list[str], limit: int | None = None) -> tuple[float
     out = run / "bench.nc"
     cmd = [sys.executable, "-m", "granular_cg", "coarse-grain", f"@{listing}", "-o", str(out),
            "-q", *args]
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True)
+    proc = subprocess.Popen(cmd)
+    _, status, usage = os.wait4(proc.pid, 0)  # this child's own peak RSS
     seconds = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return seconds, max(peak, before) / 1024.0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
+        raise subprocess.CalledProcessError(proc.returncode, cmd)
+    return seconds, usage.ru_maxrss / 1024.0
 
 
 def lucy_psi1(z: np.ndarray, R: float) -> np.ndarray:

@@ -201,3 +201,19 @@ def test_same_species_pair_and_horizontal_contact(stattype, values):
                          for j in "xyz"] for i in "xyz"])
         rel = 1e-12 if values == "cell" else 2e-3
         np.testing.assert_allclose(got, np.outer(f, xi - xj), rtol=rel, atol=rel)
+
+
+@pytest.mark.parametrize("values", ["point", "cell"])
+def test_bulk_contact_stress_independent_of_species_split(values):
+    """The bulk profile of a contact does not depend on the species of its particles, also
+    for a deep overlap where the small particle's branch points past its centre."""
+    xi, xj = np.array([1.0, 1.0, 2.0]), np.array([1.03, 0.97, 2.11])  # |r| = 0.12
+    f = np.array([-0.3, 0.55, 1.75])
+    profiles = []
+    for types in ([1, 1], [1, 2], [2, 1]):
+        snap = make_snapshot([xi, xj], radius=[0.4, 0.6], types=types, box=BOX,
+                             contacts=contacts([[1, 2]], [f]))
+        ds = fields(snap, "Z", n=40, values=values)
+        profiles.append(ds.contact_stress.sel(species="bulk").values)
+    np.testing.assert_allclose(profiles[1], profiles[0], rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(profiles[2], profiles[0], rtol=1e-10, atol=1e-12)

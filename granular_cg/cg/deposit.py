@@ -280,10 +280,12 @@ def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
         same = s_i == s_j
         inter = s_i >= 0 and s_j >= 0 and not same
         wall = (s_i >= 0) != (s_j >= 0)
-        flat = abs(nz) * min(li[k], lj[k]) <= tiny
+        flat_i = abs(bi) <= tiny  # (near) zero-length along the axis: midpoint limit
+        flat_j = abs(bj) <= tiny
+        merged = same and not (flat_i or flat_j)
+        m = _span(zc, min(0.0, bi, bj) - R, max(0.0, bi, bj) + R, lo, h, n, L, periodic,
+                  buf_idx, buf_x) if periodic else 0
         if periodic:
-            m = _span(zc, min(0.0, bi, bj) - R, max(0.0, bi, bj) + R, lo, h, n, L, periodic,
-                      buf_idx, buf_x)
             q0 = 0
         else:  # one image: a plain cell range
             q0 = max(0, int(math.floor((zc + min(0.0, bi, bj) - R - lo) / h)))
@@ -293,23 +295,23 @@ def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
             zs = buf_x[q] if periodic else zc
             e0 = lo + cell * h - zs  # cell edges relative to the contact point
             e1 = e0 + h
-            need_c = (not same) or flat
-            cc = _cum(e0, e1, 0.0, kid, R, h, cell_mode) if need_c else 0.0
-            if flat:
-                wi = li[k] * _mid(e0, e1, 0.5 * bi, kid, R, h, cell_mode)
-                wj = lj[k] * _mid(e0, e1, 0.5 * bj, kid, R, h, cell_mode)
-            else:
-                ci = _cum(e0, e1, bi, kid, R, h, cell_mode) if s_i >= 0 else 0.0
-                cj = _cum(e0, e1, bj, kid, R, h, cell_mode) if s_j >= 0 else 0.0
-                if same:
-                    wi = (cj - ci) / nz
-                    wj = 0.0
-                else:
-                    wi = (cc - ci) / nz
-                    wj = (cj - cc) / nz
-            if same and flat:
-                wi += wj
+            ci = cj = cc = 0.0
+            if s_i >= 0 and not flat_i:
+                ci = _cum(e0, e1, bi, kid, R, h, cell_mode)
+            if s_j >= 0 and not flat_j:
+                cj = _cum(e0, e1, bj, kid, R, h, cell_mode)
+            if merged:
+                wi = (cj - ci) / nz
                 wj = 0.0
+            else:
+                cc = _cum(e0, e1, 0.0, kid, R, h, cell_mode)
+                wi = (li[k] * _mid(e0, e1, 0.5 * bi, kid, R, h, cell_mode) if flat_i
+                      else (cc - ci) / nz)
+                wj = (lj[k] * _mid(e0, e1, 0.5 * bj, kid, R, h, cell_mode) if flat_j
+                      else (cj - cc) / nz)
+                if same:
+                    wi += wj
+                    wj = 0.0
             if s_i >= 0 and wi != 0.0:
                 for r in range(9):
                     sums[s_i, cell, off_cs + r] += wi * fn[r]

@@ -103,6 +103,9 @@ class FrameWriter:
                                     fill_value=np.nan if var.dtype.kind == "f" else None)
             if "time" not in var.dims:
                 out[:] = var.values
+            else:  # cache no more than the one chunk being written
+                out.set_var_chunk_cache(size=max(1 << 16, 2 * var.nbytes), nelems=7,
+                                        preemption=1.0)
         out.setncatts(var.attrs)
 
     def write(self, k: int, frame: xr.Dataset) -> None:
