@@ -102,6 +102,8 @@ def test_split_arrested_takes_thickest_stopped_run() -> None:
     flow, hs = split_arrested(pts, 0.02)
     assert [p.h for p in flow] == [9.0]
     assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, 7.0), (24.0, 4.0)]
+    _, hs = split_arrested(pts, 0.02, "bracket")
+    assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, math.sqrt(63.0)), (24.0, 4.0)]
 
 
 def test_json_round_trip_through_load_friction_law(tmp_path) -> None:

@@ -116,6 +116,10 @@ def _with_time_window(f: Any) -> Any:
 @click.option("--arrest-froude", type=float, default=0.02, show_default=True,
               help="Runs with F below this are arrested: the thickest one at each angle "
                    "gives h_stop there.")
+@click.option("--hstop-estimate", type=click.Choice(["arrested", "bracket"]),
+              default="arrested", show_default=True,
+              help="h_stop at an angle: the thickest arrested run (a lower bound), or the "
+                   "geometric mean of it and the thinnest flowing run at that angle.")
 @click.option("--hstop", "hstop_csv", type=click.Path(exists=True, dir_okay=False),
               default=None, help="CSV table of h_stop points, columns theta (deg), h_stop.")
 @click.option("--fix", multiple=True, metavar="NAME=VALUE",
@@ -125,7 +129,8 @@ def _with_time_window(f: Any) -> Any:
                    "coordinate of the first file, else 1].")
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
-             hstop_csv: str | None, fix: tuple[str, ...], grain_d: float | None) -> None:
+             hstop_estimate: str, hstop_csv: str | None, fix: tuple[str, ...],
+             grain_d: float | None) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -160,12 +165,13 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
                                                                       "source")}
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
-    flow, hstop = split_arrested(points, arrest_froude)
+    flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
     if hstop_csv:
         hstop = hstop + _read_hstop_table(hstop_csv)
     fit = fit_friction_law(flow, hstop, d=d, fixed=fixed)
     law = friction_report(fit, flow, hstop, list(fields), fixed)
     law.extra.update({"granflow_version": __version__, "command_line": _command_line(),
+                      "h_stop_estimate": hstop_estimate, "arrest_froude": arrest_froude,
                       "definitions": {"h": "mass hold-up / mass-weighted mean density",
                                       "F": "u / sqrt(g cos(theta) h)",
                                       "u": "mass flux / mass hold-up"}})

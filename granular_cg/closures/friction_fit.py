@@ -82,19 +82,28 @@ def froude_model(theta_deg: np.ndarray, h: np.ndarray, delta1: float, delta2: fl
     return beta * h / h_stop_model(theta_deg, delta1, delta2, A, d) - gamma
 
 
-def split_arrested(points: list[FlowPoint], arrest_froude: float
+def split_arrested(points: list[FlowPoint], arrest_froude: float, estimate: str = "arrested"
                    ) -> tuple[list[FlowPoint], list[HStopPoint]]:
-    """Separate flowing runs from arrested ones (F < ``arrest_froude``).
+    """Separate flowing runs from arrested ones (F < ``arrest_froude``); h_stop per angle.
 
-    At each angle the thickest arrested run gives the h_stop point (a flow of that height
-    stops, so h_stop is at least that; the thesis and Weinhart et al. 2012 take it as h_stop).
+    ``estimate="arrested"``: h_stop is the thickest arrested run at that angle (a flow of
+    that height stops: a lower bound). ``"bracket"``: the geometric mean of that and the
+    thinnest flowing run at the same angle, when there is one (the arrest lies between).
     """
+    if estimate not in ("arrested", "bracket"):
+        raise InputError(f"unknown h_stop estimate '{estimate}'; expected arrested or bracket")
     flowing = [p for p in points if p.F >= arrest_froude]
     best: dict[float, FlowPoint] = {}
     for p in points:
         if p.F < arrest_froude and (p.theta_deg not in best or p.h > best[p.theta_deg].h):
             best[p.theta_deg] = p
-    hstop = [HStopPoint(t, p.h, p.source) for t, p in sorted(best.items())]
+    hstop = []
+    for t, p in sorted(best.items()):
+        above = [q.h for q in flowing if q.theta_deg == t and q.h > p.h]
+        if estimate == "bracket" and above:
+            hstop.append(HStopPoint(t, math.sqrt(p.h * min(above)), p.source))
+        else:
+            hstop.append(HStopPoint(t, p.h, p.source))
     return flowing, hstop
 
 
