@@ -153,7 +153,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         with xr.open_dataset(output) as ds:
             plot_fields(ds, plot_path)
     if as_json:
-        summary.update(output=output, n_inputs=len(files),
+        summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
 
