@@ -11,6 +11,7 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 from granular_cg.dem.runner import engine_env
@@ -56,9 +57,10 @@ def mpirun() -> Path | None:
 @functools.lru_cache(maxsize=1)
 def version() -> str:
     """e.g. ``LIGGGHTS-PUBLIC 3.8.0``."""
-    try:
-        out = subprocess.run([str(locate()), "-h"], capture_output=True, text=True,
-                             timeout=60).stdout
+    try:  # in a scratch directory: LIGGGHTS writes log.liggghts even for -h
+        with tempfile.TemporaryDirectory() as scratch:
+            out = subprocess.run([str(locate()), "-h"], capture_output=True, text=True,
+                                 timeout=60, cwd=scratch).stdout
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise EngineError(f"cannot run {locate()}: {exc}") from exc
     match = re.search(r"Version ([^,)]+)", out)
