@@ -205,13 +205,19 @@ def _dask_mapper(address: str | None):
         raise GranflowError("--dask needs the 'distributed' package: "
                             "pip install 'granflow[dask]'") from exc
     import os
+    import re
 
+    is_address = "://" in address or re.fullmatch(r"[\w.\-]+:\d+", address) is not None
+    if not is_address and not os.path.isfile(address):
+        raise InputError("no such Dask scheduler file (expected a scheduler file written by "
+                         "'dask scheduler --scheduler-file' or dask-mpi, or an address "
+                         "like tcp://host:8786)", path=address)
     try:
-        if os.path.isfile(address):
-            client = Client(scheduler_file=address, timeout="30s")
-        else:
+        if is_address:
             client = Client(address, timeout="30s")
-    except (OSError, TimeoutError) as exc:
+        else:
+            client = Client(scheduler_file=address, timeout="30s")
+    except (OSError, TimeoutError, ValueError) as exc:
         raise GranflowError(f"cannot reach the Dask scheduler {address!r} ({exc})") from exc
 
     def mapper(func, *iterables):
