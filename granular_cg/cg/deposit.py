@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from granular_cg.cg.kernels import cdf1, icdf1, psi1, psi2, psi3
+from granular_cg.cg.kernels import LUCY, cdf1, icdf1, psi1, psi2, psi3
 
 #: Gauss-Legendre nodes on [0, 1] for branch-line integrals with two or three resolved axes
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(3)
@@ -101,6 +101,8 @@ def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                 bb = -0.5 * b  # midpoint of a (near) zero-length segment
                 if cell_mode:
                     wgt = (cdf1(e1 + bb, kid, R) - cdf1(e0 + bb, kid, R)) / h
+                elif kid == LUCY:
+                    wgt = _psi1_lucy(0.5 * (e0 + e1) + bb, R)
                 else:
                     wgt = psi1(0.5 * (e0 + e1) + bb, kid, R)
             elif cell_mode:
@@ -265,6 +267,10 @@ def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
     cap = n * images + 8
     buf_idx = np.empty(cap, np.int64)
     buf_x = np.empty(cap, np.float64)
+    buf_e = np.empty(cap, np.float64)
+    w_i = np.empty(cap, np.float64)
+    w_j = np.empty(cap, np.float64)
+    w_c = np.empty(cap, np.float64)
     fn = np.empty(9)
     tiny = _TINY * h
     for k in range(M):
@@ -283,54 +289,107 @@ def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
         flat_i = abs(bi) <= tiny  # (near) zero-length along the axis: midpoint limit
         flat_j = abs(bj) <= tiny
         merged = same and not (flat_i or flat_j)
-        m = _span(zc, min(0.0, bi, bj) - R, max(0.0, bi, bj) + R, lo, h, n, L, periodic,
-                  buf_idx, buf_x) if periodic else 0
         if periodic:
-            q0 = 0
+            m = _span(zc, min(0.0, bi, bj) - R, max(0.0, bi, bj) + R, lo, h, n, L, periodic,
+                      buf_idx, buf_x)
+            for q in range(m):
+                buf_e[q] = lo + buf_idx[q] * h - buf_x[q]
         else:  # one image: a plain cell range
-            q0 = max(0, int(math.floor((zc + min(0.0, bi, bj) - R - lo) / h)))
-            m = min(n - 1, int(math.floor((zc + max(0.0, bi, bj) + R - lo) / h))) + 1
-        for q in range(q0, m):
-            cell = buf_idx[q] if periodic else q
-            zs = buf_x[q] if periodic else zc
-            e0 = lo + cell * h - zs  # cell edges relative to the contact point
+            i0 = max(0, int(math.floor((zc + min(0.0, bi, bj) - R - lo) / h)))
+            m = max(0, min(n - 1, int(math.floor((zc + max(0.0, bi, bj) + R - lo) / h)))
+                    - i0 + 1)
+            for q in range(m):
+                buf_idx[q] = i0 + q
+                buf_e[q] = lo + (i0 + q) * h - zc
+        # phase 1: weights of every cell (cell edges e0, e0 + h relative to the contact)
+        inv = 1.0 / nz if nz != 0.0 else 0.0
+        if kid == LUCY and not cell_mode and not (flat_i or flat_j):
+            _lucy_weights(buf_e, m, h, R, bi, bj, inv, merged, inter or wall, w_i, w_j, w_c)
+            m_generic = 0
+        else:
+            m_generic = m
+        for q in range(m_generic):
+            e0 = buf_e[q]
             e1 = e0 + h
-            ci = cj = cc = 0.0
-            if s_i >= 0 and not flat_i:
-                ci = _cum(e0, e1, bi, kid, R, h, cell_mode)
-            if s_j >= 0 and not flat_j:
-                cj = _cum(e0, e1, bj, kid, R, h, cell_mode)
+            ci = _cum(e0, e1, bi, kid, R, h, cell_mode) if (s_i >= 0 and not flat_i) else 0.0
+            cj = _cum(e0, e1, bj, kid, R, h, cell_mode) if (s_j >= 0 and not flat_j) else 0.0
             if merged:
-                wi = (cj - ci) / nz
-                wj = 0.0
+                w_i[q] = (cj - ci) * inv
+                w_j[q] = 0.0
             else:
                 cc = _cum(e0, e1, 0.0, kid, R, h, cell_mode)
-                wi = (li[k] * _mid(e0, e1, 0.5 * bi, kid, R, h, cell_mode) if flat_i
-                      else (cc - ci) / nz)
-                wj = (lj[k] * _mid(e0, e1, 0.5 * bj, kid, R, h, cell_mode) if flat_j
-                      else (cj - cc) / nz)
+                w_i[q] = (li[k] * _mid(e0, e1, 0.5 * bi, kid, R, h, cell_mode) if flat_i
+                          else (cc - ci) * inv)
+                w_j[q] = (lj[k] * _mid(e0, e1, 0.5 * bj, kid, R, h, cell_mode) if flat_j
+                          else (cj - cc) * inv)
                 if same:
-                    wi += wj
-                    wj = 0.0
-            if s_i >= 0 and wi != 0.0:
-                for r in range(9):
-                    sums[s_i, cell, off_cs + r] += wi * fn[r]
-            if s_j >= 0 and wj != 0.0:
-                for r in range(9):
-                    sums[s_j, cell, off_cs + r] += wj * fn[r]
+                    w_i[q] += w_j[q]
+                    w_j[q] = 0.0
             if inter or wall:
-                wc = _mid(e0, e1, 0.0, kid, R, h, cell_mode)
-                if wc == 0.0:
-                    continue
+                w_c[q] = _mid(e0, e1, 0.0, kid, R, h, cell_mode)
+        # phase 2: accumulate
+        if s_i >= 0:
+            for q in range(m):
+                w = w_i[q]
+                cell = buf_idx[q]
+                for r in range(9):
+                    sums[s_i, cell, off_cs + r] += w * fn[r]
+        if s_j >= 0 and not same:
+            for q in range(m):
+                w = w_j[q]
+                cell = buf_idx[q]
+                for r in range(9):
+                    sums[s_j, cell, off_cs + r] += w * fn[r]
+        if inter or wall:
+            sgn = 1.0 if s_i >= 0 else -1.0
+            s_w = s_i if s_i >= 0 else s_j
+            for q in range(m):
+                cell = buf_idx[q]
                 for a in range(3):
-                    fa = f[k, a] * wc
+                    fa = f[k, a] * w_c[q]
                     if inter:
                         sums[s_i, cell, off_drag + a] += fa
                         sums[s_j, cell, off_drag + a] -= fa
-                    elif s_i >= 0:
-                        sums[s_i, cell, off_trac + a] += fa
                     else:
-                        sums[s_j, cell, off_trac + a] -= fa
+                        sums[s_w, cell, off_trac + a] += sgn * fa
+
+
+@njit(cache=True, inline="always")
+def _cdf_lucy(z: float, R: float) -> float:
+    """cdf1 of the Lucy kernel, branch-free (vectorisable)."""
+    a = min(abs(z) / R, 1.0)
+    a2 = a * a
+    q = 13.125 * a * (0.1 + a2 * (-1.0 / 6.0 + a2 * (0.3 + a * (-4.0 / 15.0 + a / 14.0))))
+    return 0.5 + math.copysign(q, z)
+
+
+@njit(cache=True, inline="always")
+def _psi1_lucy(z: float, R: float) -> float:
+    """psi1 of the Lucy kernel, branch-free."""
+    a = min(abs(z) / R, 1.0)
+    a2 = a * a
+    return 13.125 / R * (0.1 + a2 * (-0.5 + a2 * (1.5 + a * (-1.6 + 0.5 * a))))
+
+
+@njit(cache=True)
+def _lucy_weights(e: np.ndarray, m: int, h: float, R: float, bi: float, bj: float,
+                  inv: float, merged: bool, at_contact: bool, w_i: np.ndarray,
+                  w_j: np.ndarray, w_c: np.ndarray) -> None:
+    """Fast path of the contact weights: Lucy kernel, midpoint values, both branches
+    inclined to the axis (same formulas as the generic loop)."""
+    if merged:
+        for q in range(m):
+            u = e[q] + 0.5 * h
+            w_i[q] = (_cdf_lucy(u - bj, R) - _cdf_lucy(u - bi, R)) * inv
+    else:
+        for q in range(m):
+            u = e[q] + 0.5 * h
+            cc = _cdf_lucy(u, R)
+            w_i[q] = (cc - _cdf_lucy(u - bi, R)) * inv
+            w_j[q] = (_cdf_lucy(u - bj, R) - cc) * inv
+    if at_contact:
+        for q in range(m):
+            w_c[q] = _psi1_lucy(e[q] + 0.5 * h, R)
 
 
 @njit(cache=True, inline="always")
