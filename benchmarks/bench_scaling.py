@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -132,10 +133,17 @@ def main() -> None:
     a = ap.parse_args()
     root = Path(a.root)
     root.mkdir(parents=True, exist_ok=True)
+    print(f"{os.cpu_count()} cores, load average {load()} (other processes compete for the "
+          "cores: parallel speed-ups need idle cores)")
     if not a.skip_workers:
         bench_workers(root, a.workers_particles, a.workers_snapshots, a.repeat)
     if not a.skip_sizes:
         bench_sizes(root, sorted(a.sizes), a.size_snapshots, a.repeat)
+    print(f"\nload average at the end {load()}")
+
+
+def load() -> str:
+    return " ".join(f"{v:.2f}" for v in os.getloadavg())
 
 
 if __name__ == "__main__":
