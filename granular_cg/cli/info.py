@@ -224,10 +224,12 @@ def describe_dump(paths: str | list[str]) -> dict[str, Any]:
 
     paths = [paths] if isinstance(paths, str) else list(paths)
     man, man_path = mf.load_manifest("auto", beside=os.path.dirname(paths[0]) or ".")
-    headers = _set_headers(paths)
+    own = _headers(paths[0])
+    headers = sorted(own + [h for p in paths[1:] for h in _headers(p)],
+                     key=lambda h: h.timestep)
     first, last = headers[0], headers[-1]
     roles = _roles(man)
-    per_type = _type_counts(paths[0], scan_snapshots(paths[0])[0], _headers(paths[0])[0])
+    per_type = _type_counts(paths[0], scan_snapshots(paths[0])[0], own[0])
     info: dict[str, Any] = {"path": _files_label(paths), "kind": "dump",
                             "format": "LAMMPS text dump", "n_files": len(paths),
                             **_time_summary(headers, mf.manifest_dt(man)),
