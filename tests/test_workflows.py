@@ -125,3 +125,21 @@ def test_rerun_is_a_no_op_and_ranks_reach_run_chute(segmap, tmp_path):
     out = res.stdout + res.stderr
     runs = [ln for ln in out.splitlines() if "granflow run-chute" in ln]
     assert len(runs) == 4 and all("--np 3" in ln for ln in runs)
+
+
+def test_slurm_profile_names_existing_rules_and_resources(tmp_path):
+    """The profile's per-rule resources refer to rules of the workflows, and the runtimes of
+    the production configs are whole minutes, as the SLURM executor expects."""
+    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    assert profile["executor"] == "slurm"
+    assert {"slurm_account", "slurm_partition", "runtime"} <= set(profile["default-resources"])
+    rules: set[str] = set()
+    for name in ("segregation-map", "friction-law"):
+        res = snakemake(name, tmp_path / name, "--list-rules")
+        assert res.returncode == 0, res.stderr[-2000:]
+        own = {ln.split()[0] for ln in res.stdout.splitlines() if ln.strip()}
+        rules |= own
+        cfg = yaml.safe_load((ROOT / name / "config.yaml").read_text())
+        assert set(cfg["runtime_minutes"]) <= own
+        assert all(isinstance(v, int) and v > 0 for v in cfg["runtime_minutes"].values())
+    assert set(profile["set-resources"]) <= rules
