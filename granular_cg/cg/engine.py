@@ -54,6 +54,15 @@ class CoarseGrain:
     averaging: str = "exact"
     time: TimeSpec = field(default_factory=TimeSpec)
     gravity: Sequence[float] | None = None
+    #: several kernel widths in one pass (Sec. 3.3.2: locating the plateau in w); the
+    #: output then has a dimension ``w``
+    widths: Sequence[float] | None = None
+
+    @property
+    def kernels(self) -> list[Kernel]:
+        if not self.widths:
+            return [self.kernel]
+        return [Kernel.make(self.kernel.name, w=float(w)) for w in self.widths]
 
     def grid_for(self, snap: Snapshot) -> Grid:
         """The grid on the box of ``snap`` (the first snapshot) unless ranges are given."""
@@ -68,8 +77,8 @@ class CoarseGrain:
             raise ValueError("the 1D-kernel convention needs stattype X, Y or Z")
         return grid
 
-    def setup(self, grid: Grid, type_map: TypeMap) -> Setup:
-        return Setup(grid, self.kernel, type_map, self.values, self.averaging)
+    def setup(self, grid: Grid, type_map: TypeMap, kernel: Kernel | None = None) -> Setup:
+        return Setup(grid, kernel or self.kernel, type_map, self.values, self.averaging)
 
     def attrs(self, setup: Setup) -> dict[str, Any]:
         g = setup.grid
@@ -79,7 +88,9 @@ class CoarseGrain:
             "conventions": ("stress compression-positive; chute frame: x downslope, "
                             "y cross-slope, z normal to the base; species 'bulk' = sum of "
                             "species, boundary excluded"),
-            "kernel": self.kernel.name, "w": self.kernel.w, "cutoff": self.kernel.cutoff,
+            "kernel": self.kernel.name,
+            "w": [k.w for k in self.kernels] if self.widths else self.kernel.w,
+            "cutoff": [k.cutoff for k in self.kernels] if self.widths else self.kernel.cutoff,
             "kernel_convention": {"lucy": "w = cutoff/2 (thesis); MercuryCG's -w is the "
                                   "cutoff", "gauss": "w = standard deviation, cut at 3w, "
                                   "renormalised", "heaviside": "w = radius"}[self.kernel.name],
@@ -102,16 +113,30 @@ class Plan:
     """What a run will do: the snapshots it uses (time order), frames and weights."""
 
     cg: CoarseGrain
-    setup: Setup
+    setups: list[Setup]  # one per kernel width
     refs: list[Any]  # used snapshot refs, in time order
     frames: np.ndarray  # frame times
     weights: Any  # sparse csc (frames x used snapshots)
     last: np.ndarray  # position of the last snapshot of each frame
     first_snapshot: Snapshot | None = None
 
+    @property
+    def setup(self) -> Setup:
+        return self.setups[0]
+
     def frame_dataset(self, k: int, sums: np.ndarray) -> xr.Dataset:
-        """Fields of frame ``k`` (no time dimension)."""
-        return derive(sums, self.setup.grid, self.setup.type_map.labels, self.cg.gravity)
+        """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan)."""
+        g, labels, grav = self.setup.grid, self.setup.type_map.labels, self.cg.gravity
+        if not self.cg.widths:
+            return derive(sums[0], g, labels, grav)
+        parts = [derive(s, g, labels, grav) for s in sums]
+        ds = xr.concat(parts, dim="w", data_vars="all", coords="minimal", join="override",
+                       compat="override")
+        return ds.assign_coords(
+            w=("w", [st.kernel.w for st in self.setups],
+                {"long_name": "kernel width", "units": "d"}),
+            cutoff=("w", [st.kernel.cutoff for st in self.setups],
+                    {"long_name": "kernel cutoff radius", "units": "d"}))
 
 
 def snapshot_times(source: Any) -> np.ndarray:
@@ -153,8 +178,9 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
     first = source.read(refs[0])
     if cg.gravity is None and getattr(source, "gravity", None) is not None:
         cg = replace(cg, gravity=tuple(source.gravity))
-    setup = cg.setup(cg.grid_for(first), source.type_map)
-    return Plan(cg, setup, refs, frames, W.tocsc(), last, first)
+    grid = cg.grid_for(first)
+    setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
+    return Plan(cg, setups, refs, frames, W.tocsc(), last, first)
 
 
 @dataclass
@@ -166,25 +192,27 @@ class Partial:
     n_snapshots: int
 
 
-def run_chunk(setup: Setup, source: Any, refs: Sequence[Any], weights: Any,
+def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights: Any,
               first_snapshot: Snapshot | None = None) -> Partial:
     """Sums of ``refs`` (consecutive used snapshots) into the frames they feed.
 
-    ``weights`` is the (frames x len(refs)) sparse slice of the plan's weights.
+    ``weights`` is the (frames x len(refs)) sparse slice of the plan's weights; every
+    snapshot is read once and summed for each setup (kernel width).
     """
     W = weights.tocsc()
     rows = W.indices
     first = int(rows.min()) if len(rows) else 0
     nloc = int(rows.max()) - first + 1 if len(rows) else 0
-    out = np.zeros((nloc, *setup.empty().shape))
-    one = setup.empty()
+    out = np.zeros((nloc, len(setups), *setups[0].empty().shape))
+    one = np.zeros(out.shape[1:])
     for c, ref in enumerate(refs):
         lo, hi = W.indptr[c], W.indptr[c + 1]
         if hi == lo:
             continue
         snap = first_snapshot if (c == 0 and first_snapshot is not None) else source.read(ref)
         one[...] = 0.0
-        snapshot_sums(snap, setup, one)
+        for i, setup in enumerate(setups):
+            snapshot_sums(snap, setup, one[i])
         for k, w in zip(W.indices[lo:hi], W.data[lo:hi], strict=True):
             out[k - first] += w * one
     return Partial(first, out, len(refs))
@@ -197,7 +225,7 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
     n = len(p.refs)
     size = 1 if (jobs <= 1 and mapper is None) else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
-    tasks = ((p.setup, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
+    tasks = ((p.setups, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
               else None) for a, b in bounds)
     pending: dict[int, np.ndarray] = {}
     next_frame = 0
@@ -211,7 +239,8 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
         if progress is not None:
             progress(b - a)
         while next_frame < len(p.frames) and p.last[next_frame] < b:
-            yield next_frame, pending.pop(next_frame, np.zeros(p.setup.empty().shape))
+            yield next_frame, pending.pop(next_frame,
+                                          np.zeros((len(p.setups), *p.setup.empty().shape)))
             next_frame += 1
 
 
@@ -260,7 +289,8 @@ def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike
                 writer.start(finish(frame, p, source, attrs), len(p.frames))
             writer.write(k, frame)
     return {"n_frames": len(p.frames), "n_snapshots_used": len(p.refs),
-            "stattype": p.setup.grid.stattype, "kernel": cg.kernel.name, "w": cg.kernel.w,
+            "stattype": p.setup.grid.stattype, "kernel": cg.kernel.name,
+            "w": [k.w for k in cg.kernels] if cg.widths else cg.kernel.w,
             "dims": writer.dims, "variables": writer.variables}
 
 

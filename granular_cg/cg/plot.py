@@ -32,6 +32,8 @@ def plot_fields(ds: xr.Dataset, path: str | os.PathLike) -> None:
 
     from granular_cg.io.atomic import atomic_path
 
+    if "w" in ds.dims:  # a width scan: draw the middle width
+        ds = ds.isel(w=ds.sizes["w"] // 2)
     axes = [d for d in ("x", "y", "z") if d in ds.dims]
     mean = ds.mean("time") if ds.sizes.get("time", 1) > 1 else ds.isel(time=0)
     title = (f"{ds.attrs.get('kernel')} w={ds.attrs.get('w')}, stattype "

@@ -48,9 +48,10 @@ def _range(name: str):
               help="MDAnalysis: periodic axes, e.g. 'xy' (default: manifest, else xyz).")
 @click.option("--kernel", type=click.Choice(["lucy", "gauss", "heaviside"]), default="lucy",
               help="Spatial kernel.")
-@click.option("--w", "w", type=float, default=None,
+@click.option("--w", "w", default=None, metavar="W[,W...]",
               help="Kernel width (lucy: cutoff/2, gauss: standard deviation, heaviside: "
-              "radius). Default 0.5 unless --cutoff is given.")
+              "radius). Default 0.5 unless --cutoff is given. Several comma-separated "
+              "widths scan w in one pass (output dimension w), to locate the plateau.")
 @click.option("--cutoff", type=float, default=None, help="Kernel cutoff radius instead of --w.")
 @click.option("--stattype", type=click.Choice(["O", "X", "Y", "Z", "XY", "XZ", "YZ", "XYZ"],
                                               case_sensitive=False), default="Z",
@@ -117,7 +118,10 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     started = _time.perf_counter()
     files = expand_cli_paths(paths)
     try:
-        kern = Kernel.make(kernel, w=w if (w is not None or cutoff is not None) else 0.5,
+        widths = _widths(w)
+        if len(widths) > 1 and cutoff is not None:
+            raise ValueError("a width scan takes --w W1,W2,...; --cutoff takes one value")
+        kern = Kernel.make(kernel, w=widths[0] if widths else (None if cutoff else 0.5),
                            cutoff=cutoff)
         tspec = TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel)
     except ValueError as exc:
@@ -131,7 +135,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                                                        restart, periodic))
     cg = CoarseGrain(kern, stattype.upper(), n=n, counts=(nx, ny, nz),
                      ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
-                     time=tspec, gravity=gravity)
+                     time=tspec, gravity=gravity,
+                     widths=widths if len(widths) > 1 else None)
     attrs = {"command_line": " ".join(["granflow", *sys.argv[1:]]),
              "inputs": json.dumps(list(getattr(source, "inputs", files))),
              "contact_inputs": json.dumps(getattr(source, "contact_inputs", []))}
@@ -156,6 +161,19 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+def _widths(text: str | None) -> list[float]:
+    """'0.4' -> [0.4]; '0.1,0.2,0.4' -> [0.1, 0.2, 0.4]; None -> []."""
+    if text is None:
+        return []
+    try:
+        widths = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError as exc:
+        raise ValueError(f"--w: expected numbers separated by commas, got {text!r}") from exc
+    if len(set(widths)) != len(widths):
+        raise ValueError(f"--w: repeated width in {text!r}")
+    return widths
 
 
 def _per_type(text: str | None, what: str) -> float | dict[int, float] | None:
