@@ -7,12 +7,14 @@
 #   steady/<run>.nc        coarse-grained steady profile, steady/<run>.json its summary
 #   logs/<rule>/<run>.log  output of each step
 
+import re
+
 if not RUNS:
     raise ValueError("the config defines an empty grid: no runs to make")
 
 
 wildcard_constraints:
-    run="|".join(sorted(RUNS)),
+    run="|".join(re.escape(name) for name in sorted(RUNS)),
 
 
 rule run_chute:
