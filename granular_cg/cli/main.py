@@ -34,6 +34,8 @@ class LazyGroup(click.Group):
         if target is None:
             return None
         module, attr = target.split(":")
+        if importlib.util.find_spec(module) is None:
+            return None  # click then reports "No such command" (exit 2)
         return getattr(importlib.import_module(module), attr)
 
     @staticmethod
