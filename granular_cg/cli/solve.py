@@ -34,7 +34,8 @@ def _model(theta: float, friction: str | None):
     return ShallowModel(theta, law)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(context_settings={"help_option_names": ["-h", "--help"]},
+             short_help="Continuum solvers: segregation, shallow-layer flow, regimes.")
 def solve() -> None:
     """Continuum solvers: segregation (Ch. 4, 5), shallow-layer flow (Ch. 2) and regimes.
 
