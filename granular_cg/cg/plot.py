@@ -41,6 +41,11 @@ def plot_fields(ds: xr.Dataset, path: str | os.PathLike) -> None:
     if len(axes) == 1:
         fig, grid = plt.subplots(2, 3, figsize=(12, 7), sharey=True)
         ax_name = axes[0]
+        filled = np.flatnonzero(mean.density.sel(species="bulk").values
+                                > 1e-3 * float(mean.density.sel(species="bulk").max()))
+        if len(filled):  # draw where there is material (a chute box is much taller)
+            lo, hi = max(filled[0] - 2, 0), min(filled[-1] + 3, mean.sizes[ax_name])
+            mean = mean.isel({ax_name: slice(lo, hi)})
         coord = mean[ax_name].values
         for ax, (name, comp, label) in zip(grid.flat, PANELS, strict=True):
             for sp in mean.species.values:
