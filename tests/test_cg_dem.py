@@ -33,7 +33,7 @@ def falling_run(tmp_path_factory):
 def flowing_run(tmp_path_factory):
     """A tiny chute flowing for 80 time units, dumped every 0.2."""
     return run_chute(tmp_path_factory.mktemp("flow") / "run", "--length", "8",
-                     "--height", "6", "--t-end", "80", "--dump-every", "0.2")
+                     "--height", "8", "--t-end", "80", "--dump-every", "0.2")
 
 
 def test_mass_balance_per_snapshot(falling_run):
@@ -73,10 +73,11 @@ def test_lithostatic_balance(flowing_run):
     theta = np.radians(ds.attrs["theta_deg"])
     szz = bulk.stress.sel(i="z", j="z").values
     sxz = bulk.stress.sel(i="x", j="z").values
-    core = (z > 0.5) & (z < 4.5)
+    height = rho.sum() * dz / rho.max()  # flow height from the mass hold-up
+    core = (z > 1.0) & (z < 0.75 * height)  # a kernel width from base and surface
     assert core.sum() > 5
     np.testing.assert_allclose(szz[core], above[core] * np.cos(theta), rtol=0.05)
-    np.testing.assert_allclose(sxz[core], -above[core] * np.sin(theta), rtol=0.08)
+    np.testing.assert_allclose(sxz[core], -above[core] * np.sin(theta), rtol=0.05)
     assert np.all(sxz[core] < 0)
     # the base carries the weight: boundary traction integrates to minus the weight
     tz = ds.boundary_traction.sel(species="bulk", i="z").isel(time=0).values.sum() * dz
