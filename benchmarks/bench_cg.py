@@ -137,18 +137,25 @@ def main() -> None:
     configs = {"Z": ["--stattype", "Z", "--n", "200", "--w", "0.5"],
                "XYZ": ["--stattype", "XYZ", "--nx", "20", "--ny", "20", "--nz", "10",
                        "--w", "0.5"]}
-    # warm the compiled-kernel cache so that no run pays for compilation
-    run_cli(run, configs["Z"], limit=1)
-    run_cli(run, configs["XYZ"], limit=1)
+    # warm the compiled-kernel cache so that no run pays for compilation; a one-snapshot
+    # run then measures the fixed start-up cost (imports, loading compiled kernels)
+    startup = {}
+    for name, args in configs.items():
+        run_cli(run, args, limit=1)
+        startup[name] = min(run_cli(run, args, limit=1)[0] for _ in range(2))
     for name, args in configs.items():
         for jobs in (1, 2):
             sec, peak = run_cli(run, [*args, "--jobs", str(jobs)])
             rate = opts.particles * opts.snapshots / sec
+            steady = opts.particles * (opts.snapshots - 1) / max(sec - startup[name], 1e-9)
             report[f"{name}_jobs{jobs}"] = {"seconds": round(sec, 2),
+                                            "startup_seconds": round(startup[name], 2),
                                             "particle_snapshots_per_s": round(rate),
+                                            "after_startup_per_s": round(steady),
                                             "peak_MB": round(peak, 1)}
-            print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s "
-                  f"({sec:.1f} s, peak {peak:.0f} MB)")
+            print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s whole process "
+                  f"({sec:.1f} s, peak {peak:.0f} MB); {steady:12,.0f}/s after the "
+                  f"{startup[name]:.1f} s start-up")
     # memory against the number of snapshots (fresh processes, serial)
     peaks = {}
     for k in (10, opts.snapshots):
