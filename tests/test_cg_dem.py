@@ -98,5 +98,6 @@ def test_cli_on_run(flowing_run, tmp_path):
     assert ds.attrs["kernel"] == "lucy" and ds.attrs["stattype"] == "Z"
     assert ds.sizes["time"] == 1 and ds.attrs["n_snapshots_used"] == 51
     assert float(ds.velocity.sel(species="bulk", i="x").mean()) > 0
+    assert "intrinsic_density" in ds.coords and "diameter" in ds.coords
     assert ds.intrinsic_density.sel(species="1") == pytest.approx(6 / np.pi)
     assert '"label": "1"' in ds.attrs["manifest"]

@@ -83,8 +83,13 @@ class FrameWriter:
         for dim, size in template.sizes.items():
             nc.createDimension(dim, n_frames if dim == "time" else size)
             self.dims[dim] = n_frames if dim == "time" else int(size)
+        aux = [str(c) for c in template.coords if c not in template.dims]
         for name, var in template.variables.items():
             self._define(nc, str(name), var)
+            if name in template.data_vars:  # CF: auxiliary coordinates, as xarray writes them
+                mine = [c for c in aux if set(template[c].dims) <= set(var.dims)]
+                if mine:
+                    nc[str(name)].setncattr("coordinates", " ".join(mine))
         nc.setncatts(template.attrs)
         self.variables = sorted(str(v) for v in template.data_vars)
 
