@@ -217,3 +217,30 @@ def test_bulk_contact_stress_independent_of_species_split(values):
         profiles.append(ds.contact_stress.sel(species="bulk").values)
     np.testing.assert_allclose(profiles[1], profiles[0], rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(profiles[2], profiles[0], rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("stattype", ["XZ", "YZ", "XYZ"])
+def test_static_pair_contact_stress_resolved_axes(stattype):
+    """Two or three resolved axes (midpoint values): the integrals of contact stress,
+    its partial split and the drag approach their exact values as cells shrink."""
+    a1, a2 = 0.4, 0.6
+    xi = np.array([3.9, 0.1, 2.0])  # near the periodic corner: images matter
+    direction = np.array([0.6, 0.0, 0.8])
+    dist = a1 + a2 - 0.02
+    xj = xi - dist * direction
+    f = np.array([0.9, 0.2, 1.1])
+    snap = make_snapshot([xi, xj], radius=[a1, a2], types=[1, 2], box=BOX,
+                         contacts=contacts([[1, 2]], [f]))
+    expect = np.outer(f, xi - xj)
+    delta = a1 + a2 - dist
+    errs = []
+    for n in (16, 40):
+        ds = fields(snap, stattype, "lucy", w=0.6, n=n)
+        got = {lab: np.array([[domain_integral(ds.sel(i=i, j=j), "contact_stress", species=lab)
+                               for j in "xyz"] for i in "xyz"]) for lab in ("bulk", "1")}
+        drag = [domain_integral(ds.sel(i=i), "drag", species="1") for i in "xyz"]
+        errs.append(max(np.abs(got["bulk"] - expect).max(),
+                        np.abs(got["1"] - (a1 - delta / 2) / dist * expect).max(),
+                        np.abs(np.array(drag) - f).max()) / np.abs(expect).max())
+    assert errs[1] < 2e-3
+    assert errs[1] < errs[0]

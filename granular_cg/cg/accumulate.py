@@ -34,6 +34,7 @@ from granular_cg.cg.deposit import (
     GL_WEIGHTS,
     contact_geometry,
     contacts_1d,
+    contacts_nd,
     deposit_0d,
     deposit_1d,
     deposit_nd,
@@ -131,20 +132,11 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
                     setup.kernel.kid_for(setup.averaging), setup.kernel.cutoff,
                     setup.values == "cell", CONTACT_STRESS.start, DRAG.start, TRACTION.start)
         return
-    # contact stress: each bulk particle along its own branch (Eq. 3.37)
-    bi = li[:, None] * nrm
-    bj = -lj[:, None] * nrm
-    fn = (f[:, :, None] * nrm[:, None, :]).reshape(-1, 9)
-    _deposit(snap.x[i], bi, si, li[:, None] * fn, CONTACT_STRESS.start, sums, setup, snap)
-    _deposit(xj, bj, sj, lj[:, None] * fn, CONTACT_STRESS.start, sums, setup, snap)
-    # interspecies drag (Eq. 3.33) and boundary traction, at the contact point
-    inter = (si >= 0) & (sj >= 0) & (si != sj)
-    _deposit(cpt[inter], None, si[inter], f[inter], DRAG.start, sums, setup, snap)
-    _deposit(cpt[inter], None, sj[inter], -f[inter], DRAG.start, sums, setup, snap)
-    wi = (si >= 0) & (sj == -1)
-    wj = (sj >= 0) & (si == -1)
-    _deposit(cpt[wi], None, si[wi], f[wi], TRACTION.start, sums, setup, snap)
-    _deposit(cpt[wj], None, sj[wj], -f[wj], TRACTION.start, sums, setup, snap)
+    contacts_nd(cpt, nrm, f, li, lj, si, sj, sums, np.array(g.resolved),
+                np.array(g.lo, float), g.h.astype(float), np.array(g.n, np.int64),
+                np.array(g.period, float), np.array([p > 0 for p in g.period]),
+                setup.kernel.kid, setup.kernel.cutoff, GL_NODES, GL_WEIGHTS,
+                CONTACT_STRESS.start, DRAG.start, TRACTION.start)
 
 
 def _index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:

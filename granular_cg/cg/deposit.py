@@ -408,3 +408,124 @@ def _mid(e0: float, e1: float, shift: float, kid: int, R: float, h: float,
     if cell_mode:
         return (cdf1(e1 - shift, kid, R) - cdf1(e0 - shift, kid, R)) / h
     return psi1(0.5 * (e0 + e1) - shift, kid, R)
+
+
+@njit(cache=True)
+def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
+                lj: np.ndarray, si: np.ndarray, sj: np.ndarray, sums: np.ndarray,
+                resolved: np.ndarray, lo: np.ndarray, h: np.ndarray, n: np.ndarray,
+                L: np.ndarray, periodic: np.ndarray, kid: int, R: float, nodes: np.ndarray,
+                weights: np.ndarray, off_cs: int, off_drag: int, off_trac: int) -> None:
+    """Contact stress, drag and traction with zero, two or three resolved axes.
+
+    For each contact the cells within R of its two branches are visited once: branch i
+    (c + b_i -> c) and branch j (c + b_j -> c) are integrated by Gauss-Legendre nodes
+    (chi of Eq. 3.37), the stresses being l_i chi_i f (x) n and l_j chi_j f (x) n; the drag
+    and traction use the kernel at the contact point.
+    """
+    nd = 0
+    for a in range(3):
+        if resolved[a]:
+            nd += 1
+    cap = 8
+    for a in range(3):
+        if resolved[a]:
+            per = int((2.0 * R + 4.0) / L[a]) + 3 if periodic[a] and L[a] > 0 else 1
+            cap = max(cap, n[a] * per + 8)
+    bi_ = np.zeros((3, cap), np.int64)
+    bx_ = np.zeros((3, cap), np.float64)
+    cnt = np.zeros(3, np.int64)
+    NQ = nodes.shape[0]
+    oi = np.zeros((NQ, 3))
+    oj = np.zeros((NQ, 3))
+    fn = np.empty(9)
+    R2 = R * R
+    for k in range(c.shape[0]):
+        s_i, s_j = si[k], sj[k]
+        if s_i < 0 and s_j < 0:
+            continue
+        same = s_i == s_j
+        at_contact = (s_i >= 0) != (s_j >= 0) or (s_i >= 0 and s_j >= 0 and not same)
+        for a in range(3):
+            for b in range(3):
+                fn[3 * a + b] = f[k, a] * nrm[k, b]
+        for q in range(NQ):  # node offsets from the contact point
+            for a in range(3):
+                oi[q, a] = (1.0 - nodes[q]) * li[k] * nrm[k, a]
+                oj[q, a] = -(1.0 - nodes[q]) * lj[k] * nrm[k, a]
+        for a in range(3):
+            if resolved[a]:
+                ext_lo = min(0.0, li[k] * nrm[k, a], -lj[k] * nrm[k, a]) - R
+                ext_hi = max(0.0, li[k] * nrm[k, a], -lj[k] * nrm[k, a]) + R
+                cnt[a] = _span(c[k, a], ext_lo, ext_hi, lo[a], h[a], n[a], L[a],
+                               periodic[a], bi_[a], bx_[a])
+            else:
+                cnt[a] = 1
+                bi_[a, 0] = 0
+                bx_[a, 0] = 0.0
+        for q0 in range(cnt[0]):
+            d0 = (lo[0] + (bi_[0, q0] + 0.5) * h[0] - bx_[0, q0]) if resolved[0] else 0.0
+            for q1 in range(cnt[1]):
+                d1 = (lo[1] + (bi_[1, q1] + 0.5) * h[1] - bx_[1, q1]) if resolved[1] else 0.0
+                for q2 in range(cnt[2]):
+                    d2 = ((lo[2] + (bi_[2, q2] + 0.5) * h[2] - bx_[2, q2]) if resolved[2]
+                          else 0.0)
+                    wi = 0.0
+                    wj = 0.0
+                    for q in range(NQ):
+                        if s_i >= 0:
+                            r2 = _dist2(d0, d1, d2, oi[q], resolved)
+                            if r2 < R2:
+                                wi += weights[q] * _radial(r2, nd, kid, R)
+                        if s_j >= 0:
+                            r2 = _dist2(d0, d1, d2, oj[q], resolved)
+                            if r2 < R2:
+                                wj += weights[q] * _radial(r2, nd, kid, R)
+                    wi *= li[k]
+                    wj *= lj[k]
+                    i0, i1, i2 = bi_[0, q0], bi_[1, q1], bi_[2, q2]
+                    if same:
+                        wi += wj
+                        wj = 0.0
+                    if wi != 0.0:
+                        for r in range(9):
+                            sums[s_i, i0, i1, i2, off_cs + r] += wi * fn[r]
+                    if wj != 0.0:
+                        for r in range(9):
+                            sums[s_j, i0, i1, i2, off_cs + r] += wj * fn[r]
+                    if at_contact:
+                        r2 = d0 * d0 + d1 * d1 + d2 * d2
+                        if r2 >= R2:
+                            continue
+                        wc = _radial(r2, nd, kid, R)
+                        for a in range(3):
+                            fa = f[k, a] * wc
+                            if s_i >= 0 and s_j >= 0:
+                                sums[s_i, i0, i1, i2, off_drag + a] += fa
+                                sums[s_j, i0, i1, i2, off_drag + a] -= fa
+                            elif s_i >= 0:
+                                sums[s_i, i0, i1, i2, off_trac + a] += fa
+                            else:
+                                sums[s_j, i0, i1, i2, off_trac + a] -= fa
+
+
+@njit(cache=True, inline="always")
+def _dist2(d0: float, d1: float, d2: float, o: np.ndarray, resolved: np.ndarray) -> float:
+    r2 = 0.0
+    if resolved[0]:
+        r2 += (d0 - o[0]) ** 2
+    if resolved[1]:
+        r2 += (d1 - o[1]) ** 2
+    if resolved[2]:
+        r2 += (d2 - o[2]) ** 2
+    return r2
+
+
+@njit(cache=True, inline="always")
+def _radial(r2: float, nd: int, kid: int, R: float) -> float:
+    """The kernel marginal with ``nd`` resolved axes (nd = 0: everything averaged)."""
+    if nd == 0:
+        return 1.0
+    if nd == 3:
+        return psi3(math.sqrt(r2), kid, R)
+    return psi2(math.sqrt(r2), kid, R)
