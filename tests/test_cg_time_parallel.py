@@ -195,3 +195,16 @@ def test_python_api_matches_cli(tmp_path):
     cli_ds = xr.open_dataset(out)
     np.testing.assert_allclose(cli_ds.density.values, ds.density.values, rtol=1e-14)
     assert ds.sizes["time"] == 3
+
+
+def test_output_file_mode_follows_umask(tmp_path):
+    import os
+    import stat
+
+    write_dump(tmp_path / "dump.0", [(0, ROWS)])
+    out = tmp_path / "f.nc"
+    res = invoke(str(tmp_path / "dump.0"), "--boundary-types", "none", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask

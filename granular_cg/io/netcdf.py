@@ -43,7 +43,7 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, *, compress: bool = Tr
     if compress:
         for name, var in ds.data_vars.items():
             if var.dtype.kind in "fiu":
-                encoding[name] = {"zlib": True, "complevel": 4}
+                encoding[name] = {"zlib": True, "complevel": 1, "shuffle": True}
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
 
@@ -103,7 +103,8 @@ class FrameWriter:
             chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, var.shape,
                                                                      strict=True)]
                       if "time" in var.dims else None)
-            out = nc.createVariable(name, var.dtype, var.dims, zlib=zlib, complevel=4,
+            out = nc.createVariable(name, var.dtype, var.dims, zlib=zlib, complevel=1,
+                                    shuffle=True,
                                     chunksizes=chunks,
                                     fill_value=np.nan if var.dtype.kind == "f" else None)
             if "time" not in var.dims:
