@@ -29,7 +29,8 @@ def _range(name: str):
               help="Run manifest (species, boundary types, dt, gravity).")
 @click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
 @click.option("--species-types", default=None, metavar="MAP",
-              help="Atom types of each species, e.g. '1:1,2:2' or '1:1 2,2:3'.")
+              help="Atom types of each species as LABEL:TYPES, e.g. '1:1,2:2' or "
+              "'small:1+3,large:2' (default: from the manifest).")
 @click.option("--boundary-types", default=None, metavar="TYPES|none",
               help="Atom types of the boundary (frozen base), or 'none'.")
 @click.option("--format", "fmt", type=click.Choice(["auto", "lammps", "mercury", "mdanalysis"]),
