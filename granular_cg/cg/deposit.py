@@ -118,6 +118,21 @@ def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
 
 
 @njit(cache=True)
+def _span_buffers(resolved: np.ndarray, n: np.ndarray, L: np.ndarray, periodic: np.ndarray,
+                  extent: float):
+    """Number of resolved axes and per-axis buffers for :func:`_span` over sources of the
+    given extent (all periodic images included)."""
+    nd = 0
+    cap = 8
+    for a in range(3):
+        if resolved[a]:
+            nd += 1
+            per = int(extent / L[a]) + 3 if periodic[a] and L[a] > 0 else 1
+            cap = max(cap, n[a] * per + 8)
+    return nd, np.zeros((3, cap), np.int64), np.zeros((3, cap), np.float64)
+
+
+@njit(cache=True)
 def deposit_0d(spec: np.ndarray, vals: np.ndarray, off: int, sums: np.ndarray) -> None:
     """No resolved axis: every source counts fully (the kernel integrates to one)."""
     for p in range(spec.shape[0]):
@@ -171,17 +186,7 @@ def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                n: np.ndarray, L: np.ndarray, periodic: np.ndarray, kid: int, R: float,
                nodes: np.ndarray, weights: np.ndarray) -> None:
     """Two or three resolved axes: psi2 or psi3 at cell midpoints; segments by Gauss-Legendre."""
-    nd = 0
-    for a in range(3):
-        if resolved[a]:
-            nd += 1
-    cap = 8
-    for a in range(3):
-        if resolved[a]:
-            per = int(2.0 * R / L[a]) + 3 if periodic[a] and L[a] > 0 else 1
-            cap = max(cap, n[a] * per + 8)
-    bi = np.zeros((3, cap), np.int64)
-    bx = np.zeros((3, cap), np.float64)
+    nd, bi, bx = _span_buffers(resolved, n, L, periodic, 2.0 * R)
     cnt = np.zeros(3, np.int64)
     x = np.empty(3)
     for p in range(pos.shape[0]):
@@ -423,17 +428,10 @@ def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
     (chi of Eq. 3.37), the stresses being l_i chi_i f (x) n and l_j chi_j f (x) n; the drag
     and traction use the kernel at the contact point.
     """
-    nd = 0
-    for a in range(3):
-        if resolved[a]:
-            nd += 1
-    cap = 8
-    for a in range(3):
-        if resolved[a]:
-            per = int((2.0 * R + 4.0) / L[a]) + 3 if periodic[a] and L[a] > 0 else 1
-            cap = max(cap, n[a] * per + 8)
-    bi_ = np.zeros((3, cap), np.int64)
-    bx_ = np.zeros((3, cap), np.float64)
+    maxl = 0.0
+    for k in range(c.shape[0]):
+        maxl = max(maxl, abs(li[k]), abs(lj[k]))
+    nd, bi_, bx_ = _span_buffers(resolved, n, L, periodic, 2.0 * R + 2.0 * maxl)
     cnt = np.zeros(3, np.int64)
     NQ = nodes.shape[0]
     oi = np.zeros((NQ, 3))
