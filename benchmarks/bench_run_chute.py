@@ -1,6 +1,6 @@
 """Time the default chute deck through ``granflow run-chute`` and through ``lmp`` directly.
 
-Both runs use the same rendered deck in the same session, so the ratio is granflow's
+Both runs use the same rendered deck in the same invocation, so the ratio is granflow's
 overhead (deck rendering, manifest, output parsing for the progress bar) on this machine:
 
     python benchmarks/bench_run_chute.py                 # default deck, t-end 2, 1 and 2 ranks

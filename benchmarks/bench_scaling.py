@@ -7,7 +7,7 @@ particles over a frozen base, ~3 contacts per particle, the formats run-chute wr
    command, ``granflow coarse-grain``, serially, with ``--jobs 2`` (process pool), and with
    ``--dask`` on a ``distributed.LocalCluster`` of 1 and 2 worker processes. Prints the
    command's own wall time (its ``--json`` ``seconds``), particle-snapshots/s and the
-   speed-up against the serial run of the same session.
+   speed-up against the serial run of the same invocation.
 2. size: runs of 1k .. 100k particles, coarse-grained serially through the library
    (``coarse_grain``, after a warm-up that compiles the kernels); prints the time per
    snapshot, particle-snapshots/s, (time per snapshot)/N relative to the smallest run, and
@@ -37,7 +37,7 @@ CG_OPTIONS = ["--stattype", "Z", "--n", "100", "--w", "0.5", "--wt", "2", "-q", 
 
 
 def synthetic_run(root: Path, n_particles: int, n_snapshots: int) -> Path:
-    """The run of that size under ``root`` (written once, reused by later sessions)."""
+    """The run of that size under ``root`` (written once, reused by later runs)."""
     d = root / f"run_{n_particles}_{n_snapshots}"
     if not (d / "manifest.json").exists():
         t0 = time.perf_counter()
