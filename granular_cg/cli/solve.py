@@ -105,7 +105,6 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
       granflow solve segregation --size-ratio 1.4 --density-ratio 1 --a 3 --sr 1 \\
           --phi0 0.5 --inflow homogeneous --shear linear --alpha 0 -o seg.nc
     """
-    from granular_cg.continuum.output import write_netcdf
     from granular_cg.continuum.segregation_solve import (
         SegregationProblem,
         solve_segregation_steady,
@@ -122,11 +121,18 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
                                         phi0 if phi_initial is None else phi_initial, quiet)
     else:
         ds = solve_segregation_steady(p, method, quiet)
+    _write(ds, output, plot, "plot_segregation")
+
+
+def _write(ds, output: str, plot: str | None, plotter: str) -> None:
+    """The NetCDF output, then the optional figure drawn by ``plots.<plotter>``."""
+    from granular_cg.continuum.output import write_netcdf
+
     write_netcdf(ds, output)
     if plot:
-        from granular_cg.continuum.plots import plot_segregation
+        from granular_cg.continuum import plots
 
-        plot_segregation(ds, plot)
+        getattr(plots, plotter)(ds, plot)
 
 
 @solve.command("shallow")
@@ -175,7 +181,6 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
       granflow solve shallow --froude 3 --bc 0.6 --theta 26 --friction friction.json \\
           -o shallow.nc
     """
-    from granular_cg.continuum.output import write_netcdf
     from granular_cg.continuum.shallow_solve import (
         ShallowProblem,
         solve_shallow_steady,
@@ -191,11 +196,7 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
                                      steady_tol=steady_tol, quiet=quiet)
     else:
         ds = solve_shallow_steady(p, nx, steps)
-    write_netcdf(ds, output)
-    if plot:
-        from granular_cg.continuum.plots import plot_shallow
-
-        plot_shallow(ds, plot)
+    _write(ds, output, plot, "plot_shallow")
 
 
 @solve.command("regimes")
