@@ -12,6 +12,10 @@ The data path, top to bottom:
 
 from importlib.metadata import PackageNotFoundError, version
 
+from granular_cg import jitcache
+
+jitcache.configure()  # compiled-kernel caches go to a user cache, never into the package
+
 try:
     __version__ = version("granflow")
 except PackageNotFoundError:  # running from a source tree that is not installed
