@@ -1,4 +1,5 @@
-"""Exact integral properties of the coarse-graining engine (thesis Ch. 3, SCIENCE.md sec. 2)."""
+"""Exact integral properties of the coarse-graining engine (thesis Ch. 3, docs/science.md
+sec. 2)."""
 
 from __future__ import annotations
 

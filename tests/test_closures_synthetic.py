@@ -101,7 +101,7 @@ def synthetic_fields(*, theta: float = 26.0, H: float = 10.0, F: float | None = 
 
 
 def test_builder_lithostatic_balance() -> None:
-    """d sigma_zz/dz = -rho g cos(theta) and sigma_xz = -tan(theta) sigma_zz (SCIENCE.md 2)."""
+    """d sigma_zz/dz = -rho g cos(theta), sigma_xz = -tan(theta) sigma_zz (docs/science.md 2)."""
     ds = synthetic_fields(theta=24.0)
     szz = ds["stress"].isel(time=0).sel(species="bulk", i="z", j="z").values
     sxz = ds["stress"].isel(time=0).sel(species="bulk", i="x", j="z").values

@@ -1,4 +1,4 @@
-"""Segregation: exact Godunov flux, analytic shocks (SCIENCE.md Sec. 4), convergence of the
+"""Segregation: exact Godunov flux, analytic shocks (docs/science.md sec. 4), convergence of the
 finite-volume solutions to them, conservation and the no-segregation line s^a = r."""
 
 from __future__ import annotations

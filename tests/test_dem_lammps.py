@@ -20,6 +20,9 @@ from granular_cg.dem.verify import contact_force_residual, read_table
 pytestmark = pytest.mark.lammps
 
 TINY = dict(length=8.0, width=5.0, height=4.0, tc=0.05, dump_every=0.5, t_end=4.0, seed=3)
+#: long enough for the flow to land on the base (pairs inside the base are not computed, so
+#: contact tests need the flow's own contacts)
+LANDED = dict(t_end=8.0, dump_every=8.0)
 
 
 def steps_of(run: Path, prefix: str) -> list[int]:
@@ -124,14 +127,25 @@ def test_base_does_not_move(chute, manifest):
     assert z.max() <= 1e-9 and z.min() >= -1.7 - 1e-9
 
 
-def test_box_is_periodic_in_x_and_y(chute, manifest):
-    t = read_table(chute / "dump.4000")
+@pytest.fixture(scope="module")
+def landed(tmp_path_factory) -> Path:
+    """The tiny chute once its particles have landed on the base (t = 8)."""
+    out = tmp_path_factory.mktemp("landed") / "run"
+    run_chute(ChuteParams(**{**TINY, **LANDED}), out, quiet=True)
+    return out
+
+
+def test_box_is_periodic_in_x_and_y(landed):
+    manifest = json.loads((landed / "manifest.json").read_text())
+    t = read_table(landed / "dump.8000")
     assert t.flags[:2] == ["pp", "pp"] and manifest["box"]["periodic"] == [True, True, False]
     x = t.vector("x", "y", "z")
     assert (x[:, 0] >= 0).all() and (x[:, 0] < TINY["length"]).all()
     assert (x[:, 1] >= 0).all() and (x[:, 1] < TINY["width"]).all()
-    # contacts across the periodic faces are listed (the pair's centres are a box apart)
-    c = read_table(chute / "contacts.4000")
+    # contacts across the periodic faces are listed (the pair's centres are a box apart);
+    # pairs inside the frozen base are not (the deck excludes them), so this needs the flow
+    # to touch itself and the base across both faces
+    c = read_table(landed / "contacts.8000")
     index = {int(i): k for k, i in enumerate(t["id"])}
     i1 = [index[int(i)] for i in c["id1"]]
     i2 = [index[int(i)] for i in c["id2"]]
@@ -139,26 +153,42 @@ def test_box_is_periodic_in_x_and_y(chute, manifest):
     assert (dx[:, 0] > TINY["length"] / 2).any() and (dx[:, 1] > TINY["width"] / 2).any()
 
 
-def test_contact_forces_balance_per_atom(chute, manifest):
+def test_pairs_inside_the_frozen_base_are_not_computed(landed):
+    """The deck leaves base-base pairs out of the neighbour lists; base-flow pairs stay."""
+    manifest = json.loads((landed / "manifest.json").read_text())
+    base_type = manifest["boundary"]["types"][0]
+    t = read_table(landed / "dump.8000")
+    c = read_table(landed / "contacts.8000")
+    is_base = dict(zip(t["id"].astype(int), t["type"] == base_type, strict=True))
+    in_base = np.array([is_base[int(i)] for i in c["id1"]]) & \
+        np.array([is_base[int(j)] for j in c["id2"]])
+    with_base = np.array([is_base[int(i)] != is_base[int(j)]
+                          for i, j in zip(c["id1"], c["id2"], strict=True)])
+    assert not in_base.any() and with_base.any()
+    assert "neigh_modify    exclude group base base" in (landed / "in.chute").read_text()
+
+
+def test_contact_forces_balance_per_atom(landed):
     """+f on id1, -f on id2 summed per atom gives f - m g of every flowing particle.
 
     The damping part is recomputed at dump time, so it differs by O(dt): 1% of the
     largest contact force bounds the residual here; with e = 1 it is exact (next test).
     """
-    for step in (2000, 4000):
-        res = contact_force_residual(read_table(chute / f"dump.{step}"),
-                                     read_table(chute / f"contacts.{step}"), manifest)
+    manifest = json.loads((landed / "manifest.json").read_text())
+    for step in (8000,):
+        res = contact_force_residual(read_table(landed / f"dump.{step}"),
+                                     read_table(landed / f"contacts.{step}"), manifest)
         assert res.contacts > 50 and res.base_contacts > 10 and res.duplicate_pairs == 0
         assert res.relative < 1e-2
 
 
 def test_contact_forces_are_exact_without_damping(tmp_path):
     out = tmp_path / "elastic"
-    run_chute(ChuteParams(**{**TINY, "t_end": 2.0, "restitution": 1.0}), out, quiet=True)
+    run_chute(ChuteParams(**{**TINY, **LANDED, "restitution": 1.0}), out, quiet=True)
     man = json.loads((out / "manifest.json").read_text())
-    res = contact_force_residual(read_table(out / "dump.2000"),
-                                 read_table(out / "contacts.2000"), man)
-    assert res.contacts > 50 and res.base_contacts > 10
+    res = contact_force_residual(read_table(out / "dump.8000"),
+                                 read_table(out / "contacts.8000"), man)
+    assert res.contacts > 30 and res.base_contacts > 10  # an elastic flow bounces
     assert res.relative < 1e-9
 
 
@@ -254,11 +284,11 @@ def test_resume_continues_where_the_run_stopped(tmp_path, chute):
 
 def test_two_mpi_ranks_list_each_contact_once(tmp_path):
     out = tmp_path / "np2"
-    run_chute(ChuteParams(**{**TINY, "t_end": 2.0, "np": 2}), out, quiet=True)
+    run_chute(ChuteParams(**{**TINY, **LANDED, "np": 2}), out, quiet=True)
     man = json.loads((out / "manifest.json").read_text())
     assert "mpiexec" in man["runs"][0]["command"][0]
-    res = contact_force_residual(read_table(out / "dump.2000"),
-                                 read_table(out / "contacts.2000"), man)
+    res = contact_force_residual(read_table(out / "dump.8000"),
+                                 read_table(out / "contacts.8000"), man)
     assert res.duplicate_pairs == 0 and res.contacts > 50 and res.relative < 1e-2
 
 

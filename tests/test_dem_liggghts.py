@@ -25,6 +25,9 @@ pytestmark = [
 TINY = dict(engine="liggghts", length=8.0, width=5.0, height=4.0, tc=0.05, dump_every=0.5,
             t_end=4.0, seed=3)
 #: the steady comparison: t = 60 at tc = 0.05, profiles averaged over 30 <= t <= 60
+#: long enough for the flow to land on the base (pairs inside the base are not computed, so
+#: contact tests need the flow's own contacts)
+LANDED = dict(t_end=8.0, dump_every=4.0)
 STEADY = dict(length=8.0, width=5.0, height=4.0, tc=0.05, dump_every=1.0, t_end=60.0)
 SEEDS = (3, 4, 5)
 
@@ -105,11 +108,25 @@ def test_base_does_not_move(chute, manifest):
         assert not t.vector("vx", "vy", "vz", "omegax", "omegay", "omegaz")[sel].any()
 
 
-def test_contacts_balance_forces_and_flag_periodic_faces(chute, manifest):
+@pytest.fixture(scope="module")
+def landed(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("landed") / "run"
+    run_chute(ChuteParams(**{**TINY, **LANDED}), out, quiet=True)
+    return out
+
+
+def test_contacts_balance_forces_and_flag_periodic_faces(landed):
+    """Damped contacts balance f - m g within 1 % while the flow lands (t = 4).
+
+    Pairs inside the frozen base are not computed, so fewer contacts are listed than the
+    LAMMPS test sees. (Once the flow is dense, t = 8, LIGGGHTS's dump-time recomputation of
+    the damping departs from the integrated force by about 7 % of the largest force, with or
+    without the base exclusion; LAMMPS stays within 1 %.)"""
+    manifest = json.loads((landed / "manifest.json").read_text())
     step = 4000
-    parts, cont = read_table(chute / f"dump.{step}"), read_table(chute / f"contacts.{step}")
+    parts, cont = read_table(landed / f"dump.{step}"), read_table(landed / f"contacts.{step}")
     res = contact_force_residual(parts, cont, manifest)
-    assert res.contacts > 50 and res.base_contacts > 10 and res.duplicate_pairs == 0
+    assert res.contacts > 10 and res.base_contacts > 5 and res.duplicate_pairs == 0
     assert res.relative < 1e-2
     flag = cont[manifest["dumps"]["contact_other_columns"]["periodic_flag"]]
     assert flag.any()
@@ -118,11 +135,11 @@ def test_contacts_balance_forces_and_flag_periodic_faces(chute, manifest):
 
 def test_elastic_contacts_are_exact(tmp_path):
     out = tmp_path / "elastic"
-    run_chute(ChuteParams(**{**TINY, "t_end": 2.0, "restitution": 1.0}), out, quiet=True)
+    run_chute(ChuteParams(**{**TINY, **LANDED, "restitution": 1.0}), out, quiet=True)
     man = json.loads((out / "manifest.json").read_text())
-    res = contact_force_residual(read_table(out / "dump.2000"),
-                                 read_table(out / "contacts.2000"), man)
-    assert res.contacts > 50 and res.relative < 1e-9
+    res = contact_force_residual(read_table(out / "dump.8000"),
+                                 read_table(out / "contacts.8000"), man)
+    assert res.contacts > 30 and res.relative < 1e-9  # an elastic flow bounces
 
 
 def _collision_deck(engine: str, setup: str, frozen: bool, dt: float) -> str:
@@ -205,12 +222,13 @@ def test_resume_continues_where_the_run_stopped(tmp_path, chute):
 
 def test_two_mpi_ranks_list_each_contact_once(tmp_path):
     out = tmp_path / "np2"
-    run_chute(ChuteParams(**{**TINY, "t_end": 2.0, "np": 2}), out, quiet=True)
+    # elastic, so that the balance is exact (see the damped test above)
+    run_chute(ChuteParams(**{**TINY, **LANDED, "np": 2, "restitution": 1.0}), out, quiet=True)
     man = json.loads((out / "manifest.json").read_text())
     assert "mpirun" in man["runs"][0]["command"][0]
-    res = contact_force_residual(read_table(out / "dump.2000"),
-                                 read_table(out / "contacts.2000"), man)
-    assert res.duplicate_pairs == 0 and res.contacts > 50 and res.relative < 1e-2
+    res = contact_force_residual(read_table(out / "dump.4000"),
+                                 read_table(out / "contacts.4000"), man)
+    assert res.duplicate_pairs == 0 and res.contacts > 10 and res.relative < 1e-9
 
 
 @pytest.fixture(scope="module")

@@ -59,7 +59,7 @@ def test_segregation_map_covers_the_grid(segmap):
     assert len(fit["points"]) == n
     got = sorted((round(p["s"], 9), round(p["r"], 9)) for p in fit["points"])
     want = sorted((s, r) for s in grid["size_ratio"] for r in grid["density_ratio"])
-    assert got == pytest.approx(want)
+    assert [v for pair in got for v in pair] == pytest.approx([v for pair in want for v in pair])
     assert math.isfinite(fit["a"]) and fit["a"] > 0
     assert (segmap / "segregation_map.png").stat().st_size > 0
 

@@ -18,7 +18,7 @@ component               sum                                                     
 
 Sums are plain additions over particles and contacts, so snapshots can be processed anywhere
 (other processes, a Dask cluster) and reduced by adding arrays. Contact geometry follows
-SCIENCE.md section 2: n_ij = (r_i - r_j)/|r_i - r_j| with minimum images, overlap
+docs/science.md sec. 2: n_ij = (r_i - r_j)/|r_i - r_j| with minimum images, overlap
 delta = a_i + a_j - |r_ij|, contact point c_ij = r_i - (a_i - delta/2) n_ij, branch vector
 b_ij = r_i - c_ij; each particle carries the stress along its own branch.
 """

@@ -210,7 +210,7 @@ def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
 @njit(cache=True)
 def contact_geometry(x: np.ndarray, radius: np.ndarray, ii: np.ndarray, jj: np.ndarray,
                      box: np.ndarray, periodic: np.ndarray):
-    """Branch geometry of every contact (SCIENCE.md section 2).
+    """Branch geometry of every contact (docs/science.md sec. 2).
 
     Returns the image of particle j nearest to i (``xj``), the contact point ``c``, the unit
     normal ``n`` (from j to i), the branch lengths ``li = a_i - delta/2`` and

@@ -1,4 +1,4 @@
-"""Coarse-graining kernels and their exact marginals (thesis Eq. 3.16, SCIENCE.md section 2).
+"""Coarse-graining kernels and their exact marginals (thesis Eq. 3.16, docs/science.md sec. 2).
 
 A kernel psi(r) is non-negative, radially symmetric, integrates to one and has compact support
 (cutoff R). Three families:

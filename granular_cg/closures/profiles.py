@@ -1,5 +1,5 @@
-"""Depth-averaged flow quantities from a steady depth profile (thesis Ch. 2.1, Sec. 5 of
-SCIENCE.md; Weinhart et al. 2012).
+"""Depth-averaged flow quantities from a steady depth profile (thesis Ch. 2.1, docs/science.md
+sec. 6; Weinhart et al. 2012).
 
 Definitions (z normal to the base, bulk fields only, integrals over the whole profile):
 

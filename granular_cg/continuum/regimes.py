@@ -12,7 +12,8 @@ Inviscid (mu = tan theta), closed forms:
 - ``bc_shock_inviscid`` (F0 > 1): a steady shock stands at the contraction entrance and the
   subcritical flow behind it is critical at the nozzle: H = (-1 + sqrt(1 + 8 F0^2))/2,
   F1 = F0 H^(-3/2), Bc = F1 (3/(2 + F1^2))^(3/2) (Eq. 2.27 with S = 0, H1 = H, 2.28-2.30; the
-  printed Eq. 2.29-2.30 lose the factor 8 and the power 3/2). Above it a shock cannot stand
+  printed Eq. 2.30 loses the 8 under the root of its inline F1 and the power 3/2, while
+  Eq. 2.29 is correct as printed: docs/science.md sec. 7). Above it a shock cannot stand
   in the contraction, so only the smooth supercritical flow remains (i); between
   ``bc_critical_inviscid`` and it smooth supercritical flow, steady shocks in the contraction
   and upstream shocks all exist (i/iii/iv); below ``bc_critical_inviscid`` the nozzle chokes

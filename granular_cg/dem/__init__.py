@@ -1,4 +1,4 @@
-"""The benchmark inclined-chute DEM (SCIENCE.md sec. 1) on LAMMPS or LIGGGHTS.
+"""The benchmark inclined-chute DEM (docs/science.md sec. 1) on LAMMPS or LIGGGHTS.
 
 - :mod:`~granular_cg.dem.params`: inputs, species (Eq. D.5-D.7), contact constants, seeds;
 - :mod:`~granular_cg.dem.layout`: base settle-slice-freeze geometry and insertion regions;

@@ -1,6 +1,6 @@
 """Engine-neutral geometry of the chute deck: base settling, slicing, insertion regions.
 
-The rough base follows the thesis's settle-slice-freeze procedure (SCIENCE.md sec. 1) with
+The rough base follows the thesis's settle-slice-freeze procedure (docs/science.md sec. 1) with
 a thinner settled layer: diameter-1 particles settle under gravity normal to a flat floor
 into a static layer about ``BASE_LAYER`` thick; the layer top ``z_top`` is estimated from
 the layer's centre of mass (``z_top = 2 z_cm``); the slice of centres in

@@ -23,7 +23,7 @@ FORCE_NOTE = (
     "not listed: only particle-particle contacts, including contacts with base particles.")
 
 BASE_DESCRIPTION = (
-    "Frozen rough base (settle-slice-freeze, SCIENCE.md sec. 1): diameter-1 particles "
+    "Frozen rough base (settle-slice-freeze, docs/science.md sec. 1): diameter-1 particles "
     "settled under gravity normal to a flat floor (frictionless, restitution {e_settle:g}) into a "
     "layer about {layer:g} thick; the "
     "layer top is estimated as twice its centre of mass; centres within [top - {lo:g}, "

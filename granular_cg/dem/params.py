@@ -3,7 +3,7 @@
 Everything here is pure Python: no engine is needed to derive a deck's constants, so the
 numbers in ``manifest.json`` are testable on their own.
 
-Units are the thesis's reduced units (SCIENCE.md sec. 1): volume-weighted mean diameter
+Units are the thesis's reduced units (docs/science.md sec. 1): volume-weighted mean diameter
 d_m = 1, mean intrinsic density rho_m = 6/pi (so the mean particle mass m_m = 1), g = 1.
 """
 
@@ -36,7 +36,7 @@ class SpeciesSpec:
 
 @dataclass(frozen=True)
 class ContactConstants:
-    """Linear spring-dashpot constants (SCIENCE.md sec. 1; Weinhart et al. 2012).
+    """Linear spring-dashpot constants (docs/science.md sec. 1; Weinhart et al. 2012).
 
     ``k_n = m* (pi^2 + ln^2 e) / tc^2`` and ``gamma_n = -2 m* ln(e) / tc`` for the reduced
     mass ``m*`` of the mean pair (m_m/2), with the damping force ``-gamma_n v_n``.
@@ -103,7 +103,7 @@ def contact_constants(tc: float, restitution: float, friction: float, *,
                       m_star: float = 0.5) -> ContactConstants:
     """Spring and damping constants from collision time, restitution and friction.
 
-    SCIENCE.md sec. 1: ``k_n = m*(pi^2 + ln^2 e)/tc^2``, ``gamma_n = -2 m* ln(e)/tc``;
+    docs/science.md sec. 1: ``k_n = m*(pi^2 + ln^2 e)/tc^2``, ``gamma_n = -2 m* ln(e)/tc``;
     ``k_t = kt_ratio k_n``, ``gamma_t = gammat_ratio gamma_n``.
     """
     if tc <= 0:
@@ -147,7 +147,8 @@ def derived_seeds(seed: int, n: int) -> list[int]:
 
 @dataclass
 class ChuteParams:
-    """Every input of ``granflow run-chute`` (defaults: the thesis benchmark, SCIENCE.md sec. 1)."""
+    """Every input of ``granflow run-chute`` (defaults: the thesis benchmark,
+    docs/science.md sec. 1)."""
 
     engine: str = "lammps"
     theta: float = 26.0
@@ -195,7 +196,7 @@ class ChuteParams:
 
     @property
     def dt(self) -> float:
-        """Time step dt = tc / dt_factor (SCIENCE.md sec. 1)."""
+        """Time step dt = tc / dt_factor (docs/science.md sec. 1)."""
         return self.tc / self.dt_factor
 
     def raw_species(self) -> list[tuple[float, float, float]]:

@@ -3,7 +3,8 @@
 # run name -> the run-chute options that vary over the grid (e.g. {"size_ratio": 1.4}).
 #
 # Layout of the results (config 'outdir', default 'results', relative to --directory):
-#   runs/<run>/            run-chute output (deck, manifest.json, dump.*, contacts.*, restarts)
+#   runs/<run>/            run-chute output (deck, manifest.json, dump.*, contacts.*, restarts),
+#                          under config 'rawdir' when given (default: 'outdir')
 #   steady/<run>.nc        coarse-grained steady profile, steady/<run>.json its summary
 #   logs/<rule>/<run>.log  output of each step
 
@@ -20,26 +21,27 @@ wildcard_constraints:
 rule run_chute:
     """One DEM run of the grid; MPI ranks from config chute.np (resource 'tasks')."""
     output:
-        directory(OUT + "/runs/{run}"),
+        directory(RAW + "/runs/{run}"),
     log:
         OUT + "/logs/run_chute/{run}.log",
+    benchmark:
+        OUT + "/logs/run_chute/{run}.tsv"
     threads: ranks() * omp_threads()
     resources:
         tasks=ranks(),
         runtime=runtime("run_chute", 120),
     params:
-        physics=lambda wc: options(RUNS[wc.run]),
-        common=options(section("chute", drop=("np", "omp"))),
+        options=lambda wc: run_options(wc.run),
         omp=omp_threads(),
     shell:
-        "{GRANFLOW} run-chute --out {output} {params.physics} {params.common} "
+        "{GRANFLOW} run-chute --out {output} {params.options} "
         "--np {resources.tasks} --omp {params.omp} -q > {log} 2>&1"
 
 
 rule coarse_grain:
     """The steady window of one run -> depth profile (stattype Z) in NetCDF."""
     input:
-        OUT + "/runs/{run}",
+        RAW + "/runs/{run}",
     output:
         fields=OUT + "/steady/{run}.nc",
         summary=OUT + "/steady/{run}.json",
@@ -49,7 +51,7 @@ rule coarse_grain:
     resources:
         runtime=runtime("coarse_grain", 30),
     params:
-        window="--tmin {} --tmax {}".format(*steady_window()),
+        window=lambda wc: "--tmin {} --tmax {}".format(*steady_window(wc.run)),
         options=options(section("coarse_grain", drop=("jobs",))),
     shell:
         "{GRANFLOW} coarse-grain '{input}/dump.*' {params.window} {params.options} "

@@ -5,6 +5,8 @@ import shlex
 
 GRANFLOW = config.get("granflow", "granflow")
 OUT = config.get("outdir", "results")
+# run-chute outputs (dumps, restarts) may live apart from the reduced results
+RAW = config.get("rawdir", OUT)
 
 
 def fmt(value):
@@ -14,7 +16,8 @@ def fmt(value):
 
 def options(mapping):
     """'--key value' of a config mapping (underscores become dashes; None/False skipped;
-    True is a bare flag; lists repeat the flag, e.g. fix: [A=3, beta=0.1])."""
+    True is a bare flag; lists repeat the flag, e.g. fix: [A=3, beta=0.1]; a string with
+    spaces gives an option several values, e.g. z: "-2 14" -> --z -2 14)."""
     parts = []
     for key, value in (mapping or {}).items():
         if value is None or value is False:
@@ -25,6 +28,8 @@ def options(mapping):
         elif isinstance(value, (list, tuple)):
             for v in value:
                 parts.extend([flag, str(v)])
+        elif isinstance(value, str) and " " in value.strip():
+            parts.extend([flag, *shlex.split(value)])
         else:
             parts.extend([flag, str(value)])
     return " ".join(shlex.quote(p) for p in parts)
@@ -47,8 +52,19 @@ def runtime(rule_name, default):
     return int((config.get("runtime_minutes") or {}).get(rule_name, default))
 
 
-def steady_window():
-    """(tmin, tmax) of the steady averages: config 'steady', default the second half."""
+def steady_window(run=None):
+    """(tmin, tmax) of the steady averages of one run: its own window where the Snakefile
+    defines STEADY (run name -> (tmin, tmax)), else config 'steady', default the second
+    half of chute.t_end."""
+    own = globals().get("STEADY", {}).get(run)
+    if own is not None:
+        return float(own[0]), float(own[1])
     t_end = float(section("chute").get("t_end", 200.0))
     steady = section("steady")
     return float(steady.get("tmin", t_end / 2)), float(steady.get("tmax", t_end))
+
+
+def run_options(run):
+    """run-chute options of one run: the shared config section 'chute' overridden by the
+    run's own values."""
+    return options({**section("chute", drop=("np", "omp")), **RUNS[run]})

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Run campaign runs one after the other (each on all cores), reducing each as soon as its
+# DEM ends: Snakemake makes segregation/<run>.json, which needs the steady profile, the
+# centre-of-mass series and so the run. Start it in the background from the repository:
+#
+#   nohup workflows/thesis/batch.sh ref_s1.4_r1 tc0.05_s1.4_r1 > validation/batch.log 2>&1 &
+#
+# An interrupted run resumes from its newest restart file with
+#   granflow run-chute --out validation/raw/runs/<run> --resume --t-end <t_end>
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+cores="${CORES:-2}"
+for run in "$@"; do
+    echo "$(date -u +%FT%TZ) start $run"
+    snakemake -s workflows/thesis/Snakefile --directory . --cores "$cores" \
+        "validation/data/segregation/$run.json" --quiet rules || echo "$(date -u +%FT%TZ) FAILED $run"
+    echo "$(date -u +%FT%TZ) done $run"
+done

@@ -1,0 +1,123 @@
+# The validation campaign at thesis settings (docs/validation.md). Every run-chute option a
+# run does not set comes from 'chute'. Per run: 'steady' = [tmin, tmax] of its steady window,
+# judged from its centre-of-mass series; 'minutes' = the wall time it took here on 2 ranks
+# (null: not run yet); 'purpose' = the experiments it serves.
+
+outdir: validation/data          # reduced results: committed
+rawdir: validation/raw           # run-chute output (dumps, restarts): never committed
+
+chute:
+  engine: lammps
+  theta: 26.0
+  phi: 0.5
+  length: 20.0
+  width: 10.0
+  height: 10.0
+  tc: 0.005
+  restitution: 0.88
+  friction: 0.5
+  t_end: 1500.0
+  dump_every: 1.0
+  restart_every: 50.0
+  np: 2
+
+runs:
+  ref_s1.4_r1:
+    purpose: reference 20 x 10 run; tc_convergence at tc = 0.005, dcom_s1.4_r1, Table 5.1 row 1, balances, snapshot_error_slope, dem_t_half
+    size_ratio: 1.4
+    density_ratio: 1.0
+    seed: 1
+    steady: [800, 1500]
+    minutes: null
+  box10x5_s1.4_r1_seed1:
+    purpose: the 10 x 5 box against the 20 x 10 reference
+    size_ratio: 1.4
+    density_ratio: 1.0
+    length: 10.0
+    width: 5.0
+    seed: 1
+    steady: [800, 1500]
+    minutes: null
+  tc0.05_s1.4_r1:
+    purpose: tc_convergence
+    size_ratio: 1.4
+    density_ratio: 1.0
+    tc: 0.05
+    t_end: 1200.0
+    seed: 1
+    steady: [700, 1200]
+    minutes: null
+  tc0.02_s1.4_r1:
+    purpose: tc_convergence
+    size_ratio: 1.4
+    density_ratio: 1.0
+    tc: 0.02
+    t_end: 1200.0
+    seed: 1
+    steady: [700, 1200]
+    minutes: null
+  tc0.01_s1.4_r1:
+    purpose: tc_convergence
+    size_ratio: 1.4
+    density_ratio: 1.0
+    tc: 0.01
+    t_end: 1200.0
+    seed: 1
+    steady: [700, 1200]
+    minutes: null
+  box10x5_s1_r1.4_seed1:
+    purpose: Table 5.1 row 2
+    size_ratio: 1.0
+    density_ratio: 1.4
+    length: 10.0
+    width: 5.0
+    seed: 1
+    steady: [800, 1500]
+    minutes: null
+  box10x5_s0.5_r0.6_seed1:
+    purpose: Table 5.1 row 3
+    size_ratio: 0.5
+    density_ratio: 0.6
+    length: 10.0
+    width: 5.0
+    seed: 1
+    steady: [800, 1500]
+    minutes: null
+  box10x5_s1.4_r1_seed2:
+    purpose: seed spread of the 10 x 5 box, Table 5.1 row 1
+    size_ratio: 1.4
+    density_ratio: 1.0
+    length: 10.0
+    width: 5.0
+    seed: 2
+    steady: [800, 1500]
+    minutes: null
+
+  box10x5_s1_r1.4_seed2:
+    purpose: seed spread, Table 5.1 row 2
+    size_ratio: 1.0
+    density_ratio: 1.4
+    length: 10.0
+    width: 5.0
+    seed: 2
+    steady: [800, 1500]
+    minutes: null
+  box10x5_s0.5_r0.6_seed2:
+    purpose: seed spread, Table 5.1 row 3
+    size_ratio: 0.5
+    density_ratio: 0.6
+    length: 10.0
+    width: 5.0
+    seed: 2
+    steady: [800, 1500]
+    minutes: null
+
+coarse_grain:                    # the steady depth profile of each run
+  stattype: Z
+  w: 0.5
+  n: 160
+  z: "-2 14"
+
+fit_segregation:
+  z_base: 0.0
+  vf_fraction: 0.5
