@@ -8,7 +8,7 @@ from test_io_fixtures import contact_text, manifest, particles, snapshot_text, w
 
 from granular_cg.errors import InputError
 from granular_cg.io.contacts import liggghts_layout, parse_contact_columns
-from granular_cg.io.stream import contact_indices, open_source
+from granular_cg.io.stream import open_source
 
 
 def _run(tmp_path, steps=(0, 10), n=12, suffix=""):
@@ -40,13 +40,11 @@ def test_beside_dumps_normal_plus_tangential_is_summed(tmp_path, suffix):
         expect[s] = (a, b, fn + ft)
     manifest(tmp_path)
     src = open_source([str(tmp_path / f"dump.*{suffix}")])
-    assert src.has_contacts
+    assert all(r.contacts_path for r in src.refs)
     for snap in src:
         a, b, f = expect[snap.timestep]
         assert np.array_equal(snap.contacts.id1, a) and np.array_equal(snap.contacts.id2, b)
         assert np.array_equal(snap.contacts.force, f)
-        i1, i2 = contact_indices(snap)
-        assert np.array_equal(snap.ids[i1], a) and np.array_equal(snap.ids[i2], b)
 
 
 def test_canonical_layout_with_extra_columns_and_pattern(tmp_path):
@@ -172,13 +170,13 @@ def test_contact_timestep_without_particles_and_missing_contacts(tmp_path):
     assert "dump.10" in str(err.value) and "timestep 10" in str(err.value)
     src = open_source([str(tmp_path / "dump.*")], contacts=None, manifest=None,
                       boundary_types="3")
-    assert not src.has_contacts and all(s.contacts is None for s in src)
+    assert not any(r.contacts_path for r in src.refs) and all(s.contacts is None for s in src)
 
 
 def test_require_contacts(tmp_path):
     _run(tmp_path, steps=(0,))
-    assert not open_source([str(tmp_path / "dump.0")], manifest=None,
-                           boundary_types="3").has_contacts
+    src = open_source([str(tmp_path / "dump.0")], manifest=None, boundary_types="3")
+    assert not any(r.contacts_path for r in src.refs)
     with pytest.raises(InputError, match="no contacts for this snapshot"):
         open_source([str(tmp_path / "dump.0")], manifest=None, boundary_types="3",
                     require_contacts=True)

@@ -1,20 +1,8 @@
 """Additive sums of one snapshot on a grid (thesis Ch. 3): the reducible core of the engine.
 
-For each species nu and cell, :func:`snapshot_sums` returns the kernel sums
-
-======================  ========================================================  =========
-component               sum                                                        Eq.
-======================  ========================================================  =========
-``mass``                sum_i m_i psi_i                                            3.13
-``volume``              sum_i (pi/6) d_i^3 psi_i                                   (nu)
-``number``              sum_i psi_i
-``contacts``            sum_i z_i psi_i (z_i: contacts of i, boundary included)
-``momentum``            sum_i m_i v_i psi_i                                        3.19
-``momentum_flux``       sum_i m_i v_i (x) v_i psi_i                                3.40
-``contact_stress``      sum_i sum_j f_ij (x) b_ij chi_ij                           3.37
-``drag``                sum_{i in nu} sum_{j in eta != nu} f_ij psi(r - c_ij)      3.33
-``traction``            sum_{i in nu} sum_{j in boundary} f_ij psi(r - c_ij)       (IFD)
-======================  ========================================================  =========
+For each species nu and cell, :func:`snapshot_sums` returns the kernel sums declared in
+:data:`granular_cg.cg.layout.SUMS` (mass, volume, number, contacts, momentum, momentum flux,
+contact stress, drag, traction), in the slots that layout gives them.
 
 Sums are plain additions over particles and contacts, so snapshots can be processed anywhere
 (other processes, a Dask cluster) and reduced by adding arrays. Contact geometry follows
@@ -41,16 +29,9 @@ from granular_cg.cg.deposit import (
 )
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
+from granular_cg.cg.layout import LAYOUT, SumsLayout
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
-
-MASS, VOLUME, NUMBER, CONTACTS = 0, 1, 2, 3
-MOMENTUM = slice(4, 7)
-MOMENTUM_FLUX = slice(7, 16)
-CONTACT_STRESS = slice(16, 25)
-DRAG = slice(25, 28)
-TRACTION = slice(28, 31)
-NCOMP = 31
 
 
 @dataclass(frozen=True)
@@ -62,19 +43,25 @@ class Setup:
     type_map: TypeMap
     values: str = "point"  # "point" (cell midpoints) or "cell" (exact cell averages)
     averaging: str = "exact"  # "exact" marginals or MercuryCG's "kernel1d"
+    layout: SumsLayout = LAYOUT  # the slots of the sums
 
     @property
     def n_species(self) -> int:
         return len(self.type_map.species)
 
     def empty(self) -> np.ndarray:
-        return np.zeros((self.n_species, *self.grid.n, NCOMP))
+        return np.zeros((self.n_species, *self.grid.n, self.layout.ncomp))
+
+    @property
+    def contact_offsets(self) -> tuple[int, int, int]:
+        """Slots of the contact stress (branch), drag and traction (contact point)."""
+        return tuple(self.layout.start(n) for n in ("contact_stress", "drag", "traction"))
 
 
 def snapshot_sums(snap: Snapshot, setup: Setup, out: np.ndarray | None = None) -> np.ndarray:
     """Add the kernel sums of one snapshot to ``out`` (a new zero array if None) and return it.
 
-    ``out`` has shape (n_species, nx, ny, nz, NCOMP); averaged axes have length one and are
+    ``out`` has shape (n_species, nx, ny, nz, ncomp); averaged axes have length one and are
     not yet divided by their extent (see :func:`granular_cg.cg.fields.derive`).
     """
     sums = setup.empty() if out is None else out
@@ -82,15 +69,7 @@ def snapshot_sums(snap: Snapshot, setup: Setup, out: np.ndarray | None = None) -
     ncontact = np.zeros(len(snap), dtype=np.float64)
     if snap.contacts is not None and len(snap.contacts):
         _contacts(snap, spec, setup, sums, ncontact)
-    vals = np.empty((len(snap), 16))
-    m = snap.mass
-    vals[:, MASS] = m
-    vals[:, VOLUME] = (4.0 / 3.0) * np.pi * snap.radius ** 3
-    vals[:, NUMBER] = 1.0
-    vals[:, CONTACTS] = ncontact
-    vals[:, MOMENTUM] = m[:, None] * snap.v
-    vals[:, MOMENTUM_FLUX] = (m[:, None, None] * snap.v[:, :, None] * snap.v[:, None, :]
-                              ).reshape(-1, 9)
+    vals = setup.layout.particle_values(snap, ncontact)
     _deposit(snap.x, None, spec, vals, 0, sums, setup, snap)
     return sums
 
@@ -130,13 +109,13 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
         contacts_1d(snap.x[i], xj, cpt, nrm, f, li, lj, si, sj, _line_view(sums, a), a, g.lo[a],
                     float(g.h[a]), g.n[a], g.period[a], g.period[a] > 0,
                     setup.kernel.kid_for(setup.averaging), setup.kernel.cutoff,
-                    setup.values == "cell", CONTACT_STRESS.start, DRAG.start, TRACTION.start)
+                    setup.values == "cell", *setup.contact_offsets)
         return
     contacts_nd(cpt, nrm, f, li, lj, si, sj, sums, np.array(g.resolved),
                 np.array(g.lo, float), g.h.astype(float), np.array(g.n, np.int64),
                 np.array(g.period, float), np.array([p > 0 for p in g.period]),
                 setup.kernel.kid, setup.kernel.cutoff, GL_NODES, GL_WEIGHTS,
-                CONTACT_STRESS.start, DRAG.start, TRACTION.start)
+                *setup.contact_offsets)
 
 
 def _index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:
@@ -189,7 +168,7 @@ def _deposit(pos: np.ndarray, seg: np.ndarray | None, spec: np.ndarray, vals: np
 
 
 def _line_view(sums: np.ndarray, axis: int) -> np.ndarray:
-    """(n_species, n, NCOMP) view of sums whose only resolved axis is ``axis``."""
-    view = sums.reshape(sums.shape[0], sums.shape[1 + axis], NCOMP)
+    """(n_species, n, ncomp) view of sums whose only resolved axis is ``axis``."""
+    view = sums.reshape(sums.shape[0], sums.shape[1 + axis], sums.shape[-1])
     assert np.shares_memory(view, sums)
     return view

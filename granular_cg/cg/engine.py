@@ -30,6 +30,7 @@ from granular_cg.cg.accumulate import Setup, snapshot_sums
 from granular_cg.cg.fields import derive
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
+from granular_cg.cg.layout import LAYOUT, SumsLayout
 from granular_cg.cg.timeavg import TimeSpec, frame_times, weight_matrix
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
@@ -57,6 +58,9 @@ class CoarseGrain:
     #: several kernel widths in one pass (Sec. 3.3.2: locating the plateau in w); the
     #: output then has a dimension ``w``
     widths: Sequence[float] | None = None
+    #: the additive sums (granular_cg.cg.layout): a layout with more particle sums gives
+    #: more fields
+    layout: SumsLayout = LAYOUT
 
     @property
     def kernels(self) -> list[Kernel]:
@@ -78,7 +82,8 @@ class CoarseGrain:
         return grid
 
     def setup(self, grid: Grid, type_map: TypeMap, kernel: Kernel | None = None) -> Setup:
-        return Setup(grid, kernel or self.kernel, type_map, self.values, self.averaging)
+        return Setup(grid, kernel or self.kernel, type_map, self.values, self.averaging,
+                     self.layout)
 
     def attrs(self, setup: Setup) -> dict[str, Any]:
         g = setup.grid
@@ -91,9 +96,7 @@ class CoarseGrain:
             "kernel": self.kernel.name,
             "w": [k.w for k in self.kernels] if self.widths else self.kernel.w,
             "cutoff": [k.cutoff for k in self.kernels] if self.widths else self.kernel.cutoff,
-            "kernel_convention": {"lucy": "w = cutoff/2 (thesis); MercuryCG's -w is the "
-                                  "cutoff", "gauss": "w = standard deviation, cut at 3w, "
-                                  "renormalised", "heaviside": "w = radius"}[self.kernel.name],
+            "kernel_convention": self.kernel.family.convention,
             "stattype": g.stattype, "grid_values": self.values,
             "averaged_axes": ("exact marginal of the 3D kernel" if self.averaging == "exact"
                               else "1D kernel in the resolved coordinate (MercuryCG)"),
@@ -128,8 +131,8 @@ class Plan:
         """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan)."""
         g, labels, grav = self.setup.grid, self.setup.type_map.labels, self.cg.gravity
         if not self.cg.widths:
-            return derive(sums[0], g, labels, grav)
-        parts = [derive(s, g, labels, grav) for s in sums]
+            return derive(sums[0], g, labels, grav, self.setup.layout)
+        parts = [derive(s, g, labels, grav, self.setup.layout) for s in sums]
         ds = xr.concat(parts, dim="w", data_vars="all", coords="minimal", join="override",
                        compat="override")
         return ds.assign_coords(

@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from granular_cg.cg import accumulate as A
 from granular_cg.cg.grid import Grid
+from granular_cg.cg.layout import LAYOUT, SumsLayout
 
 TENSOR = ("i", "j")
 
@@ -59,18 +59,28 @@ ATTRS: dict[str, dict[str, str]] = {
 }
 
 
+def _layout_attrs(layout: SumsLayout, name: str) -> dict[str, str]:
+    """Attributes of an additive field declared only in the layout."""
+    sm = next(s for s in layout.sums if s.field == name)
+    return {"long_name": name.replace("_", " "), "definition": sm.definition,
+            **({"equation": sm.equation} if sm.equation else {})}
+
+
+def _shape(size: int) -> tuple[int, ...]:
+    return {1: (), 3: (3,), 9: (3, 3)}[size]
+
+
 def derive(sums: np.ndarray, grid: Grid, labels: list[str],
-           gravity: np.ndarray | None = None) -> xr.Dataset:
-    """Fields of one frame from its (averaged) sums of shape (n_species, nx, ny, nz, NCOMP)."""
+           gravity: np.ndarray | None = None, layout: SumsLayout = LAYOUT) -> xr.Dataset:
+    """Fields of one frame from its (averaged) sums of shape (n_species, nx, ny, nz, ncomp):
+    the additive fields of the layout, then the derived ones."""
     s = sums / grid.averaged_extent
     s = np.concatenate([s.sum(axis=0, keepdims=True), s], axis=0)  # bulk first
     keep = tuple(slice(None) if r else 0 for r in grid.resolved)
     s = s[(slice(None), *keep)]  # drop averaged axes: (species, *resolved, NCOMP)
-    vec = lambda sl: s[..., sl]  # noqa: E731
-    ten = lambda sl: s[..., sl].reshape(*s.shape[:-1], 3, 3)  # noqa: E731
-    rho = s[..., A.MASS]
-    p = vec(A.MOMENTUM)
-    flux = ten(A.MOMENTUM_FLUX)
+    additive = {sm.field: s[..., layout[sm.name]].reshape(*s.shape[:-1], *_shape(sm.size))
+                for sm in layout.sums if sm.field is not None}
+    rho, p, flux = additive["density"], additive["momentum_density"], additive["momentum_flux"]
     with np.errstate(invalid="ignore", divide="ignore"):
         has = rho > 0
         u = np.where(has[..., None], p / np.where(has, rho, 1.0)[..., None], np.nan)
@@ -79,15 +89,12 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
                               / np.where(has, rho, 1.0)[..., None, None], 0.0)
         temp = np.where(has, np.trace(kin, axis1=-2, axis2=-1) / (3.0 * np.where(has, rho, 1)),
                         np.nan)
-        num = s[..., A.NUMBER]
-        coord = np.where(num > 0, s[..., A.CONTACTS] / np.where(num > 0, num, 1.0), np.nan)
-    con = ten(A.CONTACT_STRESS)
-    stress = kin + con
+        num = s[..., layout.index("number")]
+        coord = np.where(num > 0, s[..., layout.index("contacts")] / np.where(num > 0, num, 1.0),
+                         np.nan)
+    stress = kin + additive["contact_stress"]
     data = {
-        "density": rho, "volume_fraction": s[..., A.VOLUME], "number_density": s[..., A.NUMBER],
-        "momentum_density": p, "momentum_flux": flux, "velocity": u,
-        "kinetic_stress": kin, "contact_stress": con, "stress": stress,
-        "drag": vec(A.DRAG), "boundary_traction": vec(A.TRACTION),
+        **additive, "velocity": u, "kinetic_stress": kin, "stress": stress,
         "granular_temperature": temp, "pressure": np.trace(stress, axis1=-2, axis2=-1) / 3.0,
         "coordination_number": coord,
     }
@@ -98,7 +105,7 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
     for name, arr in data.items():
         extra = arr.ndim - len(space)
         dims = (*space, *(("i",) if extra == 1 else TENSOR[:extra]))
-        variables[name] = (dims, arr, ATTRS[name])
+        variables[name] = (dims, arr, ATTRS.get(name) or _layout_attrs(layout, name))
     coords = {"species": ["bulk", *labels], "i": list("xyz"), "j": list("xyz")}
     for name, mid in grid.coords().items():
         coords[name] = (name, mid, {"long_name": f"{name} (chute frame, cell midpoint)",

@@ -19,8 +19,13 @@ averaged directions the engine needs the marginal of the 3D kernel over ``m`` ax
   exact branch-line integrals along one resolved axis.
 
 All marginals are closed forms (polynomials, erf, a logarithm for Lucy's psi2): no tabulation.
-Kernel ids 3-5 are the one-dimensional kernels of MercuryCG (a 1D Lucy/Gauss/Heaviside in the
-resolved coordinate) offered for comparison via ``averaging="kernel1d"``.
+Each family also has MercuryCG's one-dimensional kernel (a 1D Lucy/Gauss/Heaviside in the
+resolved coordinate), offered for comparison via ``averaging="kernel1d"``.
+
+:data:`FAMILIES` is the one table of kernels: name, the ids of its 3D kernel and of its 1D
+kernel (the ids the compiled functions branch on), the cutoff per unit width and the width
+convention written into every fields file. Adding a kernel is one entry there plus one
+branch per compiled function; an id no branch knows raises instead of falling through.
 """
 
 from __future__ import annotations
@@ -28,13 +33,41 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 from numba import njit
 
 LUCY, GAUSS, HEAVISIDE, LUCY1D, GAUSS1D, HEAVISIDE1D = 0, 1, 2, 3, 4, 5
-NAMES = {"lucy": LUCY, "gauss": GAUSS, "heaviside": HEAVISIDE}
 SQRT2 = math.sqrt(2.0)
 SQRTPI = math.sqrt(math.pi)
+
+
+@dataclass(frozen=True)
+class KernelFamily:
+    """One row of the kernel table."""
+
+    name: str
+    kid: int  # the 3D kernel and its exact marginals
+    kid_1d: int  # MercuryCG's 1D kernel in the resolved coordinate
+    cutoff_per_w: float  # cutoff = cutoff_per_w * w
+    convention: str  # what --w means, for the fields file's attributes
+
+
+FAMILIES: dict[str, KernelFamily] = {f.name: f for f in (
+    KernelFamily("lucy", LUCY, LUCY1D, 2.0,
+                 "w = cutoff/2 (thesis); MercuryCG's -w is the cutoff"),
+    KernelFamily("gauss", GAUSS, GAUSS1D, 3.0,
+                 "w = standard deviation, cut at 3w, renormalised"),
+    KernelFamily("heaviside", HEAVISIDE, HEAVISIDE1D, 1.0, "w = radius"),
+)}
+AVERAGING = ("exact", "kernel1d")
+
+
+def family(name: str) -> KernelFamily:
+    """The table row of kernel ``name``; ValueError naming the known kernels otherwise."""
+    try:
+        return FAMILIES[name.lower()]
+    except KeyError:
+        raise ValueError(f"unknown kernel {name!r}; expected one of {sorted(FAMILIES)}"
+                         ) from None
 
 
 @dataclass(frozen=True)
@@ -51,37 +84,32 @@ class Kernel:
 
     @classmethod
     def make(cls, name: str, w: float | None = None, cutoff: float | None = None) -> Kernel:
-        name = name.lower()
-        if name not in NAMES:
-            raise ValueError(f"unknown kernel {name!r}; expected one of {sorted(NAMES)}")
-        factor = {"lucy": 2.0, "gauss": 3.0, "heaviside": 1.0}[name]
+        fam = family(name)
+        factor = fam.cutoff_per_w
         if w is None and cutoff is None:
             raise ValueError("give the kernel width w or its cutoff")
         if w is not None and cutoff is not None and not math.isclose(cutoff, factor * w):
-            raise ValueError(f"{name}: w={w} and cutoff={cutoff} disagree (cutoff = {factor} w)")
+            raise ValueError(f"{fam.name}: w={w} and cutoff={cutoff} disagree "
+                             f"(cutoff = {factor} w)")
         w = float(w) if w is not None else float(cutoff) / factor
         if not w > 0:
             raise ValueError(f"kernel width must be positive, got {w}")
-        return cls(name, w, factor * w)
+        return cls(fam.name, w, factor * w)
+
+    @property
+    def family(self) -> KernelFamily:
+        return FAMILIES[self.name]
 
     @property
     def kid(self) -> int:
-        return NAMES[self.name]
+        return self.family.kid
 
     def kid_for(self, averaging: str) -> int:
-        """Kernel id used for the 1-resolved-axis marginal under an averaging convention."""
-        return self.kid + 3 if averaging == "kernel1d" else self.kid
-
-    # vectorised Python views, for tests and plots
-    def psi3(self, r: np.ndarray) -> np.ndarray:
-        return np.vectorize(lambda x: psi3(x, self.kid, self.cutoff))(np.asarray(r, float))
-
-    def psi2(self, rho: np.ndarray) -> np.ndarray:
-        return np.vectorize(lambda x: psi2(x, self.kid, self.cutoff))(np.asarray(rho, float))
-
-    def psi1(self, z: np.ndarray, averaging: str = "exact") -> np.ndarray:
-        k = self.kid_for(averaging)
-        return np.vectorize(lambda x: psi1(x, k, self.cutoff))(np.asarray(z, float))
+        """Kernel id for one resolved axis under an averaging convention (exact marginal of
+        the 3D kernel, or MercuryCG's 1D kernel)."""
+        if averaging not in AVERAGING:
+            raise ValueError(f"unknown averaging {averaging!r}; expected one of {AVERAGING}")
+        return self.family.kid_1d if averaging == "kernel1d" else self.family.kid
 
 
 @njit(cache=True)
@@ -103,7 +131,9 @@ def psi3(r: float, kid: int, R: float) -> float:
     if kid == GAUSS:
         w = R / 3.0
         return _gauss_norm(R) * math.exp(-r * r / (2.0 * w * w))
-    return 3.0 / (4.0 * math.pi * R ** 3)
+    if kid == HEAVISIDE:
+        return 3.0 / (4.0 * math.pi * R ** 3)
+    raise ValueError("psi3: unknown kernel id")
 
 
 @njit(cache=True)
@@ -126,7 +156,9 @@ def psi2(rho: float, kid: int, R: float) -> float:
         w = R / 3.0
         return (2.0 * _gauss_norm(R) * math.exp(-rho * rho / (2.0 * w * w))
                 * SQRTPI / SQRT2 * w * math.erf(Y / (SQRT2 * w)))
-    return 3.0 / (4.0 * math.pi * R ** 3) * 2.0 * Y
+    if kid == HEAVISIDE:
+        return 3.0 / (4.0 * math.pi * R ** 3) * 2.0 * Y
+    raise ValueError("psi2: unknown kernel id")
 
 
 @njit(cache=True)
@@ -149,7 +181,9 @@ def psi1(z: float, kid: int, R: float) -> float:
     if kid == GAUSS1D:
         w = R / 3.0
         return math.exp(-z * z / (2 * w * w)) / (SQRT2 * SQRTPI * w * math.erf(3.0 / SQRT2))
-    return 0.5 / R
+    if kid == HEAVISIDE1D:
+        return 0.5 / R
+    raise ValueError("psi1: unknown kernel id")
 
 
 @njit(cache=True)
@@ -171,7 +205,9 @@ def _q1(z: float, kid: int, R: float) -> float:
     if kid == GAUSS1D:
         w = R / 3.0
         return 0.5 * math.erf(z / (SQRT2 * w)) / math.erf(3.0 / SQRT2)
-    return 0.5 * a
+    if kid == HEAVISIDE1D:
+        return 0.5 * a
+    raise ValueError("cdf1 (_q1): unknown kernel id")
 
 
 @njit(cache=True)
@@ -198,7 +234,9 @@ def _r1(z: float, kid: int, R: float) -> float:
         s = SQRT2 * w
         ierf = z * math.erf(z / s) + s / SQRTPI * (math.exp(-(z / s) ** 2) - 1.0)
         return 0.5 * ierf / math.erf(3.0 / SQRT2)
-    return 0.25 * z * a
+    if kid == HEAVISIDE1D:
+        return 0.25 * z * a
+    raise ValueError("icdf1 (_r1): unknown kernel id")
 
 
 @njit(cache=True)

@@ -8,8 +8,18 @@ import time as _time
 
 import click
 
+from granular_cg.cg.kernels import AVERAGING, FAMILIES
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.errors import GranflowError, InputError
+from granular_cg.io import formats
+
+
+def reader_option_flags(func):
+    """The reader options of every registered format, as click options."""
+    for opt in reversed(formats.reader_options()):
+        func = click.option(opt.flag, opt.name, default=opt.default, metavar=opt.metavar,
+                            help=opt.help, show_default=opt.default is not None)(func)
+    return func
 
 
 def _range(name: str):
@@ -33,21 +43,10 @@ def _range(name: str):
               "'small:1+3,large:2' (default: from the manifest).")
 @click.option("--boundary-types", default=None, metavar="TYPES|none",
               help="Atom types of the boundary (frozen base), or 'none'.")
-@click.option("--format", "fmt", type=click.Choice(["auto", "lammps", "mercury", "mdanalysis"]),
-              default="auto", help="Input format (auto: by file extension).")
-@click.option("--topology", default=None, help="MDAnalysis: topology file for the trajectory.")
-@click.option("--mda-format", default=None, help="MDAnalysis: force the trajectory format.")
-@click.option("--radius", "radius_opt", default=None, metavar="R|TYPE:R,...",
-              help="MDAnalysis: particle radius, one value or per atom type.")
-@click.option("--mass", "mass_opt", default=None, metavar="M|TYPE:M,...",
-              help="MDAnalysis: particle mass, one value or per atom type.")
-@click.option("--density", "density_opt", default=None, metavar="RHO|TYPE:RHO,...",
-              help="MDAnalysis/MercuryDPM: intrinsic density (mass from radius).")
-@click.option("--restart", default="auto", metavar="PATH|auto",
-              help="MercuryDPM: the .restart file with species and domain.")
-@click.option("--periodic", default=None, metavar="AXES",
-              help="MDAnalysis: periodic axes, e.g. 'xy' (default: manifest, else xyz).")
-@click.option("--kernel", type=click.Choice(["lucy", "gauss", "heaviside"]), default="lucy",
+@click.option("--format", "fmt", type=click.Choice(["auto", *formats.names()]),
+              default="auto", help="Input format (auto: detected from the first file).")
+@reader_option_flags
+@click.option("--kernel", type=click.Choice(list(FAMILIES)), default="lucy",
               help="Spatial kernel.")
 @click.option("--w", "w", default=None, metavar="W[,W...]",
               help="Kernel width (lucy: cutoff/2, gauss: standard deviation, heaviside: "
@@ -68,7 +67,7 @@ def _range(name: str):
 @click.option("--values", type=click.Choice(["point", "cell"]), default="point",
               help="Grid values at cell midpoints (MercuryCG) or exact cell averages "
               "(one resolved axis).")
-@click.option("--averaging", type=click.Choice(["exact", "kernel1d"]), default="exact",
+@click.option("--averaging", type=click.Choice(list(AVERAGING)), default="exact",
               help="Averaged axes: exact marginal of the 3D kernel, or MercuryCG's 1D kernel.")
 @click.option("--tmin", type=float, default=None, help="Start of the averaging window.")
 @click.option("--tmax", type=float, default=None, help="End of the averaging window.")
@@ -88,10 +87,9 @@ def _range(name: str):
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
-                 boundary_types, fmt, topology, mda_format, radius_opt, mass_opt, density_opt,
-                 restart, periodic, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
+                 boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 gravity, jobs, dask_address, plot_path, as_json, quiet):
+                 gravity, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -131,9 +129,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          contact_columns=contact_columns,
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
-                         format=fmt, **_reader_options(fmt, files, topology, mda_format,
-                                                       radius_opt, mass_opt, density_opt,
-                                                       restart, periodic))
+                         format=fmt, **_reader_options(fmt, files, reader_opts))
     cg = CoarseGrain(kern, stattype.upper(), n=n, counts=(nx, ny, nz),
                      ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
                      time=tspec, gravity=gravity,
@@ -177,41 +173,12 @@ def _widths(text: str | None) -> list[float]:
     return widths
 
 
-def _per_type(text: str | None, what: str) -> float | dict[int, float] | None:
-    """'0.5' -> 0.5; '1:0.5,2:0.7' -> {1: 0.5, 2: 0.7}."""
-    if text is None:
-        return None
-    try:
-        if ":" not in text:
-            return float(text)
-        return {int(k): float(v) for k, v in (item.split(":") for item in text.split(","))}
-    except ValueError as exc:
-        raise GranflowError(f"--{what}: expected a number or TYPE:VALUE,..., got {text!r}"
-                            ) from exc
+def _reader_options(fmt: str, files: list[str], given: dict) -> dict:
+    """The reader options the input's format takes, only those given."""
+    from granular_cg.io.source import expand_paths
 
-
-def _reader_options(fmt: str, files: list[str], topology, mda_format, radius, mass, density,
-                    restart, periodic) -> dict:
-    """Options of the MercuryDPM and MDAnalysis readers, only when given."""
-    from granular_cg.io.stream import FORMATS, _detect_format, expand_paths
-
-    kind = fmt if fmt in FORMATS and fmt != "auto" else _detect_format(expand_paths(files))
-    opts: dict = {}
-    if kind == "mdanalysis":
-        opts = {"topology": topology, "mda_format": mda_format,
-                "radius": _per_type(radius, "radius"), "mass": _per_type(mass, "mass"),
-                "density": _per_type(density, "density"), "periodic": periodic}
-    elif kind == "mercury":
-        opts = {"restart": restart, "density": _per_type(density, "density")}
-    given = {k: v for k, v in opts.items() if v is not None and not (k == "restart" and
-                                                                       v == "auto")}
-    ignored = [n for n, v in (("--topology", topology), ("--mda-format", mda_format),
-                              ("--radius", radius), ("--mass", mass), ("--periodic", periodic))
-               if v is not None and kind != "mdanalysis"]
-    if ignored:
-        raise GranflowError(f"{', '.join(ignored)} apply to MDAnalysis trajectories only, "
-                            f"not to {kind} input")
-    return given
+    chosen = formats.get(fmt) if fmt != "auto" else formats.resolve(expand_paths(files))
+    return formats.select_options(chosen, given)
 
 
 def _dask_mapper(address: str | None):

@@ -40,7 +40,7 @@ _PEEK = 65536
 
 def expand_info_paths(args: Iterable[str]) -> list[str]:
     """Paths from arguments, ``@list`` files and ``-``; quoted globs expanded (natural order)."""
-    from granular_cg.io.stream import natural_key
+    from granular_cg.io.source import natural_key
 
     out: list[str] = []
     for p in expand_cli_paths(args):
@@ -59,9 +59,10 @@ def expand_info_paths(args: Iterable[str]) -> list[str]:
 
 
 def kind_of(path: str) -> str:
-    """``dump``, ``contacts``, ``manifest``, ``json``, ``netcdf``, ``mercury``, ``mdanalysis``."""
+    """``netcdf``, ``manifest``, ``json``, ``dump`` or ``contacts`` (LAMMPS), or the name of
+    another input format of the registry (``mercury``, ``mdanalysis``, ...)."""
+    from granular_cg.io import formats
     from granular_cg.io.lammps_dump import open_binary
-    from granular_cg.io.stream import MDANALYSIS_SUFFIXES
 
     with open(path, "rb") as f:
         magic = f.read(8)
@@ -72,20 +73,16 @@ def kind_of(path: str) -> str:
             head = f.read(_PEEK)
     except OSError as exc:
         raise InputError(f"cannot read the file ({exc})", path=path) from None
-    text = head.lstrip()
-    if text.startswith(b"ITEM:"):
-        return "contacts" if b"ITEM: ENTRIES" in head else "dump"
-    if text.startswith(b"{"):
+    if head.lstrip().startswith(b"{"):
         return "manifest" if _looks_like_manifest(path) else "json"
-    name = os.path.basename(path)
-    if any(name.endswith(s) or f"{s}." in name for s in (".data", ".fstat", ".restart")):
-        return "mercury"
-    if Path(path).suffix.lower() in MDANALYSIS_SUFFIXES:
-        return "mdanalysis"
-    raise InputError("not a file granflow reads: expected a LAMMPS/LIGGGHTS dump (ITEM: "
-                     "TIMESTEP ...), a contact dump, a manifest or result JSON, a NetCDF "
-                     "file, MercuryDPM .data/.fstat/.restart or an MDAnalysis trajectory",
-                     path=path)
+    fmt = formats.detect(path)
+    if fmt is not None and fmt.name == formats.DEFAULT:
+        return "contacts" if b"ITEM: ENTRIES" in head else "dump"
+    if fmt is not None:
+        return fmt.name
+    known = "; ".join(f"{f.name}: {f.summary}" for f in formats.registry().values())
+    raise InputError("not a file granflow reads: expected a manifest or result JSON, a "
+                     f"NetCDF file, or an input format ({known})", path=path)
 
 
 def _load_json(path: str) -> Any:

@@ -1,4 +1,4 @@
-"""Any trajectory MDAnalysis reads, as a :class:`~granular_cg.io.stream.SnapshotSource`.
+"""Any trajectory MDAnalysis reads, as a :class:`~granular_cg.io.source.SnapshotSource`.
 
 ::
 
@@ -24,13 +24,15 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
 from granular_cg.errors import InputError
 from granular_cg.io import manifest as mf
+from granular_cg.io.formats import DumpFormat, OpenRequest, ReaderOption, parse_per_type
 from granular_cg.io.snapshot import Snapshot
-from granular_cg.io.stream import SnapshotRef, SnapshotSource
+from granular_cg.io.source import SnapshotRef, SnapshotSource
 
 PerType = float | dict[int, float] | None
 
@@ -74,10 +76,10 @@ class MDAnalysisSource(SnapshotSource):
     format = "mdanalysis"
 
     def __init__(self, refs: list[SnapshotRef], *, universe_args: tuple, universe_kwargs: dict,
-                 options: dict, **kwargs) -> None:
+                 options: dict, universe=None, **kwargs) -> None:
         super().__init__(refs, **kwargs)
         self._args, self._kwargs, self.options = universe_args, universe_kwargs, options
-        self._universe = None
+        self._universe = universe
         self.type_names: dict[int, str] = {}
         self._static: dict[str, np.ndarray] | None = None
 
@@ -92,7 +94,7 @@ class MDAnalysisSource(SnapshotSource):
             self._universe = _universe(self._args, self._kwargs)
         return self._universe
 
-    def _static_arrays(self) -> dict[str, np.ndarray]:
+    def static_arrays(self) -> dict[str, np.ndarray]:
         """Ids, types, radii and masses (fixed for an MDAnalysis topology)."""
         if self._static is not None:
             return self._static
@@ -122,7 +124,7 @@ class MDAnalysisSource(SnapshotSource):
         return self._static
 
     def read(self, ref: SnapshotRef) -> Snapshot:
-        static = self._static_arrays()
+        static = self.static_arrays()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # MDAnalysis' dt guess: granflow sets times itself
             ts = self.universe.trajectory[int(ref.offset)]
@@ -165,14 +167,13 @@ def _universe(args: tuple, kwargs: dict):
                              path=str(args[0]) if args else None) from None
 
 
-def open_mdanalysis(files: Sequence[str], *, manifest: dict | None = None,
-                    manifest_path: str | None = None, dt: float | None = None,
-                    species_types: str | None = None, boundary_types: str | None = None,
-                    topology: str | None = None, mda_format: str | None = None,
-                    radius: PerType = None, mass: PerType = None, density: PerType = None,
+def open_mdanalysis(request: OpenRequest, *, topology: str | None = None,
+                    mda_format: str | None = None, radius: PerType = None,
+                    mass: PerType = None, density: PerType = None,
                     box_lo: Sequence[float] | None = None,
                     periodic: str | Sequence[bool] | None = None) -> MDAnalysisSource:
     """Open a trajectory with MDAnalysis (``mda_format`` forces its format, e.g. ``"TRR"``)."""
+    files, manifest, dt = request.files, request.manifest, request.dt
     args = (topology, *files) if topology else tuple(files)
     kwargs = {"format": mda_format} if mda_format else {}
     u = _universe(args, kwargs)
@@ -187,10 +188,44 @@ def open_mdanalysis(files: Sequence[str], *, manifest: dict | None = None,
                "box_lo": tuple(box_lo) if box_lo is not None else None,
                "periodic": _periodic(periodic, manifest)}
     source = MDAnalysisSource(refs, universe_args=args, universe_kwargs=kwargs, options=options,
-                              manifest=manifest, manifest_path=manifest_path,
-                              inputs=list(files))
-    source._universe = u
-    present = set(np.unique(source._static_arrays()["types"]).tolist())
-    source._type_map = mf.resolve_type_map(manifest, species_types, boundary_types, present,
-                                           manifest_path)
-    return source
+                              manifest=manifest, manifest_path=request.manifest_path,
+                              inputs=list(files), universe=u)
+    present = set(np.unique(source.static_arrays()["types"]).tolist())
+    return source.with_type_map(mf.resolve_type_map(
+        manifest, request.species_types, request.boundary_types, present,
+        request.manifest_path))
+
+
+#: file endings MDAnalysis reads that granflow hands to it
+SUFFIXES = (".xtc", ".trr", ".dcd", ".gro", ".pdb", ".xyz", ".nc", ".ncdf", ".h5md", ".tpr",
+            ".psf", ".crd", ".mol2", ".trz", ".lammpsdata")
+
+
+def can_open(path: str) -> bool:
+    """A trajectory MDAnalysis reads, by its file ending."""
+    return Path(path).suffix.lower() in SUFFIXES
+
+
+def _per_type_option(what: str):
+    return lambda text: parse_per_type(text, what)
+
+
+FORMAT = DumpFormat(
+    name="mdanalysis",
+    summary="any trajectory MDAnalysis reads (.xtc, .trr, .dcd, .h5md, LAMMPS data, ...)",
+    can_open=can_open,
+    open=open_mdanalysis,
+    options=(
+        ReaderOption("topology", "MDAnalysis: topology file for the trajectory."),
+        ReaderOption("mda_format", "MDAnalysis: force the trajectory format."),
+        ReaderOption("radius", "MDAnalysis: particle radius, one value or per atom type.",
+                     metavar="R|TYPE:R,...", parse=_per_type_option("radius")),
+        ReaderOption("mass", "MDAnalysis: particle mass, one value or per atom type.",
+                     metavar="M|TYPE:M,...", parse=_per_type_option("mass")),
+        ReaderOption("density", "MDAnalysis/MercuryDPM: intrinsic density (mass from radius).",
+                     metavar="RHO|TYPE:RHO,...", parse=_per_type_option("density")),
+        ReaderOption("periodic", "MDAnalysis: periodic axes, e.g. 'xy' (default: manifest, "
+                     "else xyz).", metavar="AXES"),
+    ),
+    priority=30,
+)

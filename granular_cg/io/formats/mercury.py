@@ -1,4 +1,4 @@
-"""MercuryDPM output as a :class:`~granular_cg.io.stream.SnapshotSource`.
+"""MercuryDPM output as a :class:`~granular_cg.io.source.SnapshotSource`.
 
 So that MercuryDPM users can coarse-grain with granflow, and granflow can be compared with
 MercuryCG on identical input. Files (``NAME.data`` or ``NAME.data.0000``, ``NAME.0001``...):
@@ -29,7 +29,6 @@ import mmap
 import os
 import re
 import warnings
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,9 +37,10 @@ import numpy as np
 
 from granular_cg.errors import InputError
 from granular_cg.io import manifest as mf
+from granular_cg.io.formats import DumpFormat, OpenRequest, ReaderOption, parse_per_type
 from granular_cg.io.lammps_dump import BlockReader, Header, is_gzip, parse_table
 from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
-from granular_cg.io.stream import SnapshotRef, SnapshotSource, expand_paths, natural_key
+from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths, natural_key
 
 DATA_COLUMNS = ["x", "y", "z", "vx", "vy", "vz", "radius", "q1", "q2", "q3",
                 "omx", "omy", "omz", "xi"]
@@ -369,14 +369,12 @@ def _resolve_ghosts(snap: Snapshot, c: np.ndarray, n: np.ndarray, delta: np.ndar
     return best
 
 
-def open_mercury(files: Sequence[str], *, contacts: str | None = "auto",
-                 manifest: dict | None = None, manifest_path: str | None = None,
-                 species_types: str | None = None, boundary_types: str | None = None,
-                 require_contacts: bool = False, restart: str | None = "auto",
+def open_mercury(request: OpenRequest, *, restart: str | None = "auto",
                  density: float | dict | None = None) -> MercurySource:
     """Open MercuryDPM ``.data`` files (``.fstat``/``.restart`` given: their ``.data``)."""
+    contacts = request.contacts
     data_files = []
-    for f in files:
+    for f in request.files:
         m = _KIND.search(f)
         if m is not None and m.group(1) != "data":
             sib = _sibling(f, "data")
@@ -419,22 +417,22 @@ def open_mercury(files: Sequence[str], *, contacts: str | None = "auto",
     if orphan:
         raise InputError(f"fstat block at time {orphan[0][4]:g} has no .data snapshot",
                          path=orphan[0][0], where=f"block {orphan[0][1]}")
-    if (blocks or require_contacts) and any(r.contacts_path is None for r in refs):
+    if (blocks or request.require_contacts) and any(r.contacts_path is None for r in refs):
         r = next(r for r in refs if r.contacts_path is None)
         raise InputError("no .fstat contacts for this snapshot", path=r.path,
                          where=f"snapshot {r.index} (time {r.time:g})")
-    source = MercurySource(refs, restart=info, density=density, manifest=manifest,
-                           manifest_path=manifest_path, inputs=data_files,
+    source = MercurySource(refs, restart=info, density=density, manifest=request.manifest,
+                           manifest_path=request.manifest_path, inputs=data_files,
                            contact_inputs=list(dict.fromkeys(fstat_files)))
-    source._type_map = _type_map(source, info, manifest, species_types, boundary_types)
-    return source
+    return source.with_type_map(_type_map(source, info, request))
 
 
-def _type_map(source: MercurySource, info: RestartInfo, manifest: dict | None,
-              species_types: str | None, boundary_types: str | None) -> TypeMap | None:
-    if species_types is not None or boundary_types is not None or manifest is not None:
-        present = {int(t) for t in np.unique(source.first().types)} if source.refs else set()
-        return mf.resolve_type_map(manifest, species_types, boundary_types, present)
+def _type_map(source: MercurySource, info: RestartInfo,
+              request: OpenRequest) -> TypeMap | None:
+    if (request.species_types is not None or request.boundary_types is not None
+            or request.manifest is not None):
+        return mf.resolve_type_map(request.manifest, request.species_types,
+                                   request.boundary_types, source.present_types())
     if info.path is None:
         return None  # boundary unknown: refuse until told
     n_species = max(1, len(info.densities))
@@ -442,3 +440,24 @@ def _type_map(source: MercurySource, info: RestartInfo, manifest: dict | None,
     density = {str(k + 1): rho for k, rho in enumerate(info.densities)}
     boundary = (BOUNDARY_TYPE,) if info.fixed.size else ()
     return TypeMap(species=species, boundary=boundary, intrinsic_density=density)
+
+
+def can_open(path: str) -> bool:
+    """MercuryDPM output by its name: ``NAME.data``, ``.fstat``, ``.restart`` (``.0001`` ...)."""
+    return _KIND.search(path) is not None
+
+
+FORMAT = DumpFormat(
+    name="mercury",
+    summary="MercuryDPM .data (particles), .fstat (contacts) and .restart (species, domain)",
+    can_open=can_open,
+    open=open_mercury,
+    options=(
+        ReaderOption("restart", "MercuryDPM: the .restart file with species and domain.",
+                     metavar="PATH|auto", default="auto"),
+        ReaderOption("density", "MDAnalysis/MercuryDPM: intrinsic density (mass from radius).",
+                     metavar="RHO|TYPE:RHO,...",
+                     parse=lambda text: parse_per_type(text, "density")),
+    ),
+    priority=20,
+)

@@ -1,0 +1,300 @@
+"""LAMMPS and LIGGGHTS text dumps (plain or ``.gz``) and their contact dumps.
+
+Particle dumps are ``dump custom`` files with any number of snapshots and any column order;
+contact dumps are ``dump local`` files matched by timestep (``contacts.<step>`` beside
+``dump.<step>`` by default), in any layout of :mod:`granular_cg.io.contacts`. The index is
+built by a byte search; a compiled row parser reads each snapshot (docs/formats.md).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+
+import numpy as np
+
+from granular_cg.errors import InputError
+from granular_cg.io import manifest as mf
+from granular_cg.io.contacts import (
+    ContactLayout,
+    check_contacts,
+    parse_contact_columns,
+    read_contacts,
+)
+from granular_cg.io.formats import DumpFormat, OpenRequest
+from granular_cg.io.lammps_dump import (
+    BlockReader,
+    Header,
+    open_binary,
+    parse_header,
+    parse_table,
+    scan_snapshots,
+)
+from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
+from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths
+
+POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
+VELOCITY = ("vx", "vy", "vz")
+
+
+class LammpsDumpSource(SnapshotSource):
+    """LAMMPS/LIGGGHTS text dumps with optional contact dumps (``dump local``).
+
+    Per-particle columns: ``id type``, positions (``x y z``, ``xu yu zu``, scaled ``xs ys zs``
+    or ``xsu ysu zsu``), ``vx vy vz``; ``radius`` or ``diameter`` (else per-type diameters
+    from the manifest); ``mass`` (else a ``density`` column, else per-type densities from
+    the manifest, with m = rho 4/3 pi a^3).
+    """
+
+    format = "lammps"
+
+    def __init__(self, refs: list[SnapshotRef], *, layout: ContactLayout | None = None,
+                 **kwargs) -> None:
+        super().__init__(refs, **kwargs)
+        self.layout = layout
+        self._diameter = mf.per_type_property(self.manifest, "diameter")
+        self._density = mf.per_type_property(self.manifest, "density")
+        self._particles = BlockReader()
+        self._contacts = BlockReader()
+
+    def read(self, ref: SnapshotRef) -> Snapshot:
+        block = self._particles.read(ref.path, ref.offset, ref.end)
+        header = parse_header(block, path=ref.path, index=ref.index)
+        snap = self._snapshot(block, header, ref)
+        self.check_types(snap)
+        if ref.contacts_path is not None:
+            snap.contacts = self._read_contacts(ref, snap)
+        return snap
+
+    def _snapshot(self, block: bytes, header: Header, ref: SnapshotRef) -> Snapshot:
+        where = f"snapshot {ref.index} (timestep {header.timestep})"
+        cols = header.columns
+        pos = next((s for s in POSITION_SETS if set(s) <= set(cols)), None)
+        missing = [c for c in ("id", "type") if c not in cols]
+        if pos is None:
+            missing.append("x y z (or xu yu zu, xs ys zs)")
+        missing += [c for c in VELOCITY if c not in cols]
+        size = "radius" if "radius" in cols else "diameter" if "diameter" in cols else None
+        if size is None and not self._diameter:
+            missing.append("radius or diameter (or per-type diameters in the manifest)")
+        massc = "mass" if "mass" in cols else "density" if "density" in cols else None
+        if massc is None and not self._density:
+            missing.append("mass or density (or per-type densities in the manifest)")
+        if missing:
+            raise InputError(f"missing column(s) {', '.join(missing)} in 'ITEM: ATOMS "
+                             f"{' '.join(cols)}'", path=ref.path, where=where)
+        names = ["id", "type", *pos, *VELOCITY]  # type: ignore[misc]
+        if size:
+            names.append(size)
+        if massc:
+            names.append(massc)
+        table = parse_table(block, header, {n: k for k, n in enumerate(names)},
+                            path=ref.path, index=ref.index)
+        ids = _integer_column(table[:, 0], "id", ref.path, where)
+        types = _integer_column(table[:, 1], "type", ref.path, where)
+        x = table[:, 2:5].copy()
+        if pos[0].startswith("xs"):  # scaled coordinates
+            x = header.box_lo + x * (header.box_hi - header.box_lo)
+        v = table[:, 5:8].copy()
+        k = 8
+        if size:
+            radius = table[:, k].copy()
+            if size == "diameter":
+                radius *= 0.5
+            k += 1
+        else:
+            radius = self._per_type(self._diameter, types, "diameter", ref.path, where) / 2
+        if massc == "mass":
+            mass = table[:, k].copy()
+        else:
+            rho = (table[:, k] if massc == "density"
+                   else self._per_type(self._density, types, "density", ref.path, where))
+            mass = rho * (4.0 / 3.0 * math.pi) * radius**3
+        _check_ids(ids, ref.path, where)
+        return Snapshot(timestep=header.timestep, time=_time(header, ref), box_lo=header.box_lo,
+                        box_hi=header.box_hi, periodic=header.periodic, ids=ids, types=types,
+                        x=x, v=v, radius=radius, mass=mass, contacts=None, source=ref.path,
+                        index=ref.index)
+
+    @staticmethod
+    def _per_type(table: dict[int, float], types: np.ndarray, what: str, path: str,
+                  where: str) -> np.ndarray:
+        lut = np.full(int(max([*table, int(types.max(initial=0))])) + 1, np.nan)
+        for t, value in table.items():
+            lut[t] = value
+        out = lut[types]
+        if np.isnan(out).any():
+            t = int(types[np.isnan(out)][0])
+            raise InputError(f"no {what} for atom type {t}: the dump has no {what} column and "
+                             f"the manifest gives none for this type", path=path, where=where)
+        return out
+
+    def _read_contacts(self, ref: SnapshotRef, snap: Snapshot) -> Contacts:
+        path = ref.contacts_path
+        assert path is not None
+        block = self._contacts.read(path, ref.contacts_offset, ref.contacts_end)
+        header, contacts = read_contacts(block, path=path, index=ref.contacts_index,
+                                         layout=self.layout)
+        where = f"snapshot {ref.contacts_index} (timestep {header.timestep})"
+        if header.timestep != snap.timestep:
+            raise InputError(f"contact snapshot has timestep {header.timestep}, expected "
+                             f"{snap.timestep}", path=path, where=where)
+        check_contacts(contacts, _present(snap.ids), path=path, where=where)
+        return contacts
+
+
+def _time(header: Header, ref: SnapshotRef) -> float:
+    return header.time if header.time is not None else ref.time
+
+
+def _integer_column(values: np.ndarray, name: str, path: str, where: str) -> np.ndarray:
+    out = values.astype(np.int64)
+    bad = np.flatnonzero(out != values)
+    if bad.size:
+        raise InputError(f"column '{name}' must hold integers; atom row {bad[0] + 1} holds "
+                         f"{values[bad[0]]!r}", path=path, where=where)
+    return out
+
+
+def _check_ids(ids: np.ndarray, path: str, where: str) -> None:
+    if ids.size == 0:
+        return
+    if ids.min() < 0:
+        raise InputError(f"negative particle id {int(ids.min())}", path=path, where=where)
+    if ids.max() <= 16 * ids.size + (1 << 20):
+        counts = np.bincount(ids)
+        dup = np.flatnonzero(counts > 1)
+    else:
+        u, c = np.unique(ids, return_counts=True)
+        dup = u[c > 1]
+    if dup.size:
+        raise InputError(f"particle id {int(dup[0])} appears more than once", path=path,
+                         where=where)
+
+
+def _present(ids: np.ndarray) -> np.ndarray:
+    present = np.zeros(int(ids.max(initial=-1)) + 1, dtype=bool)
+    present[ids] = True
+    return present
+
+
+# building the index
+
+
+def _contacts_beside(dump: str) -> str | None:
+    """``contacts.<step>`` beside ``dump.<step>`` (also with/without ``.gz``)."""
+    d, name = os.path.split(dump)
+    if "dump" not in name:
+        return None
+    base = name.replace("dump", "contacts", 1)
+    stem = base[:-3] if base.endswith(".gz") else base
+    for cand in (base, stem, stem + ".gz"):
+        full = os.path.join(d, cand)
+        if os.path.isfile(full):
+            return full
+    return None
+
+
+def _index_particles(files: list[str], dt: float | None) -> list[SnapshotRef]:
+    raw = [r for f in files for r in scan_snapshots(f)]
+    raw.sort(key=lambda r: r.timestep)  # stable: file order, then position, breaks ties
+    refs: list[SnapshotRef] = []
+    seen: dict[int, tuple[str, int]] = {}
+    for r in raw:
+        if r.timestep in seen:
+            p, i = seen[r.timestep]
+            warnings.warn(f"{r.path}: snapshot {r.index}: timestep {r.timestep} already read "
+                          f"from {p} snapshot {i}; skipping the repeat", stacklevel=3)
+            continue
+        seen[r.timestep] = (r.path, r.index)
+        if r.time is None and dt is None:
+            raise InputError("no ITEM: TIME in the dump and no time step known: pass --dt, or "
+                             "put manifest.json (with 'dt') beside the dumps", path=r.path,
+                             where=f"snapshot {r.index} (timestep {r.timestep})")
+        time = r.time if r.time is not None else r.timestep * dt  # type: ignore[operator]
+        refs.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, float(time), r.index))
+    return refs
+
+
+def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
+                     require: bool) -> list[SnapshotRef]:
+    table: dict[int, tuple[str, int, int, int]] = {}
+    for f in files:
+        for r in scan_snapshots(f):
+            if r.timestep not in table:
+                table[r.timestep] = (r.path, r.offset, r.end, r.index)
+    steps = {r.timestep for r in refs}
+    orphans = sorted(set(table) - steps)
+    if orphans:
+        path, _, _, index = table[orphans[0]]
+        raise InputError(f"contact snapshot with timestep {orphans[0]} has no particle "
+                         f"snapshot among the dumps read", path=path,
+                         where=f"snapshot {index} (timestep {orphans[0]})")
+    if table or require:
+        lacking = [r for r in refs if r.timestep not in table]
+        if lacking:
+            r = lacking[0]
+            hint = ("expected contacts.<step> beside dump.<step>" if auto
+                    else "no contact file of the pattern has this timestep")
+            raise InputError(f"no contacts for this snapshot ({hint}); pass --contacts "
+                             f"PATTERN, or --no-contacts to ignore contacts", path=r.path,
+                             where=f"snapshot {r.index} (timestep {r.timestep})")
+    out = []
+    for r in refs:
+        c = table.get(r.timestep)
+        if c is None:
+            out.append(r)
+        else:
+            out.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, r.time, r.index,
+                                   c[0], c[1], c[2], c[3]))
+    return out
+
+
+def can_open(path: str) -> bool:
+    """A LAMMPS/LIGGGHTS text dump (particles or contacts): it starts with ``ITEM:``."""
+    try:
+        with open_binary(path) as f:
+            return f.read(64).lstrip().startswith(b"ITEM:")
+    except OSError:
+        return False
+
+
+def open_lammps(request: OpenRequest) -> LammpsDumpSource:
+    """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md)."""
+    files, man, man_path = request.files, request.manifest, request.manifest_path
+    dt = request.dt if request.dt is not None else mf.manifest_dt(man)
+    refs = _index_particles(files, dt)
+    contacts = request.contacts
+    if contacts is None:
+        cfiles: list[str] = []
+    elif contacts == "auto":
+        cfiles = [c for c in (_contacts_beside(f) for f in files) if c is not None]
+        cfiles = list(dict.fromkeys(cfiles))
+    else:
+        cfiles = expand_paths([contacts], what="contact")
+    refs = _attach_contacts(refs, cfiles, auto=contacts == "auto",
+                            require=request.require_contacts)
+    spec = (request.contact_columns if request.contact_columns is not None
+            else mf.manifest_contact_columns(man))
+    source = LammpsDumpSource(refs, layout=parse_contact_columns(spec), manifest=man,
+                              manifest_path=man_path, inputs=files, contact_inputs=cfiles)
+    return source.with_type_map(_type_map(source, request))
+
+
+def _type_map(source: SnapshotSource, request: OpenRequest) -> TypeMap | None:
+    man = request.manifest
+    need_present = request.species_types is None and not (man and man.get("species"))
+    boundary_known = request.boundary_types is not None or (man is not None and "boundary" in man)
+    present = source.present_types() if need_present and boundary_known else set()
+    return mf.resolve_type_map(man, request.species_types, request.boundary_types, present,
+                               request.manifest_path)
+
+
+FORMAT = DumpFormat(
+    name="lammps",
+    summary="LAMMPS/LIGGGHTS text dumps (plain or .gz) with dump-local contact dumps",
+    can_open=can_open,
+    open=open_lammps,
+    priority=10,
+)

@@ -1,0 +1,172 @@
+"""What every reader returns: a :class:`SnapshotSource` over a picklable index of
+:class:`SnapshotRef` addresses, read one snapshot at a time.
+
+The base classes of the readers live here (the format modules of
+:mod:`granular_cg.io.formats` import them; nothing here imports a format), with the path
+helpers every reader shares and :class:`SourceLike`, what the engine needs of a source.
+"""
+
+from __future__ import annotations
+
+import copy
+import glob
+import os
+import re
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from granular_cg.errors import InputError
+from granular_cg.io import manifest as mf
+from granular_cg.io.snapshot import Snapshot, TypeMap
+
+
+@dataclass(frozen=True)
+class SnapshotRef:
+    """Cheap, picklable address of one snapshot (and of its contacts).
+
+    ``offset``/``end`` are byte offsets of the snapshot's ``ITEM: TIMESTEP`` and of the next
+    one in the (decompressed) stream; ``index`` is its position within its file. Readers of
+    other formats use ``offset`` for their own record number.
+    """
+
+    path: str
+    offset: int
+    end: int
+    timestep: int
+    time: float
+    index: int
+    contacts_path: str | None = None
+    contacts_offset: int = 0
+    contacts_end: int = 0
+    contacts_index: int = 0
+
+
+@runtime_checkable
+class SourceLike(Protocol):
+    """What the coarse-graining engine needs of a source of snapshots."""
+
+    refs: list[SnapshotRef]
+    manifest: dict | None
+
+    @property
+    def type_map(self) -> TypeMap: ...
+
+    @property
+    def gravity(self) -> tuple[float, float, float] | None: ...
+
+    def read(self, ref: SnapshotRef) -> Snapshot: ...
+
+    def first(self) -> Snapshot: ...
+
+    def __len__(self) -> int: ...
+
+
+def natural_key(path: str) -> list:
+    """Sort key ordering ``dump.2`` before ``dump.10`` (numbers compared as numbers)."""
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", path)]
+
+
+def expand_paths(paths: Sequence[str | os.PathLike] | str, *, what: str = "dump") -> list[str]:
+    """Expand glob patterns, drop duplicates, natural-sort; InputError if nothing matches."""
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    out: list[str] = []
+    for p in paths:
+        p = os.fspath(p)
+        if glob.has_magic(p):
+            hits = sorted(glob.glob(p), key=natural_key)
+            if not hits:
+                raise InputError(f"no {what} file matches the pattern", path=p)
+            out.extend(hits)
+        else:
+            if not os.path.isfile(p):
+                raise InputError(f"no such {what} file", path=p)
+            out.append(p)
+    seen: set[str] = set()
+    unique = [p for p in out if not (p in seen or seen.add(p))]
+    if len(unique) > 1 and all(glob.has_magic(os.fspath(p)) for p in paths):
+        unique.sort(key=natural_key)
+    return unique
+
+
+class SnapshotSource:
+    """Snapshots of one run, in time order, read one at a time.
+
+    Subclasses implement :meth:`read`. ``refs`` is the index, ``type_map`` tells species
+    and boundary (a constructor argument; ``None`` when the boundary is unknown, and then
+    :attr:`type_map` refuses), ``manifest`` is the run's manifest (or None).
+    """
+
+    format = "base"
+
+    def __init__(self, refs: list[SnapshotRef], *, manifest: dict | None = None,
+                 manifest_path: str | None = None, type_map: TypeMap | None = None,
+                 inputs: Sequence[str] = (), contact_inputs: Sequence[str] = ()) -> None:
+        self.refs = refs
+        self.manifest = manifest
+        self.manifest_path = manifest_path
+        self._type_map = type_map
+        self.inputs = list(inputs)
+        self.contact_inputs = list(contact_inputs)
+
+    def with_type_map(self, type_map: TypeMap | None) -> SnapshotSource:
+        """The same source with another type map (a shallow copy)."""
+        other = copy.copy(self)
+        other._type_map = type_map
+        return other
+
+    @property
+    def type_map(self) -> TypeMap:
+        """Species and boundary atom types; InputError when the boundary is unknown."""
+        if self._type_map is None:
+            raise InputError(mf.NO_BOUNDARY_HELP,
+                             path=self.inputs[0] if self.inputs else None)
+        return self._type_map
+
+    @property
+    def times(self) -> np.ndarray:
+        return np.array([r.time for r in self.refs], dtype=np.float64)
+
+    @property
+    def gravity(self) -> tuple[float, float, float] | None:
+        return mf.manifest_gravity(self.manifest)
+
+    def read(self, ref: SnapshotRef) -> Snapshot:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def first(self) -> Snapshot:
+        """The first snapshot (for box and grid defaults)."""
+        if not self.refs:
+            raise InputError("no snapshots", path=self.inputs[0] if self.inputs else None)
+        return self.read(self.refs[0])
+
+    def present_types(self) -> set[int]:
+        """Atom types present in the first snapshot (species default to them)."""
+        return {int(t) for t in np.unique(self.first().types)} if self.refs else set()
+
+    def __iter__(self) -> Iterator[Snapshot]:
+        for ref in self.refs:
+            yield self.read(ref)
+
+    def __len__(self) -> int:
+        return len(self.refs)
+
+    def check_types(self, snap: Snapshot) -> None:
+        """InputError when a particle's type is neither a species nor a boundary type."""
+        if self._type_map is None or len(snap) == 0:
+            return
+        known = {t for ts in self._type_map.species.values() for t in ts}
+        known |= set(self._type_map.boundary)
+        if snap.types.min() < 0:
+            raise InputError(f"negative atom type {int(snap.types.min())}", path=snap.source,
+                             where=snap.where())
+        types = np.flatnonzero(np.bincount(snap.types))
+        unknown = [int(t) for t in types if int(t) not in known]
+        if unknown:
+            raise InputError(f"atom type(s) {unknown} are neither species "
+                             f"{dict(self._type_map.species)} nor boundary types "
+                             f"{list(self._type_map.boundary)}: pass --species-types / "
+                             f"--boundary-types", path=snap.source, where=snap.where())
