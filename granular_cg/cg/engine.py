@@ -25,7 +25,6 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from granular_cg import __version__
 from granular_cg.cg.accumulate import Setup, snapshot_sums
 from granular_cg.cg.fields import derive
 from granular_cg.cg.grid import Grid
@@ -33,6 +32,7 @@ from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
 from granular_cg.cg.timeavg import TimeSpec, frame_times, weight_matrix
 from granular_cg.errors import InputError
+from granular_cg.io.output import provenance
 from granular_cg.io.snapshot import Snapshot, TypeMap
 
 DEFAULT_CELLS = {1: 100, 2: 50, 3: 20}
@@ -107,7 +107,6 @@ class CoarseGrain:
             "tmin": "none" if self.time.tmin is None else self.time.tmin,
             "tmax": "none" if self.time.tmax is None else self.time.tmax,
             "gravity": list(self.gravity) if self.gravity is not None else "unknown",
-            "granflow_version": __version__,
         }
 
 
@@ -282,7 +281,7 @@ def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike
                            attrs: dict[str, Any] | None = None,
                            mapper: Mapper | None = None) -> dict[str, Any]:
     """Coarse-grain into a NetCDF file, frame by frame (memory bounded); returns a summary."""
-    from granular_cg.io.netcdf import FrameWriter
+    from granular_cg.io.output import FrameWriter
 
     p = plan(source, cg)
     with FrameWriter(path) as writer:
@@ -301,7 +300,7 @@ def finish(ds: xr.Dataset, p: Plan, source: Any, attrs: dict[str, Any] | None) -
     """Time and species coordinates, and the global attributes."""
     ds = ds.assign_coords(time=ds.time.assign_attrs(long_name="time of the frame", units="t"))
     ds.attrs.update(p.cg.attrs(p.setup))
-    extra = dict(attrs or {})
+    extra = {**provenance(), **(attrs or {})}
     extra.setdefault("inputs", json.dumps(sorted({str(getattr(r, "path", ""))
                                                   for r in source.refs})))
     manifest = getattr(source, "manifest", None)

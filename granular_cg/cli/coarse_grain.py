@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 import time as _time
 
 import click
@@ -12,6 +11,7 @@ from granular_cg.cg.kernels import AVERAGING, FAMILIES
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.errors import GranflowError, InputError
 from granular_cg.io import formats
+from granular_cg.io.output import provenance
 
 
 def reader_option_flags(func):
@@ -134,9 +134,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                      ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
                      time=tspec, gravity=gravity,
                      widths=widths if len(widths) > 1 else None)
-    attrs = {"command_line": " ".join(["granflow", *sys.argv[1:]]),
-             "inputs": json.dumps(list(getattr(source, "inputs", files))),
-             "contact_inputs": json.dumps(getattr(source, "contact_inputs", []))}
+    attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
+                       contact_inputs=json.dumps(getattr(source, "contact_inputs", [])))
     mapper, client = _dask_mapper(dask_address)
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:

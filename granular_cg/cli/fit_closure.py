@@ -3,44 +3,13 @@
 from __future__ import annotations
 
 import csv
-import json
-import math
-import os
-import sys
 from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 
-from granular_cg import __version__
 from granular_cg.errors import InputError
-from granular_cg.io.atomic import atomic_path
-
-
-def _write_json(data: dict[str, Any], path: str | os.PathLike) -> None:
-    with atomic_path(path) as tmp, open(tmp, "w") as fh:
-        json.dump(_clean(data), fh, indent=2)
-        fh.write("\n")
-
-
-def _clean(obj: Any) -> Any:
-    """JSON-safe copy: numpy scalars to Python, NaN/inf to null."""
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
-def _command_line() -> str:
-    return " ".join(["granflow", *sys.argv[1:]])
+from granular_cg.io.output import provenance, write_json, write_netcdf
 
 
 def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
@@ -170,8 +139,8 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
         hstop = hstop + _read_hstop_table(hstop_csv)
     fit = fit_friction_law(flow, hstop, d=d, fixed=fixed)
     law = friction_report(fit, flow, hstop, list(fields), fixed)
-    law.extra.update({"granflow_version": __version__, "command_line": _command_line(),
-                      "h_stop_estimate": hstop_estimate, "arrest_froude": arrest_froude,
+    law.extra.update({**provenance(), "h_stop_estimate": hstop_estimate,
+                      "arrest_froude": arrest_froude,
                       "definitions": {"h": "mass hold-up / mass-weighted mean density",
                                       "F": "u / sqrt(g cos(theta) h)",
                                       "u": "mass flux / mass hold-up"}})
@@ -281,8 +250,7 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
     prof = steady_profile(ds, tmin, tmax)
     result = closure_report(ds, prof, z_base=z_base, vf_fraction=vf_fraction)
     result["selection"].update({"tmin": tmin, "tmax": tmax})
-    result.update({"inputs": {"fields": fields, "dumps": dumps},
-                   "granflow_version": __version__, "command_line": _command_line()})
+    result.update({"inputs": {"fields": fields, "dumps": dumps}, **provenance()})
     series = None
     if dumps:
         series = com_from_dumps(dumps, manifest, type_map_from_manifest(ds_manifest(ds)),
@@ -290,11 +258,9 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         result.update(com_report(series, labels, tmin, tmax))
         if com_output:
             out = series.copy()
-            out.attrs.update({"source": dumps, "granflow_version": __version__,
-                              "command_line": _command_line()})
-            with atomic_path(com_output) as tmp:
-                out.to_netcdf(tmp, format="NETCDF4")
-    _write_json(result, output)
+            out.attrs.update({"source": dumps, **provenance()})
+            write_netcdf(out, com_output)
+    write_json(result, output)
     if plot:
         from granular_cg.closures.plots import plot_segregation
 
@@ -339,21 +305,19 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
     points = collect_points(list(runs), tmin, tmax, z_base)
     fit = fit_exponent(points, method)
     ds = map_dataset(points, fit)
-    ds.attrs.update({"granflow_version": __version__, "command_line": _command_line(),
-                     "inputs": json.dumps(list(runs))})
+    ds.attrs.update({**provenance(), "inputs": list(runs)})
     report = {"a": fit.a, "uncertainty": {"a": fit.sigma}, "method": fit.method,
               "model": "D_com = D_max tanh((a ln s - ln r)/w)" if fit.method == "tanh"
               else "D_com = b_s ln s + b_r ln r, a = -b_s/b_r",
               "parameters": fit.parameters, "rms_residual": fit.rms,
               "points": [p.__dict__ for p in points], "inputs": list(runs),
-              "granflow_version": __version__, "command_line": _command_line()}
+              **provenance()}
     if Path(output).suffix == ".json":
-        _write_json(report, output)
+        write_json(report, output)
     else:
-        with atomic_path(output) as tmp:
-            ds.to_netcdf(tmp, format="NETCDF4")
+        write_netcdf(ds, output)
     if json_out:
-        _write_json(report, json_out)
+        write_json(report, json_out)
     if plot:
         from granular_cg.closures.plots import plot_map
 

@@ -126,7 +126,7 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
 
 def _write(ds, output: str, plot: str | None, plotter: str) -> None:
     """The NetCDF output, then the optional figure drawn by ``plots.<plotter>``."""
-    from granular_cg.continuum.output import write_netcdf
+    from granular_cg.io.output import write_netcdf
 
     write_netcdf(ds, output)
     if plot:
@@ -231,8 +231,9 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
     Example:
       granflow solve regimes --friction friction.json -o regimes.nc --plot regimes.png
     """
-    from granular_cg.continuum.output import finish, write_netcdf
+    from granular_cg.continuum.output import finish
     from granular_cg.continuum.regimes import plot_regimes, regime_dataset
+    from granular_cg.io.output import write_netcdf
 
     if not 0 < froude_min < froude_max:
         raise GranflowError(f"need 0 < --froude-min < --froude-max, got {froude_min}, "

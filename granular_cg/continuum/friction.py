@@ -113,16 +113,6 @@ def load_friction_law(path: str | os.PathLike) -> FrictionLaw:
 
 def save_friction_law(law: FrictionLaw, path: str | os.PathLike) -> None:
     """Write ``law`` as JSON atomically."""
-    from granular_cg.io.atomic import atomic_path
+    from granular_cg.io.output import write_json
 
-    with atomic_path(path) as tmp, open(tmp, "w") as fh:
-        json.dump(law.to_dict(), fh, indent=2, default=_json_default)
-        fh.write("\n")
-
-
-def _json_default(obj: Any) -> Any:
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"cannot serialise {type(obj).__name__}")
+    write_json(law.to_dict(), path)

@@ -29,15 +29,10 @@ from granular_cg.dem.manifest import (
 from granular_cg.dem.params import ChuteParams
 from granular_cg.dem.runner import run_engine
 from granular_cg.errors import EngineError, GranflowError, InputError
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.output import write_text
 
 DECK = "in.chute"
 _RESTART = re.compile(r"^restart\.(\d+)$")
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    with atomic_path(path) as tmp:
-        tmp.write_text(text)
 
 
 def latest_restart(directory: Path) -> tuple[Path, int] | None:
@@ -78,7 +73,7 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"
-    write_text_atomic(out / DECK, deck)
+    write_text(out / DECK, deck)
     write_manifest(out, manifest)
     return engine, manifest
 
@@ -162,7 +157,7 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     species = p.flowing_species()
     layout = chute_layout(p)
     deck = f"in.resume.{step}"
-    write_text_atomic(out / deck, engine.resume_deck(p, layout, species, restart.name, step))
+    write_text(out / deck, engine.resume_deck(p, layout, species, restart.name, step))
     manifest["parameters"] = p.to_dict()
     manifest["derived"]["steps"] = end_step
     manifest.setdefault("resumed", []).append(

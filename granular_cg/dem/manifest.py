@@ -12,7 +12,7 @@ from granular_cg.dem.context import base_type, cadence
 from granular_cg.dem.layout import BASE_DIAMETER, SETTLE_RESTITUTION, SLICE_DEPTH, Layout
 from granular_cg.dem.params import RHO_MEAN, ChuteParams, SpeciesSpec
 from granular_cg.errors import InputError
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.output import write_json
 
 MANIFEST = "manifest.json"
 
@@ -98,8 +98,7 @@ def build_manifest(p: ChuteParams, layout: Layout, species: list[SpeciesSpec], *
 def write_manifest(directory: Path, manifest: dict) -> Path:
     """Write ``manifest.json`` atomically."""
     target = Path(directory) / MANIFEST
-    with atomic_path(target) as tmp:
-        tmp.write_text(json.dumps(manifest, indent=2, sort_keys=False) + "\n")
+    write_json(manifest, target)
     return target
 
 

@@ -1,9 +1,15 @@
-"""NetCDF output of labelled fields: self-describing, compressed, written atomically."""
+"""Every file granflow writes goes through here: one NetCDF writer (one compression policy),
+one JSON writer, one attribute and JSON cleaner and one provenance record, all atomic (a
+temporary file renamed onto the target, so a failed command leaves nothing half-written).
+"""
 
 from __future__ import annotations
 
 import json
+import math
 import os
+import sys
+from datetime import UTC, datetime
 from typing import Any
 
 import numpy as np
@@ -11,41 +17,88 @@ import xarray as xr
 
 from granular_cg.io.atomic import atomic_path
 
+#: deflate level 1 with shuffle: nearly all of the size gain at a small fraction of the cost
+COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
 
-def _attr_value(value: Any) -> Any:
-    """NetCDF attributes hold numbers, strings and 1D numeric arrays; JSON-encode the rest."""
-    if value is None:
-        return "none"
-    if isinstance(value, bool):
+
+def command_line() -> str:
+    """The command as the user typed it (``granflow ...``)."""
+    return " ".join(["granflow", *sys.argv[1:]])
+
+
+def provenance(**extra: Any) -> dict[str, Any]:
+    """The provenance every output carries: granflow's version, the command line and a CF
+    ``history`` line with the UTC time; ``extra`` entries are added as they are."""
+    from granular_cg import __version__
+
+    now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return {"granflow_version": __version__, "command_line": command_line(),
+            "history": f"{now} {command_line()}", **extra}
+
+
+def jsonable(obj: Any) -> Any:
+    """A JSON-safe copy: numpy scalars and arrays to Python, NaN and infinities to null."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def attr_value(value: Any) -> Any:
+    """What NetCDF can store of an attribute: numbers, strings and 1D numeric arrays as they
+    are, booleans as 0/1, anything else JSON-encoded; None means no attribute."""
+    if isinstance(value, bool | np.bool_):
         return int(value)
-    if isinstance(value, (str, int, float, np.integer, np.floating)):
+    if isinstance(value, str | int | float | np.integer | np.floating):
         return value
-    if isinstance(value, (list, tuple, np.ndarray)):
+    if isinstance(value, list | tuple | np.ndarray):
         arr = np.asarray(value)
         if arr.ndim == 1 and arr.dtype.kind in "if" and arr.size:
             return arr
-    return json.dumps(value, default=str)
+    return json.dumps(jsonable(value), default=str)
 
 
-def clean_attrs(ds: xr.Dataset) -> xr.Dataset:
+def clean_attrs(attrs: dict[str, Any]) -> dict[str, Any]:
+    """Attributes NetCDF can store (see :func:`attr_value`; None entries dropped)."""
+    return {str(k): attr_value(v) for k, v in attrs.items() if v is not None}
+
+
+def clean_dataset(ds: xr.Dataset) -> xr.Dataset:
     """A copy of ``ds`` whose global and variable attributes NetCDF can store."""
     ds = ds.copy()
-    ds.attrs = {k: _attr_value(v) for k, v in ds.attrs.items()}
+    ds.attrs = clean_attrs(ds.attrs)
     for name in ds.variables:
-        ds[name].attrs = {k: _attr_value(v) for k, v in ds[name].attrs.items()}
+        ds[name].attrs = clean_attrs(ds[name].attrs)
     return ds
 
 
-def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, *, compress: bool = True) -> None:
-    """Write ``ds`` to ``path`` (NetCDF4, zlib) through a temporary file and a rename."""
-    ds = clean_attrs(ds)
-    encoding = {}
-    if compress:
-        for name, var in ds.data_vars.items():
-            if var.dtype.kind in "fiu":
-                encoding[name] = {"zlib": True, "complevel": 1, "shuffle": True}
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
+    """Write ``ds`` to ``path`` (NetCDF4, numeric variables compressed) atomically."""
+    ds = clean_dataset(ds)
+    encoding = {name: dict(COMPRESSION) for name, var in ds.data_vars.items()
+                if var.dtype.kind in "fiu"}
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+
+
+def write_json(data: Any, path: str | os.PathLike) -> None:
+    """Write ``data`` as indented JSON (numpy values converted, NaN as null) atomically."""
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
+        json.dump(jsonable(data), fh, indent=2)
+        fh.write("\n")
+
+
+def write_text(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` atomically."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
 
 
 class FrameWriter:
@@ -56,9 +109,8 @@ class FrameWriter:
     every frame has the same variables. The file appears at ``path`` only on success.
     """
 
-    def __init__(self, path: str | os.PathLike, *, compress: bool = True) -> None:
+    def __init__(self, path: str | os.PathLike) -> None:
         self.path = path
-        self.compress = compress
         self.nc = None
         self.dims: dict[str, int] = {}
         self.variables: list[str] = []
@@ -77,7 +129,7 @@ class FrameWriter:
     def start(self, template: xr.Dataset, n_frames: int) -> None:
         import netCDF4
 
-        template = clean_attrs(template)
+        template = clean_dataset(template)
         nc = netCDF4.Dataset(self.tmp, "w", format="NETCDF4")
         self.nc = nc
         for dim, size in template.sizes.items():
@@ -98,13 +150,12 @@ class FrameWriter:
             out = nc.createVariable(name, str, var.dims)
             out[:] = np.asarray(var.values, dtype=object)
         else:
-            zlib = self.compress and name not in var.dims
+            compression = COMPRESSION if name not in var.dims else {"zlib": False}
             # one frame per chunk: a frame is final once written, so nothing stays cached
             chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, var.shape,
                                                                      strict=True)]
                       if "time" in var.dims else None)
-            out = nc.createVariable(name, var.dtype, var.dims, zlib=zlib, complevel=1,
-                                    shuffle=True,
+            out = nc.createVariable(name, var.dtype, var.dims, **compression,
                                     chunksizes=chunks,
                                     fill_value=np.nan if var.dtype.kind == "f" else None)
             if "time" not in var.dims:

@@ -1,0 +1,65 @@
+"""One output module: provenance, attribute and JSON cleaning, compression, atomic writes."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import netCDF4
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from granular_cg import __version__
+from granular_cg.cli.main import cli
+from granular_cg.io import output
+
+
+def test_provenance_names_version_command_and_time(monkeypatch):
+    monkeypatch.setattr("sys.argv", ["granflow", "solve", "segregation"])
+    p = output.provenance(inputs="x")
+    assert p["granflow_version"] == __version__
+    assert p["command_line"] == "granflow solve segregation"
+    assert p["history"].endswith("Z granflow solve segregation") and p["inputs"] == "x"
+
+
+def test_attribute_cleaning_rules():
+    got = output.clean_attrs({"flag": True, "none": None, "n": 3, "x": 0.5, "s": "a",
+                              "v": [1.0, 2.0], "d": {"a": np.float64(1.5), "b": math.nan}})
+    assert "none" not in got and got["flag"] == 1 and got["n"] == 3 and got["s"] == "a"
+    assert np.array_equal(got["v"], [1.0, 2.0])
+    assert json.loads(got["d"]) == {"a": 1.5, "b": None}
+
+
+def test_json_writer_converts_numpy_and_nan(tmp_path):
+    path = tmp_path / "out.json"
+    output.write_json({"a": np.arange(3), "b": np.float32(2.5), "c": [math.inf]}, path)
+    assert json.loads(path.read_text()) == {"a": [0, 1, 2], "b": 2.5, "c": [None]}
+
+
+def test_netcdf_writer_compresses_and_leaves_nothing_on_failure(tmp_path):
+    ds = xr.Dataset({"f": ("z", np.zeros(1000)), "s": ("k", np.array(["a", "b"]))},
+                    attrs={"meta": {"k": 1}})
+    path = tmp_path / "out.nc"
+    output.write_netcdf(ds, path)
+    with netCDF4.Dataset(path) as nc:
+        assert nc["f"].filters()["zlib"] and nc["f"].filters()["shuffle"]
+        assert json.loads(nc.getncattr("meta")) == {"k": 1}
+    bad = tmp_path / "bad.nc"
+    with pytest.raises((TypeError, ValueError)):
+        output.write_netcdf(xr.Dataset({"o": ("k", np.array([object()]))}), bad)
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_solver_output_carries_cf_conventions_and_provenance(tmp_path, monkeypatch):
+    out = tmp_path / "seg.nc"
+    args = ["solve", "segregation", "--size-ratio", "1.4", "--nz", "20", "--nx", "20",
+            "-o", str(out)]
+    monkeypatch.setattr("sys.argv", ["granflow", *args])  # as the console script sets it
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 0, result.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8" and "conventions" not in ds.attrs
+        assert ds.attrs["granflow_version"] == __version__
+        assert "granflow solve segregation" in ds.attrs["history"]
