@@ -1,14 +1,13 @@
-"""Errors that granflow reports to users.
+"""Errors that granflow reports to users (plain exceptions: the library needs no CLI).
 
-Exit codes (documented in README): 0 success, 2 bad input, 1 internal error.
+Exit codes (documented in README): 0 success, 2 bad input, 1 internal or engine error. The
+command line maps these exceptions to their exit codes (:mod:`granular_cg.cli.main`).
 """
 
 from __future__ import annotations
 
-import click
 
-
-class GranflowError(click.ClickException):
+class GranflowError(Exception):
     """A problem with the user's input: files, parameters, data. Exit code 2.
 
     The message names the file, the snapshot or line, and what was expected.
@@ -20,6 +19,7 @@ class GranflowError(click.ClickException):
         parts = [p for p in (path, where) if p]
         prefix = ": ".join(parts)
         super().__init__(f"{prefix}: {message}" if prefix else message)
+        self.message = str(self)
         self.path = path
         self.where = where
 

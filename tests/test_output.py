@@ -63,3 +63,27 @@ def test_solver_output_carries_cf_conventions_and_provenance(tmp_path, monkeypat
         assert ds.attrs["Conventions"] == "CF-1.8" and "conventions" not in ds.attrs
         assert ds.attrs["granflow_version"] == __version__
         assert "granflow solve segregation" in ds.attrs["history"]
+
+
+def test_library_errors_are_plain_exceptions_and_need_no_cli():
+    import subprocess
+    import sys
+
+    import click
+
+    from granular_cg.errors import EngineError, GranflowError, InputError
+
+    assert not issubclass(GranflowError, click.ClickException)
+    assert InputError("x").exit_code == 2 and EngineError("x").exit_code == 1
+    code = ("import sys, granular_cg.cg.engine, granular_cg.io.stream, "
+            "granular_cg.closures.segregation_fit, granular_cg.continuum.segregation_solve, "
+            "granular_cg.dem.chute; print('click' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_cli_maps_library_errors_to_exit_codes(tmp_path):
+    missing = tmp_path / "nothing.*"
+    result = CliRunner().invoke(cli, ["coarse-grain", str(missing), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 2 and "no dump file matches the pattern" in result.output

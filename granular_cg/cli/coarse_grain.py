@@ -9,6 +9,7 @@ import click
 
 from granular_cg.cg.kernels import AVERAGING, FAMILIES
 from granular_cg.cli.inputs import expand_cli_paths
+from granular_cg.cli.main import Command
 from granular_cg.errors import GranflowError, InputError
 from granular_cg.io import formats
 from granular_cg.io.output import provenance
@@ -27,7 +28,7 @@ def _range(name: str):
                         metavar="MIN MAX", help=f"Grid range along {name} (default: the box).")
 
 
-@click.command("coarse-grain", context_settings={"show_default": True})
+@click.command("coarse-grain", cls=Command, context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="NetCDF file to write (written to a temporary file, then renamed).")

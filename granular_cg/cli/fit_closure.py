@@ -8,6 +8,7 @@ from typing import Any
 
 import click
 
+from granular_cg.cli.main import Group
 from granular_cg.errors import InputError
 from granular_cg.io.output import provenance, write_json, write_netcdf
 
@@ -45,7 +46,7 @@ def _read_hstop_table(path: str) -> list:
     return rows
 
 
-@click.group("fit-closure", context_settings={"help_option_names": ["-h", "--help"]})
+@click.group("fit-closure", cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
 def fit_closure() -> None:
     """Fit closure laws to the fields that 'granflow coarse-grain' writes.
 

@@ -27,6 +27,7 @@ import click
 import numpy as np
 
 from granular_cg.cli.inputs import expand_cli_paths
+from granular_cg.cli.main import Command
 from granular_cg.errors import InputError
 
 NETCDF_MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
@@ -457,7 +458,7 @@ def render(info: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-@click.command("info", context_settings={"show_default": True})
+@click.command("info", cls=Command, context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("--combined", is_flag=True,
               help="Describe the dumps (and contact dumps) of each directory together, as "

@@ -12,6 +12,40 @@ import importlib.util
 import click
 
 from granular_cg import __version__
+from granular_cg.errors import GranflowError
+
+
+class _Exit(click.ClickException):
+    """A granflow error as click reports it: 'Error: message' on stderr, its exit code."""
+
+    def __init__(self, error: GranflowError) -> None:
+        super().__init__(str(error))
+        self.exit_code = error.exit_code
+
+
+class Command(click.Command):
+    """A command whose granflow errors become their exit codes (2 bad input, 1 engine)."""
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except GranflowError as exc:
+            raise _Exit(exc) from exc
+
+
+class Group(click.Group):
+    """A group of :class:`Command` (and of groups like itself)."""
+
+    command_class = Command
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except GranflowError as exc:
+            raise _Exit(exc) from exc
+
+
+Group.group_class = Group
 
 #: command name -> "module:attribute" of its click command
 COMMANDS: dict[str, str] = {
@@ -23,7 +57,7 @@ COMMANDS: dict[str, str] = {
 }
 
 
-class LazyGroup(click.Group):
+class LazyGroup(Group):
     """A click group whose subcommands are imported on first use."""
 
     def list_commands(self, ctx: click.Context) -> list[str]:

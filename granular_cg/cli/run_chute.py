@@ -6,6 +6,7 @@ import sys
 
 import click
 
+from granular_cg.cli.main import Command
 from granular_cg.dem.params import ChuteParams
 
 
@@ -23,7 +24,7 @@ def _parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
     return out
 
 
-@click.command("run-chute", context_settings={"show_default": True})
+@click.command("run-chute", cls=Command, context_settings={"show_default": True})
 @click.option("--out", "out", required=True, type=click.Path(file_okay=False),
               help="Run directory: deck, manifest, dumps, restarts and log go here.")
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",

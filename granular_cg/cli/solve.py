@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 import numpy as np
 
+from granular_cg.cli.main import Group
 from granular_cg.errors import GranflowError
 
 GEOMETRY_OPTIONS = [
@@ -34,7 +35,7 @@ def _model(theta: float, friction: str | None):
     return ShallowModel(theta, law)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]},
+@click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]},
              short_help="Continuum solvers: segregation, shallow-layer flow, regimes.")
 def solve() -> None:
     """Continuum solvers: segregation (Ch. 4, 5), shallow-layer flow (Ch. 2) and regimes.
