@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Any
 
 import click
 
 from granular_cg.cli.main import Group
-from granular_cg.errors import InputError
-from granular_cg.io.output import provenance, write_json, write_netcdf
+from granular_cg.io.output import write_json, write_netcdf
 
 
 def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
@@ -24,26 +22,6 @@ def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
         if not sep:
             raise click.BadParameter(f"expected NAME=VALUE, got '{item}'", param_hint="--fix")
     return out
-
-
-def _read_hstop_table(path: str) -> list:
-    from granular_cg.closures.friction_fit import HStopPoint
-
-    rows = []
-    with open(path, newline="") as fh:
-        reader = csv.DictReader(fh)
-        if not reader.fieldnames or not {"theta", "h_stop"} <= set(reader.fieldnames):
-            raise InputError("expected a CSV header with columns 'theta' (degrees) and "
-                             "'h_stop'", path=path)
-        for line, row in enumerate(reader, start=2):
-            try:
-                rows.append(HStopPoint(float(row["theta"]), float(row["h_stop"]), path))
-            except (TypeError, ValueError) as exc:
-                raise InputError(f"expected numbers in 'theta' and 'h_stop' ({exc})",
-                                 path=path, where=f"line {line}") from exc
-    if not rows:
-        raise InputError("no h_stop rows", path=path)
-    return rows
 
 
 @click.group("fit-closure", cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
@@ -112,39 +90,14 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
     Example:
         granflow fit-closure friction runs/theta*/steady.nc -o friction.json --plot f.png
     """
-    from granular_cg.closures.fields import open_fields, steady_profile
-    from granular_cg.closures.friction_fit import (
-        FlowPoint,
-        fit_friction_law,
-        friction_report,
-        split_arrested,
-    )
-    from granular_cg.closures.profiles import depth_averages
+    from granular_cg.closures.pipelines import fit_friction_from_files
     from granular_cg.continuum.friction import save_friction_law
 
-    fixed = _parse_fixed(fix)
-    points = []
-    d = grain_d
-    for path in fields:
-        ds = open_fields(path)
-        prof = steady_profile(ds, tmin, tmax)
-        avg = depth_averages(prof, z_base=z_base, surface_fraction=surface_fraction)
-        if d is None and "diameter" in ds.coords:
-            d = float(ds["diameter"].sel(species="bulk"))
-        extra = {k: v for k, v in avg.to_dict().items() if k not in ("theta_deg", "h", "F",
-                                                                      "source")}
-        points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
-    d = d if d and d > 0 else 1.0
-    flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
-    if hstop_csv:
-        hstop = hstop + _read_hstop_table(hstop_csv)
-    fit = fit_friction_law(flow, hstop, d=d, fixed=fixed)
-    law = friction_report(fit, flow, hstop, list(fields), fixed)
-    law.extra.update({**provenance(), "h_stop_estimate": hstop_estimate,
-                      "arrest_froude": arrest_froude,
-                      "definitions": {"h": "mass hold-up / mass-weighted mean density",
-                                      "F": "u / sqrt(g cos(theta) h)",
-                                      "u": "mass flux / mass hold-up"}})
+    res = fit_friction_from_files(
+        fields, tmin=tmin, tmax=tmax, z_base=z_base, surface_fraction=surface_fraction,
+        arrest_froude=arrest_froude, hstop_estimate=hstop_estimate, hstop_csv=hstop_csv,
+        fixed=_parse_fixed(fix), d=grain_d)
+    law, fit, flow, hstop = res.law, res.fit, res.flow, res.hstop
     save_friction_law(law, output)
     if plot:
         from granular_cg.closures.plots import plot_friction
@@ -158,45 +111,6 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
 
 def _fmt(v: float | None) -> str:
     return "nan" if v is None else f"{v:.2g}"
-
-
-def type_map_from_manifest(man: dict[str, Any]):  # -> TypeMap
-    """The TypeMap of a run from its manifest (docs/formats.md: species, boundary)."""
-    from granular_cg.io.snapshot import TypeMap
-
-    species = man.get("species")
-    if not species:
-        return None
-    return TypeMap(species={str(s["label"]): tuple(int(t) for t in s["types"]) for s in species},
-                   boundary=tuple(int(t) for t in man.get("boundary", {}).get("types", [])),
-                   intrinsic_density={str(s["label"]): float(s["density"]) for s in species
-                                      if "density" in s})
-
-
-def com_from_dumps(pattern: str, manifest: str, fallback_type_map: Any, z_origin: float,
-                   quiet: bool):
-    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed, one
-    snapshot in memory at a time; contacts are not read)."""
-    from granular_cg.closures.segregation_fit import com_series
-    from granular_cg.io.stream import open_source
-    from granular_cg.progress import progress_bar
-
-    source = open_source([pattern], contacts=None,
-                         manifest=None if manifest == "none" else manifest)
-    try:
-        tm = source.type_map
-    except InputError:
-        if fallback_type_map is None:
-            raise
-        tm = fallback_type_map
-
-    def snaps():
-        with progress_bar(len(source), quiet=quiet, desc="snapshots", unit="snap") as bar:
-            for snap in source:
-                bar.update(1)
-                yield snap
-
-    return com_series(snaps(), tm, z_origin=z_origin)
 
 
 @fit_closure.command("segregation", short_help="B^nu and D_com of one run.")
@@ -236,31 +150,21 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         granflow fit-closure segregation runs/s1.4/steady.nc -o seg.json --plot fr.png \\
             --dumps 'runs/s1.4/dump.*' --tmin 500
     """
-    from granular_cg.closures.fields import manifest as ds_manifest
-    from granular_cg.closures.fields import open_fields, species_labels, steady_profile
+    from granular_cg.closures.pipelines import segregation_from_files
     from granular_cg.closures.segregation_fit import STRESS_PARTS, stress_fractions
-    from granular_cg.closures.segregation_report import closure_report, com_report
+    from granular_cg.progress import progress_bar
 
     if com_output and not dumps:
         raise click.UsageError("--com-output needs --dumps")
-    ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
-    labels = species_labels(ds)
-    if len(labels) < 2:
-        raise InputError(f"segregation needs at least two species, found {labels}",
-                         path=fields)
-    prof = steady_profile(ds, tmin, tmax)
-    result = closure_report(ds, prof, z_base=z_base, vf_fraction=vf_fraction)
-    result["selection"].update({"tmin": tmin, "tmax": tmax})
-    result.update({"inputs": {"fields": fields, "dumps": dumps}, **provenance()})
-    series = None
-    if dumps:
-        series = com_from_dumps(dumps, manifest, type_map_from_manifest(ds_manifest(ds)),
-                                z_base, quiet)
-        result.update(com_report(series, labels, tmin, tmax))
-        if com_output:
-            out = series.copy()
-            out.attrs.update({"source": dumps, **provenance()})
-            write_netcdf(out, com_output)
+    with progress_bar(None, quiet=quiet or not dumps, desc="snapshots", unit="snap") as bar:
+        res = segregation_from_files(fields, tmin=tmin, tmax=tmax, z_base=z_base,
+                                     vf_fraction=vf_fraction, dumps=dumps,
+                                     manifest=None if manifest == "none" else manifest,
+                                     progress=bar.update)
+    result, prof, series = res.report, res.profile, res.series
+    labels = result["species"]
+    if com_output:
+        write_netcdf(series, com_output)
     write_json(result, output)
     if plot:
         from granular_cg.closures.plots import plot_segregation
@@ -301,18 +205,10 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
     Example:
         granflow fit-closure segregation-map runs/*/ -o phase.nc --plot phase.png
     """
-    from granular_cg.closures.segregation_map import collect_points, fit_exponent, map_dataset
+    from granular_cg.closures.pipelines import segregation_map_from_files
 
-    points = collect_points(list(runs), tmin, tmax, z_base)
-    fit = fit_exponent(points, method)
-    ds = map_dataset(points, fit)
-    ds.attrs.update({**provenance(), "inputs": list(runs)})
-    report = {"a": fit.a, "uncertainty": {"a": fit.sigma}, "method": fit.method,
-              "model": "D_com = D_max tanh((a ln s - ln r)/w)" if fit.method == "tanh"
-              else "D_com = b_s ln s + b_r ln r, a = -b_s/b_r",
-              "parameters": fit.parameters, "rms_residual": fit.rms,
-              "points": [p.__dict__ for p in points], "inputs": list(runs),
-              **provenance()}
+    ds, report = segregation_map_from_files(runs, tmin=tmin, tmax=tmax, z_base=z_base,
+                                            method=method)
     if Path(output).suffix == ".json":
         write_json(report, output)
     else:
@@ -323,4 +219,5 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
         from granular_cg.closures.plots import plot_map
 
         plot_map(ds, plot)
-    click.echo(f"a={fit.a:.4g}+-{_fmt(fit.sigma)} ({fit.method}, {len(points)} runs)")
+    click.echo(f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
+               f"({report['method']}, {len(report['points'])} runs)")

@@ -1,0 +1,174 @@
+"""The fit pipelines of ``granflow fit-closure`` as library functions (files in, results out).
+
+- :func:`fit_friction_from_files`: steady runs -> the friction law mu(h, F) (Eq. 2.5-2.7);
+- :func:`segregation_from_files`: one run's steady profile (and dumps) -> stress fractions,
+  B^nu (Eq. 5.13-5.16), D_com and its centre-of-mass series (Sec. 4.3.2);
+- :func:`segregation_map_from_files`: many runs -> D_com(s, r) and the exponent a of s^a = r.
+
+Each returns what the command writes; the command only parses options and writes files.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import xarray as xr
+
+from granular_cg.errors import InputError
+from granular_cg.io import manifest as mf
+from granular_cg.io.output import provenance
+from granular_cg.io.snapshot import Snapshot, TypeMap
+
+Progress = Callable[[int], None]
+
+
+@dataclass
+class FrictionResult:
+    law: Any  # continuum.friction.FrictionLaw, with its report in law.extra
+    fit: Any  # closures.friction_fit fit result (rms, covariance)
+    flow: list = field(default_factory=list)  # flowing points
+    hstop: list = field(default_factory=list)  # h_stop points
+
+
+def read_hstop_table(path: str) -> list:
+    """h_stop points from a CSV with columns ``theta`` (degrees) and ``h_stop``."""
+    from granular_cg.closures.friction_fit import HStopPoint
+
+    rows = []
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        if not reader.fieldnames or not {"theta", "h_stop"} <= set(reader.fieldnames):
+            raise InputError("expected a CSV header with columns 'theta' (degrees) and "
+                             "'h_stop'", path=path)
+        for line, row in enumerate(reader, start=2):
+            try:
+                rows.append(HStopPoint(float(row["theta"]), float(row["h_stop"]), path))
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"expected numbers in 'theta' and 'h_stop' ({exc})",
+                                 path=path, where=f"line {line}") from exc
+    if not rows:
+        raise InputError("no h_stop rows", path=path)
+    return rows
+
+
+def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
+                            tmax: float | None = None, z_base: float = 0.0,
+                            surface_fraction: float = 0.5, arrest_froude: float = 0.02,
+                            hstop_estimate: str = "arrested", hstop_csv: str | None = None,
+                            fixed: dict[str, float] | None = None,
+                            d: float | None = None) -> FrictionResult:
+    """Fit (delta1, delta2, A, beta, gamma) of Eq. 2.5-2.7 jointly to steady runs."""
+    from granular_cg.closures.fields import open_fields, steady_profile
+    from granular_cg.closures.friction_fit import (
+        FlowPoint,
+        fit_friction_law,
+        friction_report,
+        split_arrested,
+    )
+    from granular_cg.closures.profiles import depth_averages
+
+    points = []
+    for path in fields:
+        ds = open_fields(path)
+        prof = steady_profile(ds, tmin, tmax)
+        avg = depth_averages(prof, z_base=z_base, surface_fraction=surface_fraction)
+        if d is None and "diameter" in ds.coords:
+            d = float(ds["diameter"].sel(species="bulk"))
+        extra = {k: v for k, v in avg.to_dict().items()
+                 if k not in ("theta_deg", "h", "F", "source")}
+        points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
+    d = d if d and d > 0 else 1.0
+    flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
+    if hstop_csv:
+        hstop = hstop + read_hstop_table(hstop_csv)
+    fit = fit_friction_law(flow, hstop, d=d, fixed=fixed or {})
+    law = friction_report(fit, flow, hstop, list(fields), fixed or {})
+    law.extra.update({**provenance(), "h_stop_estimate": hstop_estimate,
+                      "arrest_froude": arrest_froude,
+                      "definitions": {"h": "mass hold-up / mass-weighted mean density",
+                                      "F": "u / sqrt(g cos(theta) h)",
+                                      "u": "mass flux / mass hold-up"}})
+    return FrictionResult(law, fit, flow, hstop)
+
+
+def com_from_dumps(pattern: str, manifest: str | None = "auto",
+                   fallback: TypeMap | None = None, z_origin: float = 0.0,
+                   progress: Progress | None = None) -> xr.Dataset:
+    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed, one
+    snapshot in memory at a time; contacts are not read). ``fallback`` is the type map to
+    use where the dumps' own manifest tells none."""
+    from granular_cg.closures.segregation_fit import com_series
+    from granular_cg.io.stream import open_source
+
+    source = open_source([pattern], contacts=None, manifest=manifest)
+    try:
+        tm = source.type_map
+    except InputError:
+        if fallback is None:
+            raise
+        tm = fallback
+
+    def snaps() -> Iterator[Snapshot]:
+        for snap in source:
+            if progress is not None:
+                progress(1)
+            yield snap
+
+    return com_series(snaps(), tm, z_origin=z_origin)
+
+
+@dataclass
+class SegregationResult:
+    report: dict[str, Any]  # the segregation JSON
+    profile: xr.Dataset  # the steady profile the fractions come from
+    series: xr.Dataset | None = None  # centre-of-mass series (with dumps)
+
+
+def segregation_from_files(fields: str, *, tmin: float | None = None,
+                           tmax: float | None = None, z_base: float = 0.0,
+                           vf_fraction: float = 0.5, dumps: str | None = None,
+                           manifest: str | None = "auto",
+                           progress: Progress | None = None) -> SegregationResult:
+    """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com of one run."""
+    from granular_cg.closures.fields import manifest as ds_manifest
+    from granular_cg.closures.fields import open_fields, species_labels, steady_profile
+    from granular_cg.closures.segregation_report import closure_report, com_report
+
+    ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
+    labels = species_labels(ds)
+    if len(labels) < 2:
+        raise InputError(f"segregation needs at least two species, found {labels}",
+                         path=fields)
+    prof = steady_profile(ds, tmin, tmax)
+    report = closure_report(ds, prof, z_base=z_base, vf_fraction=vf_fraction)
+    report["selection"].update({"tmin": tmin, "tmax": tmax})
+    report.update({"inputs": {"fields": fields, "dumps": dumps}, **provenance()})
+    series = None
+    if dumps:
+        fallback = mf.resolve_type_map(ds_manifest(ds) or None)
+        series = com_from_dumps(dumps, manifest, fallback, z_base, progress)
+        report.update(com_report(series, labels, tmin, tmax))
+        series.attrs.update({"source": dumps, **provenance()})
+    return SegregationResult(report, prof, series)
+
+
+def segregation_map_from_files(runs: Sequence[str], *, tmin: float | None = None,
+                               tmax: float | None = None, z_base: float = 0.0,
+                               method: str = "tanh") -> tuple[xr.Dataset, dict[str, Any]]:
+    """D_com over (s, r) and the fitted exponent a of the line s^a = r (Fig. 4.4): the map
+    dataset and the report."""
+    from granular_cg.closures.segregation_map import collect_points, fit_exponent, map_dataset
+
+    points = collect_points(list(runs), tmin, tmax, z_base)
+    fit = fit_exponent(points, method)
+    ds = map_dataset(points, fit)
+    ds.attrs.update({**provenance(), "inputs": list(runs)})
+    report = {"a": fit.a, "uncertainty": {"a": fit.sigma}, "method": fit.method,
+              "model": "D_com = D_max tanh((a ln s - ln r)/w)" if fit.method == "tanh"
+              else "D_com = b_s ln s + b_r ln r, a = -b_s/b_r",
+              "parameters": fit.parameters, "rms_residual": fit.rms,
+              "points": [p.__dict__ for p in points], "inputs": list(runs), **provenance()}
+    return ds, report
