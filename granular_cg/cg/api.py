@@ -12,8 +12,35 @@ from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.timeavg import TimeSpec
 
 
+def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
+           cutoff: float | None = None, stattype: str = "Z", n: int | None = None,
+           counts: Sequence[int | None] = (None, None, None),
+           ranges: Sequence[tuple[float, float] | None] = (None, None, None),
+           values: str = "point", averaging: str = "exact", tmin: float | None = None,
+           tmax: float | None = None, wt: float | None = None, t_out: float | None = None,
+           time_kernel: str = "heaviside",
+           gravity: Sequence[float] | None = None) -> CoarseGrain:
+    """The engine's configuration from the options of ``granflow coarse-grain``.
+
+    ``w`` is one width or several (a width scan in one pass, Sec. 3.3.2); without ``w`` and
+    ``cutoff`` the width is 0.5. ValueError for inconsistent options.
+    """
+    widths = [float(v) for v in (w if isinstance(w, Sequence) else [w] if w is not None
+                                 else [])]
+    if len(set(widths)) != len(widths):
+        raise ValueError(f"repeated kernel width in {widths}")
+    if len(widths) > 1 and cutoff is not None:
+        raise ValueError("a width scan takes several widths; a cutoff takes one value")
+    first = widths[0] if widths else (None if cutoff is not None else 0.5)
+    kern = Kernel.make(kernel, w=first, cutoff=cutoff)
+    return CoarseGrain(kern, stattype.upper(), n=n, counts=counts, ranges=ranges,
+                       values=values, averaging=averaging, gravity=gravity,
+                       time=TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel),
+                       widths=widths if len(widths) > 1 else None)
+
+
 def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
-                       w: float | None = 0.5, cutoff: float | None = None,
+                       w: float | Sequence[float] | None = None, cutoff: float | None = None,
                        stattype: str = "Z", n: int | None = None,
                        counts: Sequence[int | None] = (None, None, None),
                        ranges: Sequence[tuple[float, float] | None] = (None, None, None),
@@ -23,7 +50,8 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
                        time_kernel: str = "heaviside",
                        gravity: Sequence[float] | None = None, jobs: int = 1,
                        **source_options: Any) -> xr.Dataset:
-    """Coarse-grain dump files (or glob patterns) as ``granflow coarse-grain`` does.
+    """Coarse-grain dump files (or glob patterns) as ``granflow coarse-grain`` does (the
+    engine configured by :func:`config`).
 
     ``source_options`` go to :func:`granular_cg.io.stream.open_source` (``contacts``,
     ``contact_columns``, ``manifest``, ``dt``, ``species_types``, ``boundary_types``,
@@ -35,9 +63,7 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
     """
     from granular_cg.io.stream import open_source
 
-    source = open_source(paths, **source_options)
-    kern = Kernel.make(kernel, w=None if cutoff is not None else w, cutoff=cutoff)
-    cg = CoarseGrain(kern, stattype.upper(), n=n, counts=counts, ranges=ranges, values=values,
-                     averaging=averaging, gravity=gravity,
-                     time=TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel))
-    return coarse_grain(source, cg, jobs=jobs)
+    cg = config(kernel=kernel, w=w, cutoff=cutoff, stattype=stattype, n=n, counts=counts,
+                ranges=ranges, values=values, averaging=averaging, tmin=tmin, tmax=tmax,
+                wt=wt, t_out=t_out, time_kernel=time_kernel, gravity=gravity)
+    return coarse_grain(open_source(paths, **source_options), cg, jobs=jobs)

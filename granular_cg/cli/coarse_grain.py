@@ -108,22 +108,19 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     body_force_density, drag, boundary_traction, granular_temperature, pressure,
     coordination_number. Stress is compression-positive.
     """
-    from granular_cg.cg.engine import CoarseGrain, environment_jobs
+    from granular_cg.cg.api import config
     from granular_cg.cg.engine import coarse_grain_to_netcdf as run
-    from granular_cg.cg.kernels import Kernel
-    from granular_cg.cg.timeavg import TimeSpec
+    from granular_cg.cg.engine import environment_jobs
     from granular_cg.io.stream import open_source
     from granular_cg.progress import progress_bar
 
     started = _time.perf_counter()
     files = expand_cli_paths(paths)
     try:
-        widths = _widths(w)
-        if len(widths) > 1 and cutoff is not None:
-            raise ValueError("a width scan takes --w W1,W2,...; --cutoff takes one value")
-        kern = Kernel.make(kernel, w=widths[0] if widths else (None if cutoff else 0.5),
-                           cutoff=cutoff)
-        tspec = TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel)
+        cg = config(kernel=kernel, w=_widths(w) or None, cutoff=cutoff, stattype=stattype,
+                    n=n, counts=(nx, ny, nz), ranges=(x_range, y_range, z_range),
+                    values=values, averaging=averaging, tmin=tmin, tmax=tmax, wt=wt,
+                    t_out=t_out, time_kernel=time_kernel, gravity=gravity)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     source = open_source(files, contacts=None if contacts == "none" else contacts,
@@ -131,10 +128,6 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
                          format=fmt, **_reader_options(fmt, files, reader_opts))
-    cg = CoarseGrain(kern, stattype.upper(), n=n, counts=(nx, ny, nz),
-                     ranges=(x_range, y_range, z_range), values=values, averaging=averaging,
-                     time=tspec, gravity=gravity,
-                     widths=widths if len(widths) > 1 else None)
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
                        contact_inputs=json.dumps(getattr(source, "contact_inputs", [])))
     mapper, client = _dask_mapper(dask_address)
@@ -165,12 +158,10 @@ def _widths(text: str | None) -> list[float]:
     if text is None:
         return []
     try:
-        widths = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError as exc:
-        raise ValueError(f"--w: expected numbers separated by commas, got {text!r}") from exc
-    if len(set(widths)) != len(widths):
-        raise ValueError(f"--w: repeated width in {text!r}")
-    return widths
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise GranflowError(f"--w: expected numbers separated by commas, got {text!r}"
+                            ) from None
 
 
 def _reader_options(fmt: str, files: list[str], given: dict) -> dict:
