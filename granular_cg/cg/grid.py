@@ -54,11 +54,6 @@ class Grid:
         ext = np.asarray(self.hi) - np.asarray(self.lo)
         return float(np.prod([e for e, r in zip(ext, self.resolved, strict=True) if not r]))
 
-    @property
-    def cell_volume(self) -> float:
-        """Volume of one cell, averaged axes counted at their full extent."""
-        return float(np.prod(np.asarray(self.hi) - np.asarray(self.lo)) / np.prod(self.n))
-
     def midpoints(self, axis: int) -> np.ndarray:
         return self.lo[axis] + (np.arange(self.n[axis]) + 0.5) * self.h[axis]
 

@@ -76,22 +76,27 @@ def check_fields(ds: xr.Dataset, *, source: str, need: tuple[str, ...] = ()) -> 
                          path=source)
 
 
-def steady_profile(ds: xr.Dataset, tmin: float | None = None,
-                   tmax: float | None = None) -> xr.Dataset:
-    """Average the fields over the snapshots with ``tmin <= time <= tmax`` (a steady flow)."""
-    if "time" not in ds.dims:
-        return ds
-    t = ds["time"].values
+def time_window(data: xr.Dataset | xr.DataArray, tmin: float | None = None,
+                tmax: float | None = None) -> xr.Dataset | xr.DataArray:
+    """The snapshots (frames) with ``tmin <= time <= tmax``; InputError when none is."""
+    t = data["time"].values
     keep = np.ones(t.shape, dtype=bool)
     if tmin is not None:
         keep &= t >= tmin
     if tmax is not None:
         keep &= t <= tmax
     if not keep.any():
-        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]; the file has "
-                         f"times {float(t.min())}..{float(t.max())}",
-                         path=ds.attrs.get("source"))
-    return ds.isel(time=np.flatnonzero(keep)).mean("time", keep_attrs=True)
+        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]; the times span "
+                         f"{float(t.min())}..{float(t.max())}", path=data.attrs.get("source"))
+    return data.isel(time=np.flatnonzero(keep))
+
+
+def steady_profile(ds: xr.Dataset, tmin: float | None = None,
+                   tmax: float | None = None) -> xr.Dataset:
+    """Average the fields over the snapshots with ``tmin <= time <= tmax`` (a steady flow)."""
+    if "time" not in ds.dims:
+        return ds
+    return time_window(ds, tmin, tmax).mean("time", keep_attrs=True)
 
 
 def species_labels(ds: xr.Dataset) -> list[str]:

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from granular_cg.closures.fields import cell_widths, component, species_labels
+from granular_cg.closures.fields import cell_widths, component, species_labels, time_window
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
 
@@ -186,21 +186,6 @@ def d_com_series(com: xr.DataArray) -> xr.DataArray:
     out.attrs = {"long_name": "relative centre-of-mass height (COM^nu - COM^bulk)/COM^bulk",
                  "units": "1"}
     return out
-
-
-def time_window(series: xr.Dataset, tmin: float | None = None,
-                tmax: float | None = None) -> xr.Dataset:
-    """The snapshots of a time series with ``tmin <= time <= tmax``."""
-    t = series["time"].values
-    keep = np.ones(t.shape, bool)
-    if tmin is not None:
-        keep &= t >= tmin
-    if tmax is not None:
-        keep &= t <= tmax
-    if not keep.any():
-        raise InputError(f"no snapshot in the time window [{tmin}, {tmax}]; the snapshots "
-                         f"span {float(t.min())}..{float(t.max())}")
-    return series.isel(time=np.flatnonzero(keep))
 
 
 def d_com_summary(series: xr.Dataset, tmin: float | None = None,

@@ -160,7 +160,12 @@ def point_from_json(path: str | os.PathLike) -> MapPoint:
 def point_from_fields(path: str | os.PathLike, tmin: float | None = None,
                       tmax: float | None = None, z_origin: float = 0.0) -> MapPoint:
     """A map point from a fields NetCDF: D_com of the partial density profiles."""
-    from granular_cg.closures.fields import open_fields, species_labels, species_ratios
+    from granular_cg.closures.fields import (
+        open_fields,
+        species_labels,
+        species_ratios,
+        time_window,
+    )
     from granular_cg.closures.segregation_fit import com_from_fields
 
     ds = open_fields(path)
@@ -170,13 +175,7 @@ def point_from_fields(path: str | os.PathLike, tmin: float | None = None,
     s, r = species_ratios(ds)
     d = com_from_fields(ds, z_origin)["d_com"].sel(species=labels[1])
     if "time" in ds.dims and ds.sizes["time"] > 1:
-        t = d["time"].values
-        keep = np.ones(t.shape, bool)
-        if tmin is not None:
-            keep &= t >= tmin
-        if tmax is not None:
-            keep &= t <= tmax
-        d = d.isel(time=np.flatnonzero(keep))
+        d = time_window(d, tmin, tmax)
     return MapPoint(s, r, float(d.mean()), str(path), "fields")
 
 

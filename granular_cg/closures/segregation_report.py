@@ -10,14 +10,13 @@ from typing import Any
 
 import xarray as xr
 
-from granular_cg.closures.fields import species_labels, species_ratios, theta_deg
+from granular_cg.closures.fields import species_labels, species_ratios, theta_deg, time_window
 from granular_cg.closures.segregation_fit import (
     ESTIMATOR,
     STRESS_PARTS,
     com_from_fields,
     d_com_summary,
     fit_stress_fractions,
-    time_window,
 )
 
 CONVENTIONS = ("stress compression-positive; phi^nu = nu^nu/nu (share of the solids volume); "
