@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
+from granular_cg.closures.leastsq import covariance
 from granular_cg.continuum.friction import FrictionLaw
 from granular_cg.errors import InputError
 
@@ -164,12 +165,7 @@ def fit_friction_law(flow: list[FlowPoint], hstop: list[HStopPoint] = (), *, d: 
                 best = res
     if best is None:
         raise InputError("the friction-law fit failed: no start point gave finite residuals")
-    dof = n - len(free)
-    s2 = 2.0 * best.cost / dof if dof > 0 else math.nan
-    try:
-        cov = np.linalg.inv(best.jac.T @ best.jac) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((len(free), len(free)), math.nan)
+    cov = covariance(best.jac, best.fun)
     p = full(best.x)
     unc = {k: 0.0 for k in fixed}
     unc.update({k: float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan

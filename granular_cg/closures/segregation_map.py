@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import least_squares
 
+from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.errors import InputError
 
 
@@ -78,13 +79,7 @@ def fit_exponent(points: list[MapPoint], method: str = "tanh") -> ExponentFit:
                             x_scale="jac", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
         if best is None or res.cost < best.cost:
             best = res
-    dof = D.size - 3
-    s2 = 2 * best.cost / dof if dof > 0 else math.nan
-    try:
-        cov = np.linalg.inv(best.jac.T @ best.jac) * s2
-        sig = math.sqrt(cov[0, 0]) if cov[0, 0] >= 0 else math.nan
-    except np.linalg.LinAlgError:
-        sig = math.nan
+    sig = sigmas(covariance(best.jac, best.fun))[0]
     return ExponentFit(a=float(best.x[0]), sigma=float(sig), method="tanh",
                        parameters={"a": float(best.x[0]), "D_max": float(best.x[1]),
                                    "w": float(best.x[2])},
@@ -95,12 +90,7 @@ def _fit_linear(ls: np.ndarray, lr: np.ndarray, D: np.ndarray) -> ExponentFit:
     X = np.column_stack([ls, lr])
     coef, *_ = np.linalg.lstsq(X, D, rcond=None)
     r = D - X @ coef
-    dof = D.size - 2
-    s2 = float(r @ r) / dof if dof > 0 else math.nan
-    try:
-        cov = np.linalg.inv(X.T @ X) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((2, 2), math.nan)
+    cov = covariance(X, r)
     bs, br = coef
     a = -bs / br if br != 0 else math.nan
     grad = np.array([-1.0 / br, bs / br**2]) if br != 0 else np.full(2, math.nan)
