@@ -8,9 +8,9 @@ import pytest
 from cg_helpers import ListSource, TypeMap, contacts, make_snapshot, random_snapshot
 
 from granular_cg.cg.engine import CoarseGrain, coarse_grain
-from granular_cg.cg.kernels import Kernel
+from granular_cg.cg.kernels import FAMILIES, Kernel
 
-KERNELS = ["lucy", "gauss", "heaviside"]
+KERNELS = list(FAMILIES)  # every kernel of the table
 BOX = ((0.0, 0.0, 0.0), (4.0, 3.0, 5.0))
 ZR = (-2.0, 7.0)  # open axis: covers every kernel support
 

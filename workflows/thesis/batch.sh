@@ -10,6 +10,8 @@
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 cores="${CORES:-2}"
+# one campaign at a time: wait for a batch already running here
+while pgrep -f "snakemake -s workflows/thesis/Snakefile" >/dev/null; do sleep 30; done
 for run in "$@"; do
     echo "$(date -u +%FT%TZ) start $run"
     snakemake -s workflows/thesis/Snakefile --directory . --cores "$cores" \
