@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import click
 
+from granular_cg.cli import options as opts
 from granular_cg.cli.main import Group
 from granular_cg.io.output import write_json, write_netcdf
 
@@ -35,29 +35,12 @@ def fit_closure() -> None:
     """
 
 
-_time_window = [
-    click.option("--tmin", type=float, default=None,
-                 help="Average only snapshots at or after this time (steady part)."),
-    click.option("--tmax", type=float, default=None,
-                 help="Average only snapshots at or before this time."),
-]
-
-
-def _with_time_window(f: Any) -> Any:
-    for opt in reversed(_time_window):
-        f = opt(f)
-    return f
-
-
 @fit_closure.command("friction", short_help="Friction law mu(h, F) from steady runs.")
 @click.argument("fields", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="Friction-law JSON to write (read by 'granflow solve shallow').")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None,
-              help="Figure of F against h/h_stop and of h_stop(theta) (.png, .pdf, .svg).")
-@_with_time_window
-@click.option("--z-base", type=float, default=0.0, show_default=True,
-              help="Height of the top of the rough base (the basal friction is read there).")
+@opts.output("Friction-law JSON to write (read by 'granflow solve shallow').")
+@opts.plot("Figure of F against h/h_stop and of h_stop(theta) (.png, .pdf, .svg).")
+@opts.time_window
+@opts.z_base("Height of the top of the rough base (the basal friction is read there).")
 @click.option("--surface-fraction", type=float, default=0.5, show_default=True,
               help="The free surface is where the volume fraction drops below this fraction "
                    "of its maximum (second flow-height estimate).")
@@ -115,14 +98,11 @@ def _fmt(v: float | None) -> str:
 
 @fit_closure.command("segregation", short_help="B^nu and D_com of one run.")
 @click.argument("fields", type=click.Path(exists=True, dir_okay=False))
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="Segregation JSON to write.")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None,
-              help="Figure of the stress fractions and the centre-of-mass series.")
-@_with_time_window
-@click.option("--z-base", type=float, default=0.0, show_default=True,
-              help="Height of the top of the base: fractions are taken above it and centres "
-                   "of mass are measured from it.")
+@opts.output("Segregation JSON to write.")
+@opts.plot("Figure of the stress fractions and the centre-of-mass series.")
+@opts.time_window
+@opts.z_base("Height of the top of the base: fractions are taken above it and centres "
+              "of mass are measured from it.")
 @click.option("--vf-fraction", type=float, default=0.5, show_default=True,
               help="Use depths where the bulk volume fraction is at least this fraction of "
                    "its maximum (the dense layer; the dilute surface is noisy).")
@@ -133,7 +113,7 @@ def _fmt(v: float | None) -> str:
                    "manifest stored in FIELDS).")
 @click.option("--com-output", type=click.Path(dir_okay=False), default=None,
               help="NetCDF file for the centre-of-mass time series (from --dumps).")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@opts.quiet
 def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                 tmax: float | None, z_base: float, vf_fraction: float, dumps: str | None,
                 manifest: str, com_output: str | None, quiet: bool) -> None:
@@ -182,17 +162,14 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
 @fit_closure.command("segregation-map",
                      short_help="D_com(s, r) map and the exponent a of s^a = r.")
 @click.argument("runs", nargs=-1, required=True, type=click.Path(exists=True))
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="The map: NetCDF (.nc) or JSON (.json).")
+@opts.output("The map: NetCDF (.nc) or JSON (.json).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
               help="Also write the fit (a, its uncertainty, the points) as JSON.")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None,
-              help="Figure of D_com over (s, r) with the line s^a = r.")
+@opts.plot("Figure of D_com over (s, r) with the line s^a = r.")
 @click.option("--method", type=click.Choice(["tanh", "linear"]), default="tanh",
               show_default=True, help="Model of D_com(s, r) whose zero set is s^a = r.")
-@_with_time_window
-@click.option("--z-base", type=float, default=0.0, show_default=True,
-              help="Height of the top of the base (origin of the centres of mass).")
+@opts.time_window
+@opts.z_base("Height of the top of the base (origin of the centres of mass).")
 def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
                     plot: str | None, method: str, tmin: float | None, tmax: float | None,
                     z_base: float) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 import numpy as np
 
+from granular_cg.cli import options as opts
 from granular_cg.cli.main import Group
 from granular_cg.errors import GranflowError
 
@@ -89,10 +90,7 @@ def solve() -> None:
 @click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
 @click.option("--limiter", type=click.Choice(["mc", "minmod", "vanleer", "none"]),
               default="mc", show_default=True, help="Slope limiter (none: first order).")
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="NetCDF file to write.")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@opts.outputs("NetCDF file to write.")
 def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, closure, B1,
                 length, nx, nz, method, unsteady, t_end, frames, phi_initial, cfl, limiter,
                 output, plot, quiet) -> None:
@@ -165,10 +163,7 @@ def _write(ds, output: str, plot: str | None, plotter: str) -> None:
 @click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
 @click.option("--limiter", type=click.Choice(["minmod", "mc", "vanleer", "none"]),
               default="minmod", show_default=True, help="Slope limiter.")
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="NetCDF file to write.")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@opts.outputs("NetCDF file to write.")
 def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, steps,
             unsteady, t_end, steady_tol, frames, K, cfl, limiter, output, plot, quiet) -> None:
     """Width-averaged shallow granular flow through a contraction (thesis Ch. 2).
@@ -216,10 +211,7 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
               help="Points of the Bc grid of the regime map.")
 @click.option("--steps", type=int, default=1200, show_default=True,
               help="RK4 steps per march of the frictional curves.")
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help="NetCDF file to write.")
-@click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG figure.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@opts.outputs("NetCDF file to write.")
 def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, froude_max,
             n_froude, n_bc, steps, output, plot, quiet) -> None:
     """Demarcation curves of the (F0, Bc) plane (thesis Fig. 2.3, 2.6).

@@ -28,26 +28,26 @@ class Engine:
         return {"name": self.name, "version": self.version(), "executable": self.executable()}
 
 
-def _lammps() -> Engine:
-    from granular_cg.dem import lammps, lammps_deck
+def _from_modules(name: str, log_name: str) -> Engine:
+    """An engine from its runner module ``granular_cg.dem.<name>`` and deck module
+    ``granular_cg.dem.<name>_deck``."""
+    import importlib
 
-    return Engine(name="lammps", pair_style=lammps.PAIR_STYLE,
-                  contact_columns=lammps.CONTACT_COLUMNS,
-                  contact_other_columns=lammps.CONTACT_OTHER_COLUMNS, log_name="log.lammps",
-                  chute_deck=lammps_deck.chute_deck, resume_deck=lammps_deck.resume_deck,
-                  command=lammps.command, environment=lammps.environment,
-                  version=lammps.version, executable=lammps.executable)
+    run = importlib.import_module(f"granular_cg.dem.{name}")
+    deck = importlib.import_module(f"granular_cg.dem.{name}_deck")
+    return Engine(name=name, pair_style=run.PAIR_STYLE, contact_columns=run.CONTACT_COLUMNS,
+                  contact_other_columns=run.CONTACT_OTHER_COLUMNS, log_name=log_name,
+                  chute_deck=deck.chute_deck, resume_deck=deck.resume_deck,
+                  command=run.command, environment=run.environment, version=run.version,
+                  executable=run.executable)
+
+
+def _lammps() -> Engine:
+    return _from_modules("lammps", "log.lammps")
 
 
 def _liggghts() -> Engine:
-    from granular_cg.dem import liggghts, liggghts_deck
-
-    return Engine(name="liggghts", pair_style=liggghts.PAIR_STYLE,
-                  contact_columns=liggghts.CONTACT_COLUMNS,
-                  contact_other_columns=liggghts.CONTACT_OTHER_COLUMNS, log_name="log.liggghts",
-                  chute_deck=liggghts_deck.chute_deck, resume_deck=liggghts_deck.resume_deck,
-                  command=liggghts.command, environment=liggghts.environment,
-                  version=liggghts.version, executable=liggghts.executable)
+    return _from_modules("liggghts", "log.liggghts")
 
 
 ENGINES: dict[str, Callable[[], Engine]] = {"lammps": _lammps, "liggghts": _liggghts}

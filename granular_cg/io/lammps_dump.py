@@ -83,25 +83,24 @@ def _header_values(path: str, head: bytes, index: int) -> tuple[int, float | Non
     while k + 1 < len(lines):
         item = lines[k].strip()
         if item == b"ITEM: TIMESTEP":
-            try:
-                timestep = int(lines[k + 1])
-            except ValueError:
-                raise InputError(f"expected an integer timestep after ITEM: TIMESTEP, found "
-                                 f"{lines[k + 1][:40]!r}", path=path,
-                                 where=f"snapshot {index}") from None
+            timestep = _item_value(lines[k + 1], int, "an integer timestep", item, path, index)
         elif item == b"ITEM: TIME":
-            try:
-                time = float(lines[k + 1])
-            except ValueError:
-                raise InputError(f"expected a number after ITEM: TIME, found "
-                                 f"{lines[k + 1][:40]!r}", path=path,
-                                 where=f"snapshot {index}") from None
+            time = _item_value(lines[k + 1], float, "a number", item, path, index)
         else:
             break
         k += 2
     if timestep is None:
         raise InputError("file ends after ITEM: TIMESTEP", path=path, where=f"snapshot {index}")
     return timestep, time
+
+
+def _item_value(line: bytes, kind: type, what: str, item: bytes, path: str, index: int):
+    """The value on the line after a header item; InputError naming the item otherwise."""
+    try:
+        return kind(line)
+    except ValueError:
+        raise InputError(f"expected {what} after {item.decode()}, found {line[:40]!r}",
+                         path=path, where=f"snapshot {index}") from None
 
 
 def _snapshot_start(buf: bytes | mmap.mmap, pos: int) -> int:
