@@ -157,3 +157,14 @@ def test_a_new_particle_field_is_one_table_entry():
                                                        ranges=(None, None, (0, 5)),
                                                        values="cell"))
     assert np.array_equal(ds["density"].values, ref["density"].values)
+
+
+def test_fields_selects_the_written_fields():
+    from granular_cg.cg.api import config
+
+    snap = make_snapshot([[1.0, 1.0, 2.0], [2.0, 2.0, 3.0]], types=1)
+    cg = config(stattype="Z", n=10, fields=["density", "stress"])
+    ds = coarse_grain(ListSource([snap]), cg)
+    assert sorted(ds.data_vars) == ["density", "stress"]
+    with pytest.raises(ValueError, match=r"unknown field\(s\) \['densty'\]"):
+        config(fields=["densty"])

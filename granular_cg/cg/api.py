@@ -8,6 +8,7 @@ from typing import Any
 import xarray as xr
 
 from granular_cg.cg.engine import CoarseGrain, coarse_grain
+from granular_cg.cg.fields import field_names
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.timeavg import TimeSpec
 
@@ -18,12 +19,13 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
            ranges: Sequence[tuple[float, float] | None] = (None, None, None),
            values: str = "point", averaging: str = "exact", tmin: float | None = None,
            tmax: float | None = None, wt: float | None = None, t_out: float | None = None,
-           time_kernel: str = "heaviside",
-           gravity: Sequence[float] | None = None) -> CoarseGrain:
+           time_kernel: str = "heaviside", gravity: Sequence[float] | None = None,
+           fields: Sequence[str] | None = None) -> CoarseGrain:
     """The engine's configuration from the options of ``granflow coarse-grain``.
 
     ``w`` is one width or several (a width scan in one pass, Sec. 3.3.2); without ``w`` and
-    ``cutoff`` the width is 0.5. ValueError for inconsistent options.
+    ``cutoff`` the width is 0.5. ``fields`` selects the fields written (default all).
+    ValueError for inconsistent options.
     """
     widths = [float(v) for v in (w if isinstance(w, Sequence) else [w] if w is not None
                                  else [])]
@@ -31,12 +33,18 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
         raise ValueError(f"repeated kernel width in {widths}")
     if len(widths) > 1 and cutoff is not None:
         raise ValueError("a width scan takes several widths; a cutoff takes one value")
+    if fields is not None:
+        known = set(field_names())
+        unknown = [f for f in fields if f not in known]
+        if unknown or not fields:
+            raise ValueError(f"unknown field(s) {unknown}; expected some of {sorted(known)}")
     first = widths[0] if widths else (None if cutoff is not None else 0.5)
     kern = Kernel.make(kernel, w=first, cutoff=cutoff)
     return CoarseGrain(kern, stattype.upper(), n=n, counts=counts, ranges=ranges,
                        values=values, averaging=averaging, gravity=gravity,
                        time=TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel),
-                       widths=widths if len(widths) > 1 else None)
+                       widths=widths if len(widths) > 1 else None,
+                       fields=list(fields) if fields is not None else None)
 
 
 def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
@@ -48,7 +56,8 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
                        tmin: float | None = None, tmax: float | None = None,
                        wt: float | None = None, t_out: float | None = None,
                        time_kernel: str = "heaviside",
-                       gravity: Sequence[float] | None = None, jobs: int = 1,
+                       gravity: Sequence[float] | None = None,
+                       fields: Sequence[str] | None = None, jobs: int = 1,
                        **source_options: Any) -> xr.Dataset:
     """Coarse-grain dump files (or glob patterns) as ``granflow coarse-grain`` does (the
     engine configured by :func:`config`).
@@ -65,5 +74,5 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
 
     cg = config(kernel=kernel, w=w, cutoff=cutoff, stattype=stattype, n=n, counts=counts,
                 ranges=ranges, values=values, averaging=averaging, tmin=tmin, tmax=tmax,
-                wt=wt, t_out=t_out, time_kernel=time_kernel, gravity=gravity)
+                wt=wt, t_out=t_out, time_kernel=time_kernel, gravity=gravity, fields=fields)
     return coarse_grain(open_source(paths, **source_options), cg, jobs=jobs)

@@ -26,7 +26,7 @@ import numpy as np
 import xarray as xr
 
 from granular_cg.cg.accumulate import Setup, snapshot_sums
-from granular_cg.cg.fields import derive
+from granular_cg.cg.fields import derive, field_names
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
@@ -61,6 +61,8 @@ class CoarseGrain:
     #: the additive sums (granular_cg.cg.layout): a layout with more particle sums gives
     #: more fields
     layout: SumsLayout = LAYOUT
+    #: the fields to write (None: all); names as in the fields file
+    fields: Sequence[str] | None = None
 
     @property
     def kernels(self) -> list[Kernel]:
@@ -130,8 +132,8 @@ class Plan:
         """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan)."""
         g, labels, grav = self.setup.grid, self.setup.type_map.labels, self.cg.gravity
         if not self.cg.widths:
-            return derive(sums[0], g, labels, grav, self.setup.layout)
-        parts = [derive(s, g, labels, grav, self.setup.layout) for s in sums]
+            return self._select(derive(sums[0], g, labels, grav, self.setup.layout))
+        parts = [self._select(derive(s, g, labels, grav, self.setup.layout)) for s in sums]
         ds = xr.concat(parts, dim="w", data_vars="all", coords="minimal", join="override",
                        compat="override")
         return ds.assign_coords(
@@ -139,6 +141,10 @@ class Plan:
                 {"long_name": "kernel width", "units": "d"}),
             cutoff=("w", [st.kernel.cutoff for st in self.setups],
                     {"long_name": "kernel cutoff radius", "units": "d"}))
+
+
+    def _select(self, ds: xr.Dataset) -> xr.Dataset:
+        return ds if self.cg.fields is None else ds[list(self.cg.fields)]
 
 
 def snapshot_times(source: Any) -> np.ndarray:
@@ -182,7 +188,19 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
         cg = replace(cg, gravity=tuple(source.gravity))
     grid = cg.grid_for(first)
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
+    _check_fields(cg)
     return Plan(cg, setups, refs, frames, W.tocsc(), last, first)
+
+
+def _check_fields(cg: CoarseGrain) -> None:
+    """ValueError naming the unknown ones when ``cg.fields`` asks for fields that do not
+    exist."""
+    if cg.fields is None:
+        return
+    known = set(field_names(cg.layout, gravity=cg.gravity is not None))
+    unknown = [f for f in cg.fields if f not in known]
+    if unknown or not cg.fields:
+        raise ValueError(f"unknown field(s) {unknown}; expected some of {sorted(known)}")
 
 
 @dataclass

@@ -59,6 +59,16 @@ ATTRS: dict[str, dict[str, str]] = {
 }
 
 
+DERIVED = ("velocity", "kinetic_stress", "stress", "granular_temperature", "pressure",
+           "coordination_number")
+
+
+def field_names(layout: SumsLayout = LAYOUT, *, gravity: bool = True) -> list[str]:
+    """Names of the fields :func:`derive` gives with this layout."""
+    additive = [s.field for s in layout.sums if s.field is not None]
+    return [*additive, *DERIVED, *(["body_force_density"] if gravity else [])]
+
+
 def _layout_attrs(layout: SumsLayout, name: str) -> dict[str, str]:
     """Attributes of an additive field declared only in the layout."""
     sm = next(s for s in layout.sums if s.field == name)

@@ -78,6 +78,8 @@ def _range(name: str):
               help="With --wt: frame spacing (default: every snapshot time).")
 @click.option("--time-kernel", type=click.Choice(["heaviside", "lucy", "gauss"]),
               default="heaviside", help="Temporal kernel for --wt.")
+@click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
+              help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
 @click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
               help="Gravity vector for the body force (default: from the manifest).")
 @click.option("--jobs", type=int, default=1, help="Processes (0: one per core).")
@@ -90,7 +92,8 @@ def _range(name: str):
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 gravity, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
+                 field_list, gravity, jobs, dask_address, plot_path, as_json, quiet,
+                 **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -120,7 +123,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         cg = config(kernel=kernel, w=_widths(w) or None, cutoff=cutoff, stattype=stattype,
                     n=n, counts=(nx, ny, nz), ranges=(x_range, y_range, z_range),
                     values=values, averaging=averaging, tmin=tmin, tmax=tmax, wt=wt,
-                    t_out=t_out, time_kernel=time_kernel, gravity=gravity)
+                    t_out=t_out, time_kernel=time_kernel, gravity=gravity,
+                    fields=[f.strip() for f in field_list.split(",")] if field_list else None)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     source = open_source(files, contacts=None if contacts == "none" else contacts,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run campaign runs one after the other (each on all cores), reducing each as soon as its
-# DEM ends: Snakemake makes segregation/<run>.json, which needs the steady profile, the
-# centre-of-mass series and so the run. Start it in the background from the repository:
+# DEM ends: Snakemake makes manifests/<run>.json, kept once the run's steady profile, block
+# averages, fits and centre-of-mass series are made. Start it in the background from the repository:
 #
 #   nohup workflows/thesis/batch.sh ref_s1.4_r1 tc0.05_s1.4_r1 > validation/batch.log 2>&1 &
 #
@@ -15,6 +15,6 @@ while pgrep -f "snakemake -s workflows/thesis/Snakefile" >/dev/null; do sleep 30
 for run in "$@"; do
     echo "$(date -u +%FT%TZ) start $run"
     snakemake -s workflows/thesis/Snakefile --directory . --cores "$cores" \
-        "validation/data/segregation/$run.json" --quiet rules || echo "$(date -u +%FT%TZ) FAILED $run"
+        "validation/data/manifests/$run.json" --quiet rules || echo "$(date -u +%FT%TZ) FAILED $run"
     echo "$(date -u +%FT%TZ) done $run"
 done

@@ -1,7 +1,8 @@
 # The validation campaign at thesis settings (docs/validation.md). Every run-chute option a
 # run does not set comes from 'chute'. Per run: 'steady' = [tmin, tmax] of its steady window,
 # judged from its centre-of-mass series; 'minutes' = the wall time it took here on 2 ranks
-# (null: not run yet); 'purpose' = the experiments it serves.
+# (null: not run yet); 'purpose' = the experiments it serves; 'snapshots' = [tmin, tmax] of
+# per-snapshot profiles to keep (Eq. 3.45).
 
 outdir: validation/data          # reduced results: committed
 rawdir: validation/raw           # run-chute output (dumps, restarts): never committed
@@ -28,6 +29,7 @@ runs:
     density_ratio: 1.0
     seed: 1
     steady: [800, 1500]
+    snapshots: [800, 1040]
     minutes: null
   box10x5_s1.4_r1_seed1:
     purpose: the 10 x 5 box against the 20 x 10 reference
@@ -121,3 +123,13 @@ coarse_grain:                    # the steady depth profile of each run
 fit_segregation:
   z_base: 0.0
   vf_fraction: 0.5
+
+blocks:                          # block averages of each steady window (uncertainties)
+  length: 100.0
+
+snapshot_profiles:               # per-snapshot profiles (runs with 'snapshots')
+  stattype: Z
+  w: 0.1
+  n: 160
+  z: "-2 14"
+  fields: density,volume_fraction
