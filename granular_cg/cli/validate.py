@@ -1,0 +1,55 @@
+"""``granflow validate``: the validation report's results and figures from reduced data."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from granular_cg.cli import options as opts
+from granular_cg.cli.main import Command
+
+
+@click.command("validate", cls=Command, context_settings={"show_default": True})
+@click.argument("directory", type=click.Path(exists=True, file_okay=False), default="validation")
+@click.option("--check", is_flag=True,
+              help="Also compare with the results.json already there; exit 1 if they differ "
+                   "beyond rounding (results.json is then left as it was).")
+@opts.quiet
+def validate(directory: str, check: bool, quiet: bool) -> None:
+    """Regenerate DIRECTORY/results.json and DIRECTORY/figures from DIRECTORY/data.
+
+    The data are the reduced results of the validation campaign (workflows/thesis); no DEM
+    runs. Each experiment gets its value, uncertainty (block averages or seeds) and verdict
+    against the thesis (docs/validation.md).
+
+    \b
+    Example:
+        granflow validate validation --check
+    """
+    from granular_cg.validation import results
+    from granular_cg.validation.campaign import Campaign
+    from granular_cg.validation.experiments import run_all
+    from granular_cg.validation.figures import draw_all
+
+    root = Path(directory)
+    campaign = Campaign(root)
+    entries = run_all(campaign)
+    target = root / "results.json"
+    if check and target.is_file():
+        diff = results.differences(results.document(entries), results.load(target))
+        if diff:
+            click.echo(f"{target}: the regenerated results differ from the committed ones:",
+                       err=True)
+            for line in diff:
+                click.echo(f"  {line}", err=True)
+            sys.exit(1)
+    results.write(entries, target)
+    figures = draw_all(campaign, entries, root / "figures")
+    if not quiet:
+        counts = {v: sum(e.verdict == v for e in entries.values())
+                  for v in ("agrees", "differs", "no thesis value")}
+        click.echo(f"{target}: {len(entries)} experiments from {len(campaign.runs)} runs "
+                   f"({', '.join(f'{n} {v}' for v, n in counts.items())}); figures: "
+                   f"{', '.join(figures) or 'none'}", err=True)

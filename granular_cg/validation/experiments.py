@@ -1,0 +1,206 @@
+"""The experiments of the validation report (docs/validation.md), one function each.
+
+Each function takes the :class:`~granular_cg.validation.campaign.Campaign` and returns its
+entries of results.json (none when the runs it needs are not done yet). The thesis values
+are the numbers the thesis prints (figure and table references in each note).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from granular_cg.closures.leastsq import covariance, sigmas
+from granular_cg.validation import measures as M
+from granular_cg.validation.campaign import Campaign, Run
+from granular_cg.validation.results import Entry
+
+THESIS_TC = 0.005
+#: Table 5.1 of the thesis: (s, r) -> (B^1_con, B^1_kin)
+TABLE_5_1 = {(1.4, 1.0): (-0.005, 0.40), (1.0, 1.4): (-0.002, -0.24), (0.5, 0.6): (0.20, -0.32)}
+
+Experiment = Callable[[Campaign], dict[str, Entry]]
+
+
+def steady_window(run: Run) -> tuple[float, float]:
+    sel = run.segregation()["selection"]
+    return float(sel["tmin"]), float(sel["tmax"])
+
+
+def base_top_of(run: Run) -> float:
+    return M.base_top(run.open("steady").isel(time=0))
+
+
+def block_length(run: Run) -> float:
+    """The block length of the run's blocks file (the spacing of its frames)."""
+    t = run.open("blocks")["time"].values
+    tmin, tmax = steady_window(run)
+    return float(t[1] - t[0]) if t.size > 1 else tmax - tmin
+
+
+def dcom_measure(run: Run) -> M.Measure:
+    """D_com over the steady window from the particles, block-averaged (Sec. 4.3.2) with the
+    blocks of the profiles."""
+    tmin, tmax = steady_window(run)
+    d = M.d_com(run.open("com"), base_top_of(run))
+    return M.Measure.of(M.block_means(d, tmin, tmax, block_length(run)))
+
+
+def box_label(run: Run) -> str:
+    return f"{run.box[0]:g} x {run.box[1]:g}"
+
+
+def reference_runs(c: Campaign, box: tuple[float, ...] | None = None) -> list[Run]:
+    return c.select(size_ratio=1.4, density_ratio=1.0, box=box or c.reference_box, tc=c.tc)
+
+
+def tc_convergence(c: Campaign) -> dict[str, Entry]:
+    """Bulk volume fraction and mu at mid-depth, surface velocity and D_com against tc."""
+    runs = [r for r in c.select(size_ratio=1.4, density_ratio=1.0, box=c.reference_box)
+            if r.seed == 1]
+    if not runs:
+        return {}
+    out = {"tc_used": Entry("collision time of the campaign (sqrt(d/g))", THESIS_TC,
+                            c.tc, None, "sqrt(d/g)", c.tc,
+                            "every run of the campaign uses the thesis's tc unless it is a "
+                            "run of the tc study (Sec. 3.3.1, App. D)")}
+    tan = math.tan(math.radians(runs[0].theta_deg))
+    for run in sorted(runs, key=lambda r: -r.tc):
+        blocks = run.open("blocks")
+        tag = f"tc{run.tc:g}"
+        note = f"run {run.name}, {box_label(run)} box, steady window {steady_window(run)}, " \
+               f"{blocks.sizes.get('time', 1)} blocks"
+        for key, quantity, fn, units, ref in (
+                ("volume_fraction", "bulk volume fraction at mid-depth",
+                 M.volume_fraction_mid, "1", None),
+                ("mu", "-sigma_xz/sigma_zz at mid-depth", M.friction_mid, "1",
+                 f"tan(theta) = {tan:.4f}: in a steady uniform flow -sigma_xz/sigma_zz = "
+                 f"tan(theta) at every depth (momentum balance)"),
+                ("surface_velocity", "downslope velocity at the free surface",
+                 M.surface_velocity, "sqrt(g d)", None)):
+            m = M.per_block(blocks, fn)
+            out[f"tc_convergence_{key}_{tag}"] = Entry(quantity, None, m.value, m.uncertainty,
+                                                       units, run.tc, note, ref)
+        m = dcom_measure(run)
+        out[f"tc_convergence_dcom_{tag}"] = Entry(
+            "D_com = (COM2 - COMB)/COMB, heights from the base top", None, m.value,
+            m.uncertainty, "1", run.tc, note + f"; blocks of {block_length(run):g} of the COM "
+            "series")
+    return out
+
+
+def snapshot_error(c: Campaign) -> dict[str, Entry]:
+    """The N^-1/2 fall of a steady profile's error with the number of snapshots (Eq. 3.45)."""
+    runs = [r for r in reference_runs(c) if r.has("snapshots")]
+    if not runs:
+        return {}
+    run = runs[0]
+    snaps = run.open("snapshots")
+    n_all = snaps.sizes["time"]
+    counts = [n for n in (1, 2, 4, 8, 16, 32, 64) if n <= n_all // 4]
+    n, err = M.snapshot_error_curve(snaps, counts)
+    X = np.column_stack([np.log(n), np.ones_like(n)])
+    coef, *_ = np.linalg.lstsq(X, np.log(err), rcond=None)
+    sig = sigmas(covariance(X, np.log(err) - X @ coef))[0]
+    return {"snapshot_error_slope": Entry(
+        "slope of log E against log N (E: L2 error of the mean density profile of N "
+        "snapshots against the mean of all)", -0.5, float(coef[0]), float(sig), "1",
+        run.tc, f"run {run.name}: {n_all} snapshots 1 apart, w = 0.1, N = {counts}; thesis "
+        f"Fig. 3.5(f), Eq. 3.45", None)}
+
+
+def balances(c: Campaign) -> dict[str, Entry]:
+    """Lithostatic and shear balance of the bulk, and the partial momentum balances."""
+    runs = reference_runs(c)
+    if not runs:
+        return {}
+    run = runs[0]
+    blocks = run.open("blocks")
+    note = f"run {run.name}, bulk = from 1.5 above the base top to 1.5 below the surface"
+    ref = "0 in a steady uniform flow (momentum balance, docs/science.md sec. 2)"
+    out = {}
+    for key, quantity, fn in (
+            ("lithostatic_error", "max relative error of sigma_zz against the weight above",
+             M.lithostatic_error),
+            ("shear_balance_error", "max relative error of sigma_xz against the downslope "
+             "weight above", M.shear_balance_error)):
+        m = M.per_block(blocks, fn)
+        out[key] = Entry(quantity, None, m.value, m.uncertainty, "1", run.tc,
+                         note + "; mean over blocks", ref)
+    for lab in ("1", "2"):
+        m = M.per_block(blocks, lambda b, lab=lab: M.partial_balance_residual(b, lab))
+        out[f"partial_balance_residual_{lab}"] = Entry(
+            f"normal momentum balance of species {lab}: max |-d sigma_zz/dz + rho g_z + "
+            f"drag_z + traction_z| relative to the largest term", None, m.value,
+            m.uncertainty, "1", run.tc, note, ref)
+    return out
+
+
+def segregation(c: Campaign) -> dict[str, Entry]:
+    """D_com at (1.4, 1), the 10 x 5 box against the reference, and the approach time."""
+    out = {}
+    ref = reference_runs(c)
+    small = reference_runs(c, c.small_box)
+    if ref:
+        m = M.Measure.combine([dcom_measure(r) for r in ref])
+        out["dcom_s1.4_r1"] = Entry(
+            "D_com at (s, r) = (1.4, 1), heights from the base top", 0.5, m.value,
+            m.uncertainty, "1", c.tc,
+            f"runs {[r.name for r in ref]} ({box_label(ref[0])}); thesis Sec. 4.3.2 "
+            f"(D_com ~ 0.5)")
+        out.update(half_time_entry(ref[0]))
+    if small:
+        m = M.Measure.combine([dcom_measure(r) for r in small])
+        out["dcom_box10x5_s1.4_r1"] = Entry(
+            f"D_com at (1.4, 1) in the small ({box_label(small[0])}) box", 0.5, m.value,
+            m.uncertainty, "1", c.tc, f"runs {[r.name for r in small]}; seeds combined")
+    return out
+
+
+def half_time_entry(run: Run) -> dict[str, Entry]:
+    tmin, tmax = steady_window(run)
+    d = M.d_com(run.open("com"), base_top_of(run))
+    final = dcom_measure(run)
+    t = M.half_time(d, final.value)
+    spread = [M.half_time(d, final.value + s * (final.uncertainty or 0.0)) for s in (-2, 2)]
+    unc = 0.5 * abs(spread[1] - spread[0]) if all(map(math.isfinite, spread)) else None
+    return {"dem_t_half_s1.4_r1": Entry(
+        "time for D_com to reach half its steady value from the mixed start", None, t, unc,
+        "sqrt(d/g)", run.tc, f"run {run.name}: running mean of 20 over the COM series; "
+        "uncertainty from the steady value +- 2 standard errors", None)}
+
+
+def table_5_1(c: Campaign) -> dict[str, Entry]:
+    """B^1 of the contact and the kinetic stress for the three mixtures of Table 5.1."""
+    out = {}
+    for (s, r), (bcon, bkin) in TABLE_5_1.items():
+        runs = c.select(size_ratio=s, density_ratio=r, tc=c.tc)
+        if not runs:
+            continue
+        boxes = {run.box for run in runs}
+        box = c.reference_box if c.reference_box in boxes else c.small_box
+        runs = [run for run in runs if run.box == box]
+        for part, key, thesis in (("contact", "bcon", bcon), ("kinetic", "bkin", bkin)):
+            m = M.Measure.combine([M.per_block(run.open("blocks"),
+                                               lambda b, run=run, part=part:
+                                               M.b_values(b, part, base_top_of(run)))
+                                   for run in runs])
+            out[f"{key}_s{s:g}_r{r:g}"] = Entry(
+                f"B^1 of the {part} stress fraction (Eq. 5.13-5.16, least squares)", thesis,
+                m.value, m.uncertainty, "1", c.tc,
+                f"runs {[run.name for run in runs]} ({box[0]:g} x {box[1]:g}); blocks and "
+                f"seeds; thesis Table 5.1, species 1 = d1, rho1 (s = d2/d1, r = rho2/rho1)")
+    return out
+
+
+EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
+                                       table_5_1)
+
+
+def run_all(c: Campaign) -> dict[str, Entry]:
+    out: dict[str, Entry] = {}
+    for experiment in EXPERIMENTS:
+        out.update(experiment(c))
+    return out

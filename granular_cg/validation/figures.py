@@ -1,0 +1,182 @@
+"""The figures of the validation report (written to ``validation/figures``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from granular_cg.closures.fields import component
+from granular_cg.closures.segregation_fit import stress_fractions
+from granular_cg.io.atomic import atomic_path
+from granular_cg.validation import experiments as E
+from granular_cg.validation import measures as M
+from granular_cg.validation.campaign import Campaign
+from granular_cg.validation.results import Entry
+
+
+def _figure(ncols: int, nrows: int = 1, width: float = 3.6, height: float = 3.0):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "legend.fontsize": 8})
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows),
+                             squeeze=False)
+    return fig, axes
+
+
+def _save(fig: Any, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=150)
+    plt.close(fig)
+
+
+def tc_convergence(entries: dict[str, Entry], path: Path) -> bool:
+    keys = [("volume_fraction", r"bulk $\nu$ at mid-depth"), ("mu", r"$\mu$ at mid-depth"),
+            ("surface_velocity", r"$u_x$ at the surface ($\sqrt{gd}$)"),
+            ("dcom", r"$D_{com}$")]
+    if not any(k.startswith("tc_convergence_") for k in entries):
+        return False
+    fig, axes = _figure(4, width=2.6, height=2.6)
+    for ax, (key, label) in zip(axes[0], keys, strict=True):
+        pts = sorted((e.tc, e.value, e.uncertainty or 0.0) for k, e in entries.items()
+                     if k.startswith(f"tc_convergence_{key}_tc"))
+        tc, v, u = map(np.array, zip(*pts, strict=True))
+        ax.errorbar(tc, v, yerr=2 * u, fmt="o-", ms=4, capsize=2, color="k")
+        ref = next((e.reference for k, e in entries.items()
+                    if k.startswith(f"tc_convergence_{key}_tc")), None)
+        if key == "mu" and ref:
+            ax.axhline(float(ref.split("=")[1].split(":")[0]), color="C3", lw=1,
+                       label=r"$\tan\theta$")
+            ax.legend()
+        if key == "dcom":
+            ax.axhline(0.5, color="C0", lw=1, ls="--", label="thesis ~0.5")
+            ax.legend()
+        ax.set_xscale("log")
+        ax.set_xlabel(r"collision time $t_c$ ($\sqrt{d/g}$)")
+        ax.set_title(label)
+    _save(fig, path)
+    return True
+
+
+def snapshot_error(c: Campaign, path: Path) -> bool:
+    runs = [r for r in E.reference_runs(c) if r.has("snapshots")]
+    if not runs:
+        return False
+    snaps = runs[0].open("snapshots")
+    counts = [n for n in (1, 2, 4, 8, 16, 32, 64) if n <= snaps.sizes["time"] // 4]
+    n, err = M.snapshot_error_curve(snaps, counts)
+    fig, axes = _figure(1, width=3.4)
+    ax = axes[0, 0]
+    ax.loglog(n, err, "ko", label="granflow")
+    ax.loglog(n, err[0] * n ** -0.5, "C3-", lw=1, label=r"$N^{-1/2}$ (Eq. 3.45)")
+    ax.set_xlabel("snapshots averaged N")
+    ax.set_ylabel(r"$L_2$ error of the density profile")
+    ax.legend()
+    _save(fig, path)
+    return True
+
+
+def balances(c: Campaign, path: Path) -> bool:
+    runs = E.reference_runs(c)
+    if not runs:
+        return False
+    p = runs[0].open("steady").isel(time=0)
+    z = p["z"].values
+    fig, axes = _figure(3, width=3.2, height=3.2)
+    for ax, axis, label in ((axes[0, 0], "z", r"$\sigma_{zz}$"),
+                            (axes[0, 1], "x", r"$-\sigma_{xz}$")):
+        sigma, weight = M.weight_integral(p, axis)
+        ax.plot(np.abs(weight), z, "C3-", lw=1.5, label="weight above")
+        ax.plot(-sigma if axis == "x" else sigma, z, "k--", lw=1, label=label)
+        ax.set_xlabel("stress ($m g/d$)")
+        ax.set_ylabel("z (d)")
+        ax.legend()
+    ax = axes[0, 2]
+    for lab, color in (("1", "C0"), ("2", "C1")):
+        sel = p.sel(species=lab)
+        dsig = np.gradient(component(sel["stress"], "z", "z").values, z)
+        ax.plot(-dsig, z, color=color, lw=1, label=rf"$-\partial_z\sigma^{lab}_{{zz}}$")
+        ax.plot(component(sel["body_force_density"], "z").values, z, color=color, ls=":",
+                label=rf"$\rho^{lab} g_z$")
+        ax.plot(component(sel["drag"], "z").values, z, color=color, ls="--",
+                label=rf"$\beta^{lab}_z$")
+    ax.set_xlabel(r"force density ($m g/d^3$)")
+    ax.set_ylabel("z (d)")
+    ax.legend(ncol=2, fontsize=6)
+    for a in axes[0]:
+        a.set_ylim(M.base_top(p) - 1, M.surface(p) + 1)
+    _save(fig, path)
+    return True
+
+
+def dcom_series(c: Campaign, path: Path) -> bool:
+    runs = c.select(size_ratio=1.4, density_ratio=1.0, tc=c.tc)
+    if not runs:
+        return False
+    fig, axes = _figure(1, width=5.0, height=3.0)
+    ax = axes[0, 0]
+    for k, run in enumerate(runs):
+        d = M.d_com(run.open("com"), E.base_top_of(run))
+        ax.plot(d["time"], d, lw=0.6, color=f"C{k}", label=f"{run.name}")
+    tmin, tmax = E.steady_window(runs[0])
+    ax.axvspan(tmin, tmax, color="0.9", zorder=0, label="steady window")
+    ax.axhline(0.5, color="k", ls="--", lw=1, label="thesis ~0.5")
+    ax.set_xlabel(r"t ($\sqrt{d/g}$)")
+    ax.set_ylabel(r"$D_{com}$")
+    ax.legend(fontsize=6)
+    _save(fig, path)
+    return True
+
+
+def table_5_1(c: Campaign, path: Path) -> bool:
+    cases = [(sr, c.select(size_ratio=sr[0], density_ratio=sr[1], tc=c.tc))
+             for sr in E.TABLE_5_1]
+    cases = [(sr, runs[0]) for sr, runs in cases if runs]
+    if not cases:
+        return False
+    fig, axes = _figure(len(cases), 2, width=3.0, height=2.8)
+    for col, ((s, r), run) in enumerate(cases):
+        p = run.open("steady").isel(time=0)
+        zb = E.base_top_of(run)
+        for row, part in enumerate(("kinetic", "contact")):
+            ax = axes[row, col]
+            fr = stress_fractions(p, part, z_base=zb, vf_fraction=0.5)
+            used = fr["used"].values
+            for lab, color in (("1", "C0"), ("2", "C1")):
+                phi = fr["phi"].sel(species=lab).values[used]
+                ax.plot(phi, fr["fraction"].sel(species=lab).values[used], ".", ms=3,
+                        color=color, label=rf"$\nu={lab}$")
+            grid = np.linspace(0, 1, 50)
+            b_thesis = E.TABLE_5_1[(s, r)][0 if part == "contact" else 1]
+            ax.plot(grid, grid * (1 + b_thesis * (1 - grid)), "k--", lw=1,
+                    label=f"thesis $B^1$={b_thesis:g}")
+            ax.plot(grid, grid, color="0.6", lw=0.8)
+            ax.set_xlabel(r"$\phi^\nu$")
+            ax.set_ylabel(rf"$\phi^\nu f^\nu_{{{part[:3]}}}$")
+            ax.set_title(f"(s, r) = ({s:g}, {r:g}), {part}")
+            ax.legend(fontsize=6)
+    _save(fig, path)
+    return True
+
+
+def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
+    """Every figure whose data are present; returns the names written."""
+    made = []
+    for name, make in (("tc_convergence.png", lambda p: tc_convergence(entries, p)),
+                       ("snapshot_error.png", lambda p: snapshot_error(c, p)),
+                       ("balances.png", lambda p: balances(c, p)),
+                       ("dcom_series.png", lambda p: dcom_series(c, p)),
+                       ("table_5_1.png", lambda p: table_5_1(c, p))):
+        if make(outdir / name):
+            made.append(name)
+    return made
+
+
+__all__ = ["draw_all"]

@@ -1,0 +1,214 @@
+"""Quantities measured on a run's reduced data, each with its uncertainty.
+
+Uncertainties come from block averages over the steady window (the ``blocks`` file has one
+frame per block; the standard error is the blocks' standard deviation over sqrt(n)), or from
+independent seeds where a run has several; never from one window's snapshot scatter.
+
+Heights are measured from the top of the base, ``z_base``: the height where the flowing
+particles' bulk volume fraction first reaches half its maximum (the base particles are not
+in the fields; their tops are where the flow begins).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.closures.fields import cell_widths, component, time_window
+from granular_cg.closures.profiles import surface_height
+from granular_cg.closures.segregation_fit import fit_stress_fractions
+
+
+@dataclass(frozen=True)
+class Measure:
+    """A value with its standard error (None where only one sample exists)."""
+
+    value: float
+    uncertainty: float | None
+    n: int = 1
+
+    @classmethod
+    def of(cls, samples: Sequence[float]) -> Measure:
+        """Mean and standard error of independent samples (blocks or seeds)."""
+        x = np.asarray([s for s in samples if math.isfinite(s)], dtype=float)
+        if x.size == 0:
+            return cls(math.nan, None, 0)
+        if x.size == 1:
+            return cls(float(x[0]), None, 1)
+        return cls(float(x.mean()), float(x.std(ddof=1) / math.sqrt(x.size)), int(x.size))
+
+    @classmethod
+    def combine(cls, parts: Sequence[Measure]) -> Measure:
+        """Several independent runs (seeds): mean of their values; the seed scatter, or the
+        propagated block errors where that is larger (two seeds scatter little by chance)."""
+        vals = [p.value for p in parts if math.isfinite(p.value)]
+        if not vals:
+            return cls(math.nan, None, 0)
+        seeds = cls.of(vals)
+        errs = [p.uncertainty for p in parts if p.uncertainty is not None]
+        prop = math.sqrt(sum(e * e for e in errs)) / len(errs) if errs else None
+        candidates = [u for u in (seeds.uncertainty, prop) if u is not None]
+        return cls(seeds.value, max(candidates) if candidates else None,
+                   sum(p.n for p in parts))
+
+
+def bulk(ds: xr.Dataset, name: str) -> xr.DataArray:
+    return ds[name].sel(species="bulk")
+
+
+def base_top(profile: xr.Dataset) -> float:
+    """z where the bulk volume fraction first reaches half its maximum (the flow's bottom)."""
+    z = profile["z"].values
+    vf = bulk(profile, "volume_fraction").values
+    level = 0.5 * float(np.nanmax(vf))
+    k = int(np.flatnonzero(vf >= level)[0])
+    if k == 0:
+        return float(z[0])
+    return float(z[k - 1] + (level - vf[k - 1]) / (vf[k] - vf[k - 1]) * (z[k] - z[k - 1]))
+
+
+def surface(profile: xr.Dataset) -> float:
+    """The free surface: the highest z where the volume fraction is half its maximum."""
+    return surface_height(profile["z"].values, bulk(profile, "volume_fraction").values, 0.5)
+
+
+def mid_depth(profile: xr.Dataset) -> float:
+    return 0.5 * (base_top(profile) + surface(profile))
+
+
+def frames(ds: xr.Dataset) -> list[xr.Dataset]:
+    """The frames of a time series (each block of a blocks file)."""
+    if "time" not in ds.dims:
+        return [ds]
+    return [ds.isel(time=k) for k in range(ds.sizes["time"])]
+
+
+def per_block(blocks: xr.Dataset, quantity: Callable[[xr.Dataset], float]) -> Measure:
+    """A profile quantity on every block, then its mean and standard error."""
+    return Measure.of([quantity(b) for b in frames(blocks)])
+
+
+# --------------------------------------------------------------------- profile quantities
+
+
+def volume_fraction_mid(p: xr.Dataset) -> float:
+    """Bulk volume fraction at mid-depth."""
+    return float(bulk(p, "volume_fraction").interp(z=mid_depth(p)))
+
+
+def friction_mid(p: xr.Dataset) -> float:
+    """mu = -sigma_xz/sigma_zz at mid-depth (compression-positive stress)."""
+    s = bulk(p, "stress")
+    zm = mid_depth(p)
+    return float(-component(s, "x", "z").interp(z=zm) / component(s, "z", "z").interp(z=zm))
+
+
+def surface_velocity(p: xr.Dataset) -> float:
+    """Downslope bulk velocity at the free surface."""
+    return float(component(bulk(p, "velocity"), "x").interp(z=surface(p)))
+
+
+def weight_integral(p: xr.Dataset, axis: str) -> tuple[np.ndarray, np.ndarray]:
+    """(sigma_?z, int_z^top rho g_? dz') on the grid (the lithostatic and shear balances)."""
+    z = p["z"].values
+    dz = cell_widths(z)
+    rho_g = bulk(p, "body_force_density")
+    g = component(rho_g, axis).values
+    above = np.cumsum((g * dz)[::-1])[::-1] - 0.5 * g * dz  # int from the cell midpoint up
+    sigma = component(bulk(p, "stress"), axis, "z").values
+    return sigma, above
+
+
+def _bulk_range(p: xr.Dataset, margin: float = 1.5) -> np.ndarray:
+    """Cells in the bulk: at least ``margin`` above the base top and below the surface."""
+    z = p["z"].values
+    return (z >= base_top(p) + margin) & (z <= surface(p) - margin)
+
+
+def lithostatic_error(p: xr.Dataset) -> float:
+    """max over the bulk of |sigma_zz - int_z^top rho g cos(theta)| / that weight."""
+    sigma, weight = weight_integral(p, "z")
+    inside = _bulk_range(p)
+    return float(np.max(np.abs(sigma[inside] + weight[inside]) / np.abs(weight[inside])))
+
+
+def shear_balance_error(p: xr.Dataset) -> float:
+    """max over the bulk of |sigma_xz + int_z^top rho g sin(theta)| / that weight."""
+    sigma, weight = weight_integral(p, "x")
+    inside = _bulk_range(p)
+    return float(np.max(np.abs(sigma[inside] + weight[inside]) / np.abs(weight[inside])))
+
+
+def partial_balance_residual(p: xr.Dataset, species: str) -> float:
+    """Normal momentum balance of one species, -d sigma^nu_zz/dz + rho^nu g_z + beta^nu_z
+    + t^nu_z = 0: max |residual| over the bulk relative to the largest term there."""
+    z = p["z"].values
+    sel = p.sel(species=species)
+    dsig = np.gradient(component(sel["stress"], "z", "z").values, z)
+    terms = [-dsig, component(sel["body_force_density"], "z").values,
+             component(sel["drag"], "z").values,
+             component(sel["boundary_traction"], "z").values]
+    inside = _bulk_range(p)
+    resid = np.abs(sum(terms))[inside]
+    scale = max(float(np.max(np.abs(t[inside]))) for t in terms)
+    return float(np.max(resid) / scale)
+
+
+def b_values(p: xr.Dataset, part: str, z_base: float) -> float:
+    """B^1 of a stress part (Eq. 5.13-5.16, least squares) of one profile."""
+    return fit_stress_fractions(p, part, z_base=z_base, vf_fraction=0.5)["1"].B
+
+
+# ---------------------------------------------------------------------- series quantities
+
+
+def d_com(series: xr.Dataset, z_base: float) -> xr.DataArray:
+    """D_com(t) = (COM2 - COMB)/COMB with heights from ``z_base`` (Sec. 4.3.2); the series
+    stores heights from its own origin (attribute ``z_origin`` of ``com``, default 0)."""
+    origin = float(series["com"].attrs.get("z_origin", 0.0))
+    com = series["com"] + origin - z_base
+    labels = [str(s) for s in series["species"].values if str(s) != "bulk"]
+    return (com.sel(species=labels[1]) - com.sel(species="bulk")) / com.sel(species="bulk")
+
+
+def block_means(da: xr.DataArray, tmin: float, tmax: float, length: float) -> list[float]:
+    """Means of a series over consecutive blocks of ``length`` in [tmin, tmax]."""
+    out = []
+    t0 = tmin
+    while t0 + length <= tmax + 1e-9:
+        win = time_window(da, t0, t0 + length - 1e-9)
+        out.append(float(win.mean()))
+        t0 += length
+    return out
+
+
+def half_time(series: xr.DataArray, final: float, smooth: float = 20.0) -> float:
+    """First time the running mean (width ``smooth``) of a series reaches half of ``final``
+    (the approach from a mixed start)."""
+    t = series["time"].values
+    dt = float(np.median(np.diff(t)))
+    k = max(1, int(round(smooth / dt)))
+    run = np.convolve(series.values, np.ones(k) / k, mode="same")
+    target = 0.5 * final
+    hit = np.flatnonzero((run - target) * np.sign(final) >= 0)
+    hit = hit[hit >= k // 2]
+    return float(t[hit[0]]) if hit.size else math.nan
+
+
+def snapshot_error_curve(snaps: xr.Dataset, counts: Sequence[int]) -> tuple[np.ndarray,
+                                                                             np.ndarray]:
+    """E(N): L2 norm of the mean bulk density profile of N consecutive snapshots minus the
+    all-snapshot mean, relative to the norm of that mean (Eq. 3.45, Fig. 3.5f), averaged
+    over the disjoint groups of N the snapshots hold."""
+    rho = bulk(snaps, "density").transpose("time", "z").values
+    ref = rho.mean(axis=0)
+    norm = float(np.sqrt(np.sum(ref * ref)))
+    errs = []
+    for n in counts:
+        groups = [rho[k:k + n].mean(axis=0) for k in range(0, rho.shape[0] - n + 1, n)]
+        errs.append(np.mean([np.sqrt(np.sum((g - ref) ** 2)) / norm for g in groups]))
+    return np.asarray(counts, float), np.asarray(errs)
