@@ -143,3 +143,50 @@ def test_slurm_profile_names_existing_rules_and_resources(tmp_path):
         assert set(cfg["runtime_minutes"]) <= own
         assert all(isinstance(v, int) and v > 0 for v in cfg["runtime_minutes"].values())
     assert set(profile["set-resources"]) <= rules
+
+
+@pytest.fixture(scope="module")
+def thesis(tmp_path_factory) -> Path:
+    """The campaign workflow on its tiny config, laid out as validation/ is."""
+    work = tmp_path_factory.mktemp("thesis")
+    run_workflow("thesis", work)
+    (work / "results" / "campaign.json").write_text(json.dumps(
+        {"format": 1, "tc": 0.05, "reference_box": [6, 4], "small_box": [3, 2]}))
+    camp = work / "campaign"
+    camp.mkdir()
+    (camp / "data").symlink_to(work / "results")
+    return camp
+
+
+def test_thesis_workflow_reduces_every_run_and_validate_reads_it(thesis):
+    cfg = tiny("thesis")
+    data = thesis / "data"
+    for run, spec in cfg["runs"].items():
+        man = json.loads((data / "manifests" / f"{run}.json").read_text())
+        assert man["parameters"]["tc"] == spec.get("tc", cfg["chute"]["tc"])
+        with xr.open_dataset(data / "blocks" / f"{run}.nc") as blocks:
+            t0, t1 = spec["steady"]
+            b = cfg["blocks"]["length"]
+            np.testing.assert_allclose(blocks["time"], np.arange(t0 + b / 2, t1, b))
+    with xr.open_dataset(data / "snapshots" / "ref_s1.4_r1.nc") as snaps:
+        assert sorted(snaps.data_vars) == ["density", "volume_fraction"]
+        t0, t1 = cfg["runs"]["ref_s1.4_r1"]["snapshots"]
+        np.testing.assert_allclose(snaps["time"], np.arange(t0, t1 + 1e-9, 0.5))
+    res = subprocess.run(["granflow", "validate", str(thesis)], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    out = json.loads((thesis / "results.json").read_text())
+    assert out["format"] == 1
+    assert {"tc_used", "lithostatic_error", "dcom_s1.4_r1", "bkin_s1.4_r1",
+            "tc_convergence_mu_tc0.1"} <= set(out["experiments"])
+    for entry in out["experiments"].values():
+        assert entry["verdict"] in ("agrees", "differs", "no thesis value")
+    assert (thesis / "figures" / "table_5_1.png").stat().st_size > 10_000
+    again = subprocess.run(["granflow", "validate", str(thesis), "--check"],
+                           capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    doc = json.loads((thesis / "results.json").read_text())
+    doc["experiments"]["dcom_s1.4_r1"]["value"] += 0.1
+    (thesis / "results.json").write_text(json.dumps(doc))
+    changed = subprocess.run(["granflow", "validate", str(thesis), "--check"],
+                             capture_output=True, text=True)
+    assert changed.returncode == 1 and "dcom_s1.4_r1.value" in changed.stderr
