@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -33,6 +34,8 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
         raise ValueError(f"repeated kernel width in {widths}")
     if len(widths) > 1 and cutoff is not None:
         raise ValueError("a width scan takes several widths; a cutoff takes one value")
+    if gravity is not None and not all(math.isfinite(float(g)) for g in gravity):
+        raise ValueError(f"the gravity vector must be finite, got {list(gravity)}")
     if fields is not None:
         known = set(field_names())
         unknown = [f for f in fields if f not in known]

@@ -361,7 +361,9 @@ def _species_coords(ds: xr.Dataset, source: Any) -> xr.Dataset:
 
 
 def environment_jobs(jobs: int | None) -> int:
-    """``--jobs 0`` means one per core."""
-    if jobs is None or jobs < 0:
+    """``--jobs 0`` means one per core; a negative count is refused."""
+    if jobs is None:
         return 1
+    if jobs < 0:
+        raise ValueError(f"--jobs must be 0 (one per core) or a positive count, got {jobs}")
     return jobs or (os.cpu_count() or 1)

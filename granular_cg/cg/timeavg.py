@@ -36,6 +36,14 @@ class TimeSpec:
     @classmethod
     def from_options(cls, tmin: float | None, tmax: float | None, wt: float | None,
                      t_out: float | None, kernel: str = "heaviside") -> TimeSpec:
+        for name, value in (("--tmin", tmin), ("--tmax", tmax), ("--wt", wt),
+                            ("--t-out", t_out)):
+            if value is not None and not math.isfinite(value):
+                raise ValueError(f"{name} must be a finite number, got {value}")
+        if t_out is not None and t_out <= 0:
+            raise ValueError(f"--t-out must be positive, got {t_out}")
+        if tmin is not None and tmax is not None and tmax < tmin:
+            raise ValueError(f"--tmax ({tmax}) is before --tmin ({tmin})")
         if wt is not None:
             if wt <= 0:
                 raise ValueError(f"--wt must be positive, got {wt}")

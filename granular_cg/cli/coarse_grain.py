@@ -12,7 +12,7 @@ from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
 from granular_cg.errors import GranflowError, InputError
 from granular_cg.io import formats
-from granular_cg.io.output import provenance
+from granular_cg.io.output import check_outputs, provenance
 
 
 def reader_option_flags(func):
@@ -125,6 +125,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                     values=values, averaging=averaging, tmin=tmin, tmax=tmax, wt=wt,
                     t_out=t_out, time_kernel=time_kernel, gravity=gravity,
                     fields=[f.strip() for f in field_list.split(",")] if field_list else None)
+        jobs = environment_jobs(jobs)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     source = open_source(files, contacts=None if contacts == "none" else contacts,
@@ -132,12 +133,14 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
                          format=fmt, **_reader_options(fmt, files, reader_opts))
+    check_outputs([output, plot_path],
+                  [*source.inputs, *source.contact_inputs, source.manifest_path])
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
                        contact_inputs=json.dumps(getattr(source, "contact_inputs", [])))
     mapper, client = _dask_mapper(dask_address)
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
-            summary = run(source, cg, output, jobs=environment_jobs(jobs), progress=bar.update,
+            summary = run(source, cg, output, jobs=jobs, progress=bar.update,
                           attrs=attrs, mapper=mapper)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc

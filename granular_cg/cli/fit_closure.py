@@ -8,7 +8,8 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Group
-from granular_cg.io.output import write_json, write_netcdf
+from granular_cg.io.output import check_outputs, write_json, write_netcdf
+from granular_cg.io.source import expand_paths
 
 
 def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
@@ -76,6 +77,7 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
     from granular_cg.closures.pipelines import fit_friction_from_files
     from granular_cg.continuum.friction import save_friction_law
 
+    check_outputs([output, plot], [*fields, hstop_csv])
     res = fit_friction_from_files(
         fields, tmin=tmin, tmax=tmax, z_base=z_base, surface_fraction=surface_fraction,
         arrest_froude=arrest_froude, hstop_estimate=hstop_estimate, hstop_csv=hstop_csv,
@@ -136,6 +138,8 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
 
     if com_output and not dumps:
         raise click.UsageError("--com-output needs --dumps")
+    dump_files = expand_paths([dumps]) if dumps else []
+    check_outputs([output, plot, com_output], [fields, *dump_files])
     with progress_bar(None, quiet=quiet or not dumps, desc="snapshots", unit="snap") as bar:
         res = segregation_from_files(fields, tmin=tmin, tmax=tmax, z_base=z_base,
                                      vf_fraction=vf_fraction, dumps=dumps,
@@ -184,6 +188,7 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
     """
     from granular_cg.closures.pipelines import segregation_map_from_files
 
+    check_outputs([output, json_out, plot], list(runs))
     ds, report = segregation_map_from_files(runs, tmin=tmin, tmax=tmax, z_base=z_base,
                                             method=method)
     if Path(output).suffix == ".json":

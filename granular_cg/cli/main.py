@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import signal
+import threading
 
 import click
 
@@ -58,8 +60,19 @@ COMMANDS: dict[str, str] = {
 }
 
 
+def _terminate(signum: int, _frame: object) -> None:
+    """SIGTERM (a scheduler's time limit) stops granflow as Ctrl-C does: outputs being
+    written are removed, engines are stopped; exit status 128 + signal."""
+    raise SystemExit(128 + signum)
+
+
 class LazyGroup(Group):
     """A click group whose subcommands are imported on first use."""
+
+    def invoke(self, ctx: click.Context):
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGTERM, _terminate)
+        return super().invoke(ctx)
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(name for name in COMMANDS if self._available(name))

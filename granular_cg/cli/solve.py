@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 import click
 import numpy as np
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Group
 from granular_cg.errors import GranflowError
+from granular_cg.io.output import check_outputs
 
 GEOMETRY_OPTIONS = [
     click.option("--w0", type=float, default=20.0, show_default=True,
@@ -110,6 +113,9 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
         solve_segregation_unsteady,
     )
 
+    _finite(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr, phi0=phi0,
+            alpha=alpha, B1=B1, t_end=t_end, cfl=cfl)
+    check_outputs([output, plot], [])
     p = SegregationProblem(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr,
                            phi0=phi0, inflow=inflow, shear=shear, alpha=alpha, closure=closure,
                            B1=B1, length=length, nx=nx, nz=nz, cfl=cfl, limiter=limiter)
@@ -121,6 +127,14 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
     else:
         ds = solve_segregation_steady(p, method, quiet)
     _write(ds, output, plot, "plot_segregation")
+
+
+def _finite(**values: float | None) -> None:
+    """GranflowError naming the option whose value is NaN or infinite."""
+    for name, value in values.items():
+        if value is not None and not math.isfinite(value):
+            flag = "--" + name.replace("_", "-")
+            raise GranflowError(f"{flag} must be a finite number, got {value}")
 
 
 def _write(ds, output: str, plot: str | None, plotter: str) -> None:
@@ -183,6 +197,8 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
         solve_shallow_transient,
     )
 
+    _finite(froude=froude, bc=bc, theta=theta, w0=w0, cfl=cfl)
+    check_outputs([output, plot], [friction])
     p = ShallowProblem(froude=froude, bc=bc, model=_model(theta, friction), h0=h0, w0=w0,
                        x_entrance=x_entrance, x_exit=x_exit, radius=radius)
     if unsteady:
@@ -237,6 +253,7 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
         raise GranflowError(f"--h0 must be > 0, got {h0}")
     if not w0 > 0:
         raise GranflowError(f"--w0 (channel width) must be > 0, got {w0}")
+    check_outputs([output, plot], [friction])
     model = _model(theta, friction)
     geometry = {"W0": w0, "x_m": x_entrance * w0, "x_c": x_exit * w0, "R": radius * w0}
     from granular_cg.continuum.channel import Channel

@@ -9,7 +9,9 @@ message of an :class:`~granular_cg.errors.EngineError`.
 from __future__ import annotations
 
 import collections
+import contextlib
 import os
+import signal
 import subprocess
 import time
 from collections.abc import Callable, Sequence
@@ -56,6 +58,36 @@ def error_message(lines: Sequence[str]) -> str | None:
     return "\n".join(dict.fromkeys(errors)) if errors else None
 
 
+def _exit_status(code: int) -> str:
+    """'exit code N', or the signal that killed the engine (e.g. SIGXFSZ: file size limit)."""
+    if code >= 0:
+        return f"exit code {code}"
+    try:
+        sig = signal.Signals(-code)
+    except ValueError:
+        return f"killed by signal {-code}"
+    what = {signal.SIGXFSZ: "file size limit exceeded", signal.SIGKILL: "killed",
+            signal.SIGTERM: "terminated", signal.SIGSEGV: "segmentation fault",
+            signal.SIGXCPU: "CPU time limit exceeded"}.get(sig, signal.strsignal(sig) or "")
+    return f"killed by {sig.name}: {what}; see the engine log in the run directory"
+
+
+@contextlib.contextmanager
+def _stopping_on_exit(proc: subprocess.Popen):
+    """Stop the engine when granflow itself stops (Ctrl-C, SIGTERM from a scheduler)."""
+    try:
+        yield
+    except BaseException:
+        if proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        raise
+
+
 def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: float,
                t_start: float = 0.0, quiet: bool = False, label: str = "engine",
                on_line: Callable[[str], None] | None = None) -> dict[str, float]:
@@ -81,7 +113,7 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
         bar.close()
         raise EngineError(f"cannot start {cmd[0]}: {exc}") from exc
     assert proc.stdout is not None
-    with bar:
+    with bar, _stopping_on_exit(proc):
         for line in proc.stdout:
             tail.append(line.rstrip("\n"))
             if line.lstrip().startswith("ERROR"):
@@ -104,7 +136,7 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
     wall = time.perf_counter() - start
     if code != 0 or errors:
         message = error_message(errors) or "\n".join(list(tail)[-15:])
-        raise EngineError(f"{label} failed (exit code {code}):\n{message}", path=str(cwd))
+        raise EngineError(f"{label} failed ({_exit_status(code)}):\n{message}", path=str(cwd))
     rate = float("nan")
     if first and last and last[1] > first[1]:
         rate = (last[0] - first[0]) / (last[1] - first[1])

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from granular_cg.errors import InputError
 from granular_cg.io.atomic import atomic_path
 
 #: deflate level 1 with shuffle: nearly all of the size gain at a small fraction of the cost
@@ -77,6 +78,48 @@ def clean_dataset(ds: xr.Dataset) -> xr.Dataset:
     for name in ds.variables:
         ds[name].attrs = clean_attrs(ds[name].attrs)
     return ds
+
+
+def check_outputs(outputs: list[str | os.PathLike | None],
+                  inputs: list[str | os.PathLike | None]) -> None:
+    """Before any work: InputError when an output is one of the inputs (same file, by
+    device and inode, so links and other spellings are caught), when two outputs are the
+    same file, or when an output's directory cannot be written."""
+    def ident(path: str | os.PathLike) -> tuple[int, int] | None:
+        try:
+            st = os.stat(path)
+        except OSError:
+            return None
+        return st.st_dev, st.st_ino
+
+    ins = {i: os.fspath(p) for p in inputs if p is not None and (i := ident(p)) is not None}
+    seen: dict[str, str] = {}
+    for out in outputs:
+        if out is None:
+            continue
+        out = os.fspath(out)
+        key = ident(out)
+        if key is not None and key in ins:
+            raise InputError(f"is also an input ({ins[key]}): writing it would destroy that "
+                             "input; choose another output path", path=out)
+        real = os.path.realpath(out)
+        if real in seen:
+            raise InputError(f"is given twice as an output (also as {seen[real]})", path=out)
+        seen[real] = out
+        _check_directory(out)
+
+
+def _check_directory(out: str) -> None:
+    parent = os.path.dirname(os.path.abspath(out))
+    probe = parent
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        raise InputError(f"cannot be written: {probe} is a file, not a directory", path=out)
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"cannot be written: no permission to write in {probe}", path=out)
+    if os.path.isdir(out):
+        raise InputError("is a directory; expected a file name", path=out)
 
 
 def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:

@@ -18,9 +18,11 @@ snapshot's bytes at a time. The formats are those of the registry
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 
+from granular_cg.errors import InputError
 from granular_cg.io import formats
 from granular_cg.io import manifest as mf
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths, natural_key
@@ -43,6 +45,8 @@ def open_source(paths: Sequence[str] | str, contacts: str | None = "auto",
     ``format``: ``auto`` (detected from the first file) or a name of
     :func:`granular_cg.io.formats.names`; further keyword options go to that format's reader.
     """
+    if dt is not None and not (math.isfinite(dt) and dt > 0):
+        raise InputError(f"the time step must be a positive number, got {dt}", where="--dt")
     fmt = formats.get(format) if format != "auto" else None
     files = expand_paths(paths)
     fmt = fmt or formats.resolve(files)

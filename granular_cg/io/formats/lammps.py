@@ -238,7 +238,7 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
             hint = ("expected contacts.<step> beside dump.<step>" if auto
                     else "no contact file of the pattern has this timestep")
             raise InputError(f"no contacts for this snapshot ({hint}); pass --contacts "
-                             f"PATTERN, or --no-contacts to ignore contacts", path=r.path,
+                             f"PATTERN, or --contacts none to ignore contacts", path=r.path,
                              where=f"snapshot {r.index} (timestep {r.timestep})")
     out = []
     for r in refs:

@@ -1,0 +1,151 @@
+"""Bad input, interruption and the output environment: exit 2 with a message naming the
+file, inputs untouched, nothing half-written."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+from test_cli_manners import CG, granflow, invoke, write_run
+
+from granular_cg.dem.runner import _exit_status
+from granular_cg.io.atomic import atomic_path
+
+
+@pytest.fixture
+def run(tmp_path) -> list[Path]:
+    return write_run(tmp_path / "run", 3)
+
+
+def _untouched(paths: list[Path], before: dict[Path, bytes]) -> bool:
+    return all(p.read_bytes() == before[p] for p in paths)
+
+
+@pytest.mark.parametrize("spelling", ["same", "dot", "link"])
+def test_an_output_that_is_an_input_is_refused(run, spelling):
+    before = {p: p.read_bytes() for p in run}
+    target = run[1]
+    if spelling == "dot":
+        target = Path(os.path.relpath(target.parent)) / "." / target.name
+    elif spelling == "link":
+        link = run[0].parent / "alias"
+        os.link(run[1], link)
+        target = link
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o", str(target))
+    assert res.exit_code == 2 and "is also an input" in res.output
+    assert _untouched(run, before)
+
+
+def test_fit_and_solve_refuse_to_overwrite_their_input(tmp_path, run):
+    fields = tmp_path / "f.nc"
+    assert invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o",
+                  str(fields)).exit_code == 0
+    before = fields.read_bytes()
+    res = invoke("fit-closure", "friction", str(fields), "-o", str(fields))
+    assert res.exit_code == 2 and "is also an input" in res.output
+    assert fields.read_bytes() == before
+    law = tmp_path / "law.json"
+    law.write_text(json.dumps({"law": "pouliquen-weinhart", "delta1": 20.8, "delta2": 32.8,
+                               "A": 3.07, "beta": 0.63, "gamma": 0.0, "d": 1.0}))
+    text = law.read_text()
+    res = invoke("solve", "shallow", "--froude", "3", "--bc", "0.6", "--friction", str(law),
+                 "-o", str(law))
+    assert res.exit_code == 2 and "is also an input" in res.output and law.read_text() == text
+
+
+def test_an_output_directory_that_is_a_file_is_refused_before_work(tmp_path, run):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("x")
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o",
+                 str(blocker / "out.nc"))
+    assert res.exit_code == 2 and "is a file, not a directory" in res.output
+    res = invoke("solve", "segregation", "--nx", "10", "--nz", "10", "-o", str(tmp_path / "a.nc"),
+                 "--plot", str(blocker / "a.png"))
+    assert res.exit_code == 2 and not (tmp_path / "a.nc").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--jobs", "-3"], "--jobs must be 0"),
+    (["--gravity", "nan", "0", "-1"], "gravity vector must be finite"),
+    (["--wt", "1", "--t-out", "0"], "--t-out must be positive"),
+])
+def test_nonsense_options_of_coarse_grain_exit_2(run, tmp_path, args, message):
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--dt", "0.001",
+                 "--boundary-types", "none", "-q", *args, "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and message in res.output and not (tmp_path / "o.nc").exists()
+
+
+def test_nonpositive_dt_and_nonfinite_solver_values_exit_2(run, tmp_path):
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--dt", "-1",
+                 "--boundary-types", "none", "-q", "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and "time step must be a positive number" in res.output
+    res = invoke("solve", "segregation", "--sr", "nan", "-o", str(tmp_path / "s.nc"))
+    assert res.exit_code == 2 and "--sr must be a finite number" in res.output
+
+
+def test_missing_contacts_hint_names_a_real_option(tmp_path, run):
+    pattern = run[0].parent / "dump.*"
+    (run[0].parent / "contacts.000000000").write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp fm\n0 4\n0 3\n"
+        "0 5\nITEM: ENTRIES id1 id2 fx fy fz\n")
+    res = invoke("coarse-grain", str(pattern), "--contacts", str(run[0].parent / "contacts.*"),
+                 *CG, "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and "--contacts none" in res.output
+    assert "--no-contacts" not in res.output
+
+
+def test_sigterm_removes_the_temporary_output(tmp_path):
+    """SIGTERM inside a write leaves neither the output nor its temporary file."""
+    code = textwrap.dedent(f"""
+        import os, signal
+        from granular_cg.cli.main import _terminate
+        from granular_cg.io.atomic import atomic_path
+        signal.signal(signal.SIGTERM, _terminate)
+        with atomic_path({str(tmp_path / 'out.nc')!r}) as tmp:
+            tmp.write_text('half')
+            os.kill(os.getpid(), signal.SIGTERM)
+            import time; time.sleep(5)
+    """)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 128 + signal.SIGTERM
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_rerun_removes_temporaries_of_dead_processes(tmp_path):
+    stale = tmp_path / ".out.nc.999999999.abcd.tmp"  # no such pid
+    stale.write_text("left by a killed run")
+    mine = tmp_path / f".out.nc.{os.getppid()}.efgh.tmp"  # a live process's: kept
+    mine.write_text("in progress elsewhere")
+    with atomic_path(tmp_path / "out.nc") as tmp:
+        tmp.write_text("done")
+    assert not stale.exists() and mine.exists()
+    assert (tmp_path / "out.nc").read_text() == "done"
+
+
+def test_engine_killed_by_a_signal_is_named():
+    assert "SIGXFSZ" in _exit_status(-signal.SIGXFSZ)
+    assert "file size limit" in _exit_status(-signal.SIGXFSZ)
+    assert _exit_status(3) == "exit code 3"
+
+
+def test_granflow_exits_143_on_sigterm_without_traceback(tmp_path):
+    """The console script, terminated while it waits (reading paths from stdin)."""
+    proc = subprocess.Popen([sys.executable, "-m", "granular_cg", "coarse-grain", "-", "-o",
+                             str(tmp_path / "o.nc")], stdin=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    import time
+
+    time.sleep(3)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 128 + signal.SIGTERM and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+__all__ = ["granflow"]
