@@ -97,7 +97,9 @@ def snapshot_error(c: Campaign) -> dict[str, Entry]:
     if not runs:
         return {}
     run = runs[0]
-    snaps = run.open("snapshots")
+    every = run.open("snapshots")
+    stride = M.decorrelation_stride(every)
+    snaps = every.isel(time=slice(0, None, stride))
     n_all = snaps.sizes["time"]
     counts = [n for n in (1, 2, 4, 8, 16, 32, 64) if n <= n_all // 4]
     n, err = M.snapshot_error_curve(snaps, counts)
@@ -107,8 +109,9 @@ def snapshot_error(c: Campaign) -> dict[str, Entry]:
     return {"snapshot_error_slope": Entry(
         "slope of log E against log N (E: L2 error of the mean density profile of N "
         "snapshots against the mean of all)", -0.5, float(coef[0]), float(sig), "1",
-        run.tc, f"run {run.name}: {n_all} snapshots 1 apart, w = 0.1, N = {counts}; thesis "
-        f"Fig. 3.5(f), Eq. 3.45", None)}
+        run.tc, f"run {run.name}: {n_all} decorrelated snapshots (every {stride}th of "
+        f"{every.sizes['time']}: the lag where the profile's autocorrelation falls below "
+        f"e^-2), w = 0.1, N = {counts}; thesis Fig. 3.5(f), Eq. 3.45", None)}
 
 
 def balances(c: Campaign) -> dict[str, Entry]:
@@ -117,8 +120,9 @@ def balances(c: Campaign) -> dict[str, Entry]:
     if not runs:
         return {}
     run = runs[0]
-    blocks = run.open("blocks")
-    note = f"run {run.name}, bulk = from 1.5 above the base top to 1.5 below the surface"
+    blocks, steady = run.open("blocks"), run.open("steady")
+    note = (f"run {run.name}, steady average; bulk = from 1.5 above the base top to 1.5 "
+            "below the surface; uncertainty from the blocks")
     ref = "0 in a steady uniform flow (momentum balance, docs/science.md sec. 2)"
     out = {}
     for key, quantity, fn in (
@@ -126,11 +130,10 @@ def balances(c: Campaign) -> dict[str, Entry]:
              M.lithostatic_error),
             ("shear_balance_error", "max relative error of sigma_xz against the downslope "
              "weight above", M.shear_balance_error)):
-        m = M.per_block(blocks, fn)
-        out[key] = Entry(quantity, None, m.value, m.uncertainty, "1", run.tc,
-                         note + "; mean over blocks", ref)
+        m = M.on_steady(steady, blocks, fn)
+        out[key] = Entry(quantity, None, m.value, m.uncertainty, "1", run.tc, note, ref)
     for lab in ("1", "2"):
-        m = M.per_block(blocks, lambda b, lab=lab: M.partial_balance_residual(b, lab))
+        m = M.on_steady(steady, blocks, lambda b, lab=lab: M.partial_balance_residual(b, lab))
         out[f"partial_balance_residual_{lab}"] = Entry(
             f"normal momentum balance of species {lab}: max |-d sigma_zz/dz + rho g_z + "
             f"drag_z + traction_z| relative to the largest term", None, m.value,

@@ -69,12 +69,16 @@ def snapshot_error(c: Campaign, path: Path) -> bool:
     runs = [r for r in E.reference_runs(c) if r.has("snapshots")]
     if not runs:
         return False
-    snaps = runs[0].open("snapshots")
+    every = runs[0].open("snapshots")
+    stride = M.decorrelation_stride(every)
+    snaps = every.isel(time=slice(0, None, stride))
     counts = [n for n in (1, 2, 4, 8, 16, 32, 64) if n <= snaps.sizes["time"] // 4]
     n, err = M.snapshot_error_curve(snaps, counts)
     fig, axes = _figure(1, width=3.4)
     ax = axes[0, 0]
-    ax.loglog(n, err, "ko", label="granflow")
+    n1, err1 = M.snapshot_error_curve(every, counts)
+    ax.loglog(n1, err1, "s", mfc="none", color="0.5", label="consecutive snapshots")
+    ax.loglog(n, err, "ko", label=f"every {stride}th (decorrelated)")
     ax.loglog(n, err[0] * n ** -0.5, "C3-", lw=1, label=r"$N^{-1/2}$ (Eq. 3.45)")
     ax.set_xlabel("snapshots averaged N")
     ax.set_ylabel(r"$L_2$ error of the density profile")
@@ -157,6 +161,9 @@ def table_5_1(c: Campaign, path: Path) -> bool:
             b_thesis = E.TABLE_5_1[(s, r)][0 if part == "contact" else 1]
             ax.plot(grid, grid * (1 + b_thesis * (1 - grid)), "k--", lw=1,
                     label=f"thesis $B^1$={b_thesis:g}")
+            b_fit = M.b_values(p, part, zb)
+            ax.plot(grid, grid * (1 + b_fit * (1 - grid)), "C3-", lw=1,
+                    label=f"granflow $B^1$={b_fit:.3f}")
             ax.plot(grid, grid, color="0.6", lw=0.8)
             ax.set_xlabel(r"$\phi^\nu$")
             ax.set_ylabel(rf"$\phi^\nu f^\nu_{{{part[:3]}}}$")

@@ -92,6 +92,16 @@ def per_block(blocks: xr.Dataset, quantity: Callable[[xr.Dataset], float]) -> Me
     return Measure.of([quantity(b) for b in frames(blocks)])
 
 
+def on_steady(steady: xr.Dataset, blocks: xr.Dataset,
+              quantity: Callable[[xr.Dataset], float]) -> Measure:
+    """A quantity of the whole steady average, with the standard error of its block values
+    (for quantities not linear in the fields, such as a maximum over depth, whose block
+    mean is biased by the blocks' noise)."""
+    frame = steady.isel(time=0) if "time" in steady.dims else steady
+    return Measure(quantity(frame), per_block(blocks, quantity).uncertainty,
+                   blocks.sizes.get("time", 1))
+
+
 # --------------------------------------------------------------------- profile quantities
 
 
@@ -197,6 +207,19 @@ def half_time(series: xr.DataArray, final: float, smooth: float = 20.0) -> float
     hit = np.flatnonzero((run - target) * np.sign(final) >= 0)
     hit = hit[hit >= k // 2]
     return float(t[hit[0]]) if hit.size else math.nan
+
+
+def decorrelation_stride(snaps: xr.Dataset, level: float = math.exp(-2.0)) -> int:
+    """Snapshots between decorrelated ones: the smallest lag k at which the autocorrelation
+    of the bulk density profile's fluctuations falls below ``level`` (two correlation times
+    for an exponential decay)."""
+    rho = bulk(snaps, "density").transpose("time", "z").values
+    d = rho - rho.mean(axis=0)
+    c0 = float(np.mean(np.sum(d * d, axis=1)))
+    for k in range(1, rho.shape[0] // 4):
+        if float(np.mean(np.sum(d[:-k] * d[k:], axis=1))) / c0 < level:
+            return k
+    return rho.shape[0] // 4
 
 
 def snapshot_error_curve(snaps: xr.Dataset, counts: Sequence[int]) -> tuple[np.ndarray,

@@ -29,7 +29,7 @@ runs:
     density_ratio: 1.0
     seed: 1
     steady: [800, 1500]
-    snapshots: [800, 1040]
+    snapshots: [800, 1500]
     minutes: null
   box10x5_s1.4_r1_seed1:
     purpose: the 10 x 5 box against the 20 x 10 reference
@@ -132,4 +132,4 @@ snapshot_profiles:               # per-snapshot profiles (runs with 'snapshots')
   w: 0.1
   n: 160
   z: "-2 14"
-  fields: density,volume_fraction
+  fields: density
