@@ -55,7 +55,7 @@ def test_outputs_and_manifest(chute, manifest):
     assert manifest["dumps"]["every_steps"] == 500
     assert manifest["status"] == "complete" and manifest["boundary"]["count"] > 0
     head = (chute / "dump.500").read_text().splitlines()
-    assert "ITEM: TIME" in head
+    assert "ITEM: TIME" not in head and not manifest["dumps"]["time_item"]
     atoms = next(ln for ln in head if ln.startswith("ITEM: ATOMS")).split()[2:]
     for col in "id type radius mass x y z vx vy vz omegax omegay omegaz".split():
         assert col in atoms
@@ -99,7 +99,7 @@ def test_no_initial_overlaps(chute):
 def test_free_particles_fall_with_tilted_gravity(chute, manifest):
     """Particles high above the pile are free: v = g t and x = x0 + g t^2/2 exactly."""
     t0, t1 = read_table(chute / "dump.0"), read_table(chute / "dump.500")
-    assert t1.time == pytest.approx(0.5)
+    assert t1.step * manifest["dt"] == pytest.approx(0.5)
     g = np.array([math.sin(math.radians(26)), 0.0, -math.cos(math.radians(26))])
     assert manifest["gravity"] == pytest.approx(g.tolist(), rel=1e-15)
     high = t1["z"] > 3.0
@@ -271,7 +271,7 @@ def test_resume_continues_where_the_run_stopped(tmp_path, chute):
     assert steps_of(out, "dump") == steps_of(out, "contacts") == list(range(0, 3001, 500))
     assert (out / "dump.2000").stat().st_mtime_ns == stamp  # not rewritten
     a, b = read_table(out / "dump.2500"), read_table(chute / "dump.2500")
-    assert a.time == pytest.approx(2.5)
+    assert a.step == 2500 and a.time is None  # times are step x dt (manifest)
     assert np.array_equal(a["id"], b["id"])
     d = a.vector("x", "y", "z") - b.vector("x", "y", "z")
     d[:, :2] -= np.array([TINY["length"], TINY["width"]]) * np.round(
@@ -315,6 +315,19 @@ def test_engine_error_carries_the_lammps_message(tmp_path):
     assert result.exit_code == 1
     assert "ERROR" in result.output and "restart" in result.output.lower()
     assert json.loads((out / "manifest.json").read_text())["status"] == "failed"
+
+
+def test_mdanalysis_reads_run_chute_dumps(chute, manifest):
+    """Other tools read the dumps as they are (no ITEM: TIME); granflow takes the times from
+    the manifest's dt."""
+    mda = pytest.importorskip("MDAnalysis")
+    u = mda.Universe(str(chute / "dump.500"), format="LAMMPSDUMP", atom_style="id type x y z")
+    assert len(u.atoms) == sum(s["count"] for s in manifest["species"]) + \
+        manifest["boundary"]["count"]
+    from granular_cg.io.stream import open_source
+
+    src = open_source([str(chute / "dump.*")])
+    assert src.times[1] == pytest.approx(500 * manifest["dt"])
 
 
 def test_granflow_readers_take_the_run_directory(chute, manifest):

@@ -68,8 +68,9 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
                               pair_style=engine.pair_style)
     if engine.contact_other_columns:
         manifest["dumps"]["contact_other_columns"] = engine.contact_other_columns
-    if engine.name == "liggghts":
-        manifest["dumps"]["time_item"] = False  # LIGGGHTS dumps have no ITEM: TIME
+    # no ITEM: TIME in either engine's dumps (times are step x dt): MDAnalysis and OVITO
+    # read them as they are
+    manifest["dumps"]["time_item"] = False
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"
