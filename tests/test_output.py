@@ -87,3 +87,20 @@ def test_cli_maps_library_errors_to_exit_codes(tmp_path):
     missing = tmp_path / "nothing.*"
     result = CliRunner().invoke(cli, ["coarse-grain", str(missing), "-o", str(tmp_path / "o")])
     assert result.exit_code == 2 and "no dump file matches the pattern" in result.output
+
+
+@pytest.mark.parametrize("ending, magic", [(".png", b"\x89PNG"), (".pdf", b"%PDF"),
+                                           (".svg", b"<?xml")])
+def test_every_plot_honours_its_ending(tmp_path, ending, magic):
+    out = tmp_path / f"seg{ending}"
+    res = CliRunner().invoke(cli, ["solve", "segregation", "--nx", "20", "--nz", "20", "-q",
+                                   "-o", str(tmp_path / "s.nc"), "--plot", str(out)])
+    assert res.exit_code == 0, res.output
+    assert out.read_bytes().startswith(magic)
+
+
+def test_an_unknown_figure_ending_is_refused_before_work(tmp_path):
+    res = CliRunner().invoke(cli, ["solve", "segregation", "-o", str(tmp_path / "s.nc"),
+                                   "--plot", str(tmp_path / "s.jpg")])
+    assert res.exit_code == 2 and "a figure is written as .png, .pdf, .svg" in res.output
+    assert not (tmp_path / "s.nc").exists()

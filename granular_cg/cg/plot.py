@@ -30,7 +30,7 @@ def plot_fields(ds: xr.Dataset, path: str | os.PathLike) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from granular_cg.io.atomic import atomic_path
+    from granular_cg.io.output import save_figure
 
     if "w" in ds.dims:  # a width scan: draw the middle width
         ds = ds.isel(w=ds.sizes["w"] // 2)
@@ -74,6 +74,4 @@ def plot_fields(ds: xr.Dataset, path: str | os.PathLike) -> None:
         ax.set_ylabel("mean bulk density")
     fig.suptitle(title)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)

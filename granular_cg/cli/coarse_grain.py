@@ -8,6 +8,7 @@ import time as _time
 import click
 
 from granular_cg.cg.kernels import AVERAGING, FAMILIES
+from granular_cg.cli import options as opts
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
 from granular_cg.errors import GranflowError, InputError
@@ -86,7 +87,8 @@ def _range(name: str):
 @click.option("--dask", "dask_address", default=None, metavar="ADDRESS|FILE",
               help="Dask scheduler address or scheduler file: map snapshots over the cluster.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
-              help="Also draw the fields (profiles for one resolved axis) to this PNG.")
+              callback=opts.figure_path,
+              help="Also draw the fields (profiles for one resolved axis): .png, .pdf or .svg.")
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,

@@ -25,9 +25,23 @@ def output(what: str) -> Decorator:
                         help=what)
 
 
+def figure_path(_ctx: click.Context, _param: click.Parameter, value: str | None) -> str | None:
+    """A --plot path whose ending names a figure format (.png, .pdf, .svg)."""
+    from granular_cg.errors import InputError
+    from granular_cg.io.output import figure_format
+
+    if value is not None:
+        try:
+            figure_format(value)
+        except InputError as exc:
+            raise click.BadParameter(str(exc)) from None
+    return value
+
+
 def plot(what: str = "Figure (.png, .pdf or .svg).") -> Decorator:
-    """``--plot FILE``."""
-    return click.option("--plot", type=click.Path(dir_okay=False), default=None, help=what)
+    """``--plot FILE``: the format from the ending (.png, .pdf, .svg)."""
+    return click.option("--plot", type=click.Path(dir_okay=False), default=None, help=what,
+                        callback=figure_path)
 
 
 quiet = click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
@@ -45,6 +59,6 @@ def z_base(what: str) -> Decorator:
     return click.option("--z-base", type=float, default=0.0, show_default=True, help=what)
 
 
-def outputs(what: str, figure: str = "PNG figure.") -> Decorator:
+def outputs(what: str, figure: str = "Figure (.png, .pdf or .svg).") -> Decorator:
     """``-o/--output``, ``--plot`` and ``-q/--quiet`` together."""
     return _apply([output(what), plot(figure), quiet])

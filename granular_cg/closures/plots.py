@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -11,7 +10,7 @@ import xarray as xr
 
 from granular_cg.closures.friction_fit import FlowPoint, HStopPoint, h_stop_model
 from granular_cg.continuum.friction import FrictionLaw
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.output import save_figure
 
 
 def _figure(ncols: int, width: float = 4.2) -> tuple[Any, Any]:
@@ -25,13 +24,9 @@ def _figure(ncols: int, width: float = 4.2) -> tuple[Any, Any]:
 
 
 def _save(fig: Any, path: str | os.PathLike) -> None:
-    import matplotlib.pyplot as plt
 
-    fmt = Path(path).suffix.lstrip(".") or "png"
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt, dpi=130)
-    plt.close(fig)
+    save_figure(fig, path, dpi=130)
 
 
 def plot_friction(law: FrictionLaw, flow: list[FlowPoint], hstop: list[HStopPoint],

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.output import save_figure
 
 
 def _pyplot():
@@ -17,8 +17,7 @@ def _pyplot():
 
 
 def _save(fig, path: str) -> None:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=120, bbox_inches="tight")
+    save_figure(fig, path, dpi=120)
 
 
 def plot_segregation(ds: xr.Dataset, path: str) -> None:

@@ -194,7 +194,7 @@ def plot_regimes(ds: xr.Dataset, path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from granular_cg.io.atomic import atomic_path
+    from granular_cg.io.output import save_figure
 
     fig, ax = plt.subplots(figsize=(6, 5))
     ax.pcolormesh(ds["bc"], ds["froude"], ds["regime"], cmap="Pastel1", shading="auto",
@@ -211,6 +211,4 @@ def plot_regimes(ds: xr.Dataset, path: str) -> None:
     ax.legend(loc="upper left", fontsize=8)
     ax.set_title("regimes: i supercritical, ii subcritical, iii shocks, i/iii/iv multiple",
                  fontsize=9)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)

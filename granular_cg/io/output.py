@@ -138,6 +138,32 @@ def write_json(data: Any, path: str | os.PathLike) -> None:
         fh.write("\n")
 
 
+#: figure formats every --plot takes, by file ending
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def figure_format(path: str | os.PathLike) -> str:
+    """The figure format of ``path`` from its ending; InputError for any other ending."""
+    fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower()
+    if fmt not in FIGURE_FORMATS:
+        raise InputError(f"a figure is written as {', '.join('.' + f for f in FIGURE_FORMATS)};"
+                         f" got the ending {('.' + fmt) if fmt else '(none)'}",
+                         path=os.fspath(path))
+    return fmt
+
+
+def save_figure(fig: Any, path: str | os.PathLike, *, dpi: int = 150) -> None:
+    """Write a matplotlib figure atomically in the format its ending names, then close it."""
+    import matplotlib.pyplot as plt
+
+    fmt = figure_format(path)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+
+
 def write_text(path: str | os.PathLike, text: str) -> None:
     """Write ``text`` atomically."""
     with atomic_path(path) as tmp:

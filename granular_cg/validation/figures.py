@@ -9,7 +9,7 @@ import numpy as np
 
 from granular_cg.closures.fields import component
 from granular_cg.closures.segregation_fit import stress_fractions
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.output import save_figure
 from granular_cg.validation import experiments as E
 from granular_cg.validation import measures as M
 from granular_cg.validation.campaign import Campaign
@@ -29,12 +29,8 @@ def _figure(ncols: int, nrows: int = 1, width: float = 3.6, height: float = 3.0)
 
 
 def _save(fig: Any, path: Path) -> None:
-    import matplotlib.pyplot as plt
-
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=150)
-    plt.close(fig)
+    save_figure(fig, path, dpi=150)
 
 
 def tc_convergence(entries: dict[str, Entry], path: Path) -> bool:
