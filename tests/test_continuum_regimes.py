@@ -50,8 +50,13 @@ def test_classify_respects_the_curves():
     F = np.array([2.0])
     B = np.array([0.2, 0.6, 0.9])
     assert classify(F, B, np.array([0.5]), np.array([0.7])).tolist() == [[3, 4, 1]]
-    # with friction the shock curve may fall below the critical one: no multiple states
-    assert classify(F, B, np.array([0.7]), np.array([0.5])).tolist() == [[3, 3, 1]]
+    # with friction the shock curve may fall below the critical one: between them the smooth
+    # flow chokes but a steady shock stands in the contraction (iv), as the steady and the
+    # unsteady solvers find (F0 = 1.57, Weinhart-type law: shock Bc 0.720, critical 0.810,
+    # a stationary shock at Bc = 0.76); below the shock curve shocks run upstream (iii)
+    assert classify(F, B, np.array([0.7]), np.array([0.5])).tolist() == [[3, 5, 1]]
+    assert classify(np.array([1.57]), np.array([0.70, 0.76, 0.85]), np.array([0.810]),
+                    np.array([0.720])).tolist() == [[3, 5, 1]]
     assert classify(np.array([0.5]), B, np.array([0.7]), np.array([np.nan])).tolist() == \
         [[3, 3, 2]]
 

@@ -104,3 +104,12 @@ def test_an_unknown_figure_ending_is_refused_before_work(tmp_path):
                                    "--plot", str(tmp_path / "s.jpg")])
     assert res.exit_code == 2 and "a figure is written as .png, .pdf, .svg" in res.output
     assert not (tmp_path / "s.nc").exists()
+
+
+def test_run_chute_takes_o_like_every_command(tmp_path):
+    for flag in ("-o", "--output", "--out"):
+        out = tmp_path / flag.strip("-")
+        res = CliRunner().invoke(cli, ["run-chute", flag, str(out), "--dry-run", "-q",
+                                       "--length", "8", "--width", "5", "--height", "4"])
+        assert res.exit_code == 0, res.output
+        assert (out / "in.chute").is_file()

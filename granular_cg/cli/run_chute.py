@@ -25,8 +25,10 @@ def _parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 
 
 @click.command("run-chute", cls=Command, context_settings={"show_default": True})
-@click.option("--out", "out", required=True, type=click.Path(file_okay=False),
-              help="Run directory: deck, manifest, dumps, restarts and log go here.")
+@click.option("-o", "--output", "--out", "out", required=True,
+              type=click.Path(file_okay=False),
+              help="Run directory: deck, manifest, dumps, restarts and log go here "
+                   "(--out is the same option).")
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
               help="DEM engine.")
 @click.option("--theta", type=float, default=26.0, help="Inclination (degrees).")

@@ -49,7 +49,8 @@ from granular_cg.progress import progress_bar
 REGIME_CODES = {1: "supercritical smooth (i)", 2: "subcritical smooth (ii)",
                 3: "upstream moving or steady shocks (iii)",
                 4: "multiple steady states: smooth, shock in the contraction, upstream shocks "
-                   "(i/iii/iv)"}
+                   "(i/iii/iv)",
+                5: "steady shock in the contraction (iv)"}
 
 
 def bc_shock_inviscid(F0: np.ndarray) -> np.ndarray:
@@ -103,16 +104,20 @@ def classify(froude: np.ndarray, bc: np.ndarray, crit: np.ndarray, shock: np.nda
     """Regime codes (REGIME_CODES) on the (froude, bc) grid from the demarcation curves.
 
     F0 < 1: smooth subcritical (ii) for Bc >= bc_critical, else choked (iii).
-    F0 > 1: below bc_critical the nozzle chokes (iii); above it smooth supercritical flow
-    exists, alone (i) when Bc is also above bc_shock (a shock cannot stand in the
-    contraction), with steady shocks in the contraction and upstream shocks (i/iii/iv) when
-    bc_critical <= Bc < bc_shock."""
+    F0 > 1: smooth supercritical flow exists for Bc >= bc_critical, and a steady shock can
+    stand in the contraction for Bc < bc_shock. Where bc_shock lies above bc_critical (the
+    inviscid case): only (i) above bc_shock, both (i/iii/iv) between, choked (iii) below
+    bc_critical. Where bc_shock lies below bc_critical (friction can order them so, e.g.
+    1.06 < F0 < 1.97 for a Weinhart-type law at 26 deg): only (i) above bc_critical, a steady
+    shock in the contraction (iv) between, upstream shocks (iii) below bc_shock."""
     F = np.asarray(froude)[:, None]
     B = np.asarray(bc)[None, :]
     c = np.asarray(crit)[:, None]
     s = np.nan_to_num(np.asarray(shock)[:, None], nan=-1.0)
     smooth = B >= c
-    sup = np.where(smooth, np.where(B < s, 4, 1), 3)
+    shock_fits = B < s
+    sup = np.where(smooth, np.where(shock_fits, 4, 1),
+                   np.where((s < c) & (B >= s), 5, 3))
     code = np.where(F > 1, sup, np.where(smooth, 2, 3))
     return np.where(np.isnan(c), 3, code).astype(np.int8)
 
