@@ -123,6 +123,28 @@ def numpy_baseline(run: Path, k: int) -> tuple[float, float]:
     return seconds, diff
 
 
+#: the engine's speed targets (one process, --jobs 1, on an idle 2-core machine)
+TARGETS = {"Z_per_s": 600_000, "XYZ_per_s": 250_000, "startup_s": 0.7}
+
+
+def targets(report: dict, snapshots: int) -> dict[str, dict]:
+    """Each target against what this run measured, met or not (printed and returned)."""
+    got = {"Z_per_s": report["Z_jobs1"]["particle_snapshots_per_s"],
+           "XYZ_per_s": report["XYZ_jobs1"]["particle_snapshots_per_s"],
+           "startup_s": report["Z_jobs1"]["startup_seconds"]}
+    peaks = report["peak_MB_vs_snapshots"]
+    out = {}
+    for key, goal in TARGETS.items():
+        met = got[key] <= goal if key == "startup_s" else got[key] >= goal
+        out[key] = {"target": goal, "measured": got[key], "met": bool(met)}
+        print(f"target {key}: {'met' if met else 'NOT met'} (measured {got[key]:,}, "
+              f"target {'<=' if key == 'startup_s' else '>='} {goal:,})")
+    flat = max(peaks.values()) <= 1.2 * min(peaks.values())
+    out["memory_flat"] = {"measured": peaks, "met": bool(flat)}
+    print(f"target memory flat in snapshots: {'met' if flat else 'NOT met'} ({peaks} MB)")
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--particles", type=int, default=20000)
@@ -172,6 +194,7 @@ def main() -> None:
     print(f"plain numpy Z (density + contact stress zz only): {base_sec:.2f} s/snapshot; "
           f"granflow (all fields, parsing included): {engine_sec:.3f} s/snapshot; "
           f"ratio {base_sec / engine_sec:.1f}x; max relative difference {diff:.1e}")
+    report["targets"] = targets(report, opts.snapshots)
     (HERE / "out").mkdir(exist_ok=True)
     with open(HERE / "out" / "bench_cg.json", "w") as fh:
         json.dump(report, fh, indent=2)
