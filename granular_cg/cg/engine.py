@@ -327,6 +327,7 @@ def finish(ds: xr.Dataset, p: Plan, source: Any, attrs: dict[str, Any] | None) -
         if "theta_deg" in manifest:
             extra.setdefault("theta_deg", float(manifest["theta_deg"]))
     ds.attrs.update(extra)
+    ds.attrs["time_source"] = getattr(source, "time_source", "the reader")
     ds.attrs["n_snapshots_used"] = len(p.refs)
     ds.attrs["n_frames"] = len(p.frames)
     return _species_coords(ds, source)

@@ -135,6 +135,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
                          format=fmt, **_reader_options(fmt, files, reader_opts))
+    if getattr(source, "time_source", "").startswith("timestep:") and not quiet:
+        click.echo(f"coarse-grain: times are {source.time_source}", err=True)
     check_outputs([output, plot_path],
                   [*source.inputs, *source.contact_inputs, source.manifest_path])
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),

@@ -115,10 +115,22 @@ def _fmt(v: float | None) -> str:
                    "manifest stored in FIELDS).")
 @click.option("--com-output", type=click.Path(dir_okay=False), default=None,
               help="NetCDF file for the centre-of-mass time series (from --dumps).")
+@click.option("--theta", type=float, default=None,
+              help="Inclination (degrees) [default: from FIELDS: its theta_deg, its "
+                   "manifest, or the angle of its gravity vector].")
+@click.option("--species-types", default=None, metavar="MAP",
+              help="With --dumps: atom types of each species, e.g. '1:1,2:2' (default: the "
+                   "manifest).")
+@click.option("--boundary-types", default=None, metavar="TYPES|none",
+              help="With --dumps: atom types of the boundary, or 'none'.")
+@click.option("--dt", type=float, default=None,
+              help="With --dumps: time step, where dumps lack ITEM: TIME and a manifest.")
 @opts.quiet
 def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                 tmax: float | None, z_base: float, vf_fraction: float, dumps: str | None,
-                manifest: str, com_output: str | None, quiet: bool) -> None:
+                manifest: str, com_output: str | None, theta: float | None,
+                species_types: str | None, boundary_types: str | None, dt: float | None,
+                quiet: bool) -> None:
     """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com (Sec. 4.3.2) of one run.
 
     FIELDS is a steady profile (stattype Z) with contact_stress and kinetic_stress. B is
@@ -144,7 +156,9 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
         res = segregation_from_files(fields, tmin=tmin, tmax=tmax, z_base=z_base,
                                      vf_fraction=vf_fraction, dumps=dumps,
                                      manifest=None if manifest == "none" else manifest,
-                                     progress=bar.update)
+                                     progress=bar.update, theta=theta,
+                                     species_types=species_types,
+                                     boundary_types=boundary_types, dt=dt)
     result, prof, series = res.report, res.profile, res.series
     labels = result["species"]
     if com_output:

@@ -105,14 +105,24 @@ def species_labels(ds: xr.Dataset) -> list[str]:
 
 
 def theta_deg(ds: xr.Dataset) -> float:
-    """Inclination in degrees, from the ``theta_deg`` attribute or the manifest."""
+    """Inclination in degrees: the ``theta_deg`` attribute, else the manifest's, else the
+    angle between the ``gravity`` vector and minus the profile's axis (z for stattype Z, the
+    resolved axis of a one-axis profile): cos(theta) = -g . n / |g|."""
     if "theta_deg" in ds.attrs:
         return float(ds.attrs["theta_deg"])
     man = manifest(ds)
     if "theta_deg" in man:
         return float(man["theta_deg"])
-    raise InputError("no 'theta_deg' attribute (nor in the manifest): the inclination is "
-                     "needed", path=ds.attrs.get("source"))
+    g = ds.attrs.get("gravity")
+    if g is not None and not isinstance(g, str):
+        g = np.asarray(g, dtype=float)
+        stattype = str(ds.attrs.get("stattype", "Z")).lower()
+        axis = "xyz".index(stattype) if len(stattype) == 1 and stattype in "xyz" else 2
+        norm = float(np.linalg.norm(g))
+        if g.shape == (3,) and norm > 0:
+            return math.degrees(math.acos(max(-1.0, min(1.0, -g[axis] / norm))))
+    raise InputError("no inclination known: no 'theta_deg' or 'gravity' attribute and no "
+                     "manifest; pass --theta", path=ds.attrs.get("source"))
 
 
 def gravity_magnitude(ds: xr.Dataset) -> float:

@@ -96,14 +96,16 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
 
 def com_from_dumps(pattern: str, manifest: str | None = "auto",
                    fallback: TypeMap | None = None, z_origin: float = 0.0,
-                   progress: Progress | None = None) -> xr.Dataset:
+                   progress: Progress | None = None, *, species_types: str | None = None,
+                   boundary_types: str | None = None, dt: float | None = None) -> xr.Dataset:
     """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed, one
     snapshot in memory at a time; contacts are not read). ``fallback`` is the type map to
-    use where the dumps' own manifest tells none."""
+    use where neither the options nor the dumps' own manifest tell one."""
     from granular_cg.closures.segregation_fit import com_series
     from granular_cg.io.stream import open_source
 
-    source = open_source([pattern], contacts=None, manifest=manifest)
+    source = open_source([pattern], contacts=None, manifest=manifest, dt=dt,
+                         species_types=species_types, boundary_types=boundary_types)
     try:
         tm = source.type_map
     except InputError:
@@ -131,13 +133,20 @@ def segregation_from_files(fields: str, *, tmin: float | None = None,
                            tmax: float | None = None, z_base: float = 0.0,
                            vf_fraction: float = 0.5, dumps: str | None = None,
                            manifest: str | None = "auto",
-                           progress: Progress | None = None) -> SegregationResult:
-    """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com of one run."""
+                           progress: Progress | None = None, theta: float | None = None,
+                           species_types: str | None = None,
+                           boundary_types: str | None = None,
+                           dt: float | None = None) -> SegregationResult:
+    """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com of one run. ``theta`` (degrees)
+    overrides the inclination the fields file tells; ``species_types``, ``boundary_types``
+    and ``dt`` read dumps that have no run-chute manifest."""
     from granular_cg.closures.fields import manifest as ds_manifest
     from granular_cg.closures.fields import open_fields, species_labels, steady_profile
     from granular_cg.closures.segregation_report import closure_report, com_report
 
     ds = open_fields(fields, need=("contact_stress", "kinetic_stress"))
+    if theta is not None:
+        ds.attrs["theta_deg"] = float(theta)
     labels = species_labels(ds)
     if len(labels) < 2:
         raise InputError(f"segregation needs at least two species, found {labels}",
@@ -149,7 +158,9 @@ def segregation_from_files(fields: str, *, tmin: float | None = None,
     series = None
     if dumps:
         fallback = mf.resolve_type_map(ds_manifest(ds) or None)
-        series = com_from_dumps(dumps, manifest, fallback, z_base, progress)
+        series = com_from_dumps(dumps, manifest, fallback, z_base, progress,
+                                species_types=species_types, boundary_types=boundary_types,
+                                dt=dt)
         report.update(com_report(series, labels, tmin, tmax))
         series.attrs.update({"source": dumps, **provenance()})
     return SegregationResult(report, prof, series)

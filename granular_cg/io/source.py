@@ -101,6 +101,8 @@ class SnapshotSource:
     """
 
     format = "base"
+    #: where the snapshot times come from (a reader without times of its own says so)
+    time_source = "the reader"
 
     def __init__(self, refs: list[SnapshotRef], *, manifest: dict | None = None,
                  manifest_path: str | None = None, type_map: TypeMap | None = None,

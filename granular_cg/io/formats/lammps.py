@@ -196,7 +196,8 @@ def _contacts_beside(dump: str) -> str | None:
     return None
 
 
-def _index_particles(files: list[str], dt: float | None) -> list[SnapshotRef]:
+def _index_particles(files: list[str], dt: float | None) -> tuple[list[SnapshotRef], bool]:
+    """The snapshot index, and whether the dumps carry ITEM: TIME."""
     raw = [r for f in files for r in scan_snapshots(f)]
     raw.sort(key=lambda r: r.timestep)  # stable: file order, then position, breaks ties
     refs: list[SnapshotRef] = []
@@ -208,13 +209,10 @@ def _index_particles(files: list[str], dt: float | None) -> list[SnapshotRef]:
                           f"from {p} snapshot {i}; skipping the repeat", stacklevel=3)
             continue
         seen[r.timestep] = (r.path, r.index)
-        if r.time is None and dt is None:
-            raise InputError("no ITEM: TIME in the dump and no time step known: pass --dt, or "
-                             "put manifest.json (with 'dt') beside the dumps", path=r.path,
-                             where=f"snapshot {r.index} (timestep {r.timestep})")
-        time = r.time if r.time is not None else r.timestep * dt  # type: ignore[operator]
+        # no ITEM: TIME and no dt: times are the timesteps (time_source says so)
+        time = r.time if r.time is not None else r.timestep * (1.0 if dt is None else dt)
         refs.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, float(time), r.index))
-    return refs
+    return refs, bool(raw) and raw[0].time is not None
 
 
 def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
@@ -264,7 +262,7 @@ def open_lammps(request: OpenRequest) -> LammpsDumpSource:
     """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md)."""
     files, man, man_path = request.files, request.manifest, request.manifest_path
     dt = request.dt if request.dt is not None else mf.manifest_dt(man)
-    refs = _index_particles(files, dt)
+    refs, has_time = _index_particles(files, dt)
     contacts = request.contacts
     if contacts is None:
         cfiles: list[str] = []
@@ -279,7 +277,21 @@ def open_lammps(request: OpenRequest) -> LammpsDumpSource:
             else mf.manifest_contact_columns(man))
     source = LammpsDumpSource(refs, layout=parse_contact_columns(spec), manifest=man,
                               manifest_path=man_path, inputs=files, contact_inputs=cfiles)
+    source.time_source = _time_source(has_time, dt)
     return source.with_type_map(_type_map(source, request))
+
+
+def _time_source(has_time: bool, dt: float | None) -> str:
+    """Where the snapshot times come from (told in the fields file's attributes)."""
+    if has_time:
+        return "ITEM: TIME"
+    if dt is not None:
+        return f"timestep x dt (dt = {dt:g})"
+    return TIMESTEPS_AS_TIMES
+
+
+TIMESTEPS_AS_TIMES = ("timestep: the dumps have no ITEM: TIME and no time step is known "
+                      "(pass --dt, or put manifest.json with dt beside the dumps, for times)")
 
 
 def _type_map(source: SnapshotSource, request: OpenRequest) -> TypeMap | None:
