@@ -69,14 +69,13 @@ def test_natural_order_and_variable_particle_number(tmp_path):
     assert np.allclose(src.times, [0.02, 0.1, 1.0])  # timestep * dt from the manifest
 
 
-def test_dt_option_overrides_manifest_and_missing_time_is_an_error(tmp_path):
+def test_dt_option_overrides_manifest_and_missing_time_gives_timesteps(tmp_path):
     write(tmp_path / "dump.5", snapshot_text(5, particles(4)))
     src = open_source([str(tmp_path / "dump.5")], manifest=None, dt=0.2, boundary_types="3")
-    assert src.refs[0].time == pytest.approx(1.0)
-    with pytest.raises(InputError, match="no ITEM: TIME.*--dt") as err:
-        open_source([str(tmp_path / "dump.5")], manifest=None, boundary_types="3")
-    assert "dump.5" in str(err.value) and "timestep 5" in str(err.value)
-    assert err.value.exit_code == 2
+    assert src.refs[0].time == pytest.approx(1.0) and src.time_source.startswith("timestep x")
+    # no ITEM: TIME and no dt: the times are the timesteps, and the source says so
+    src = open_source([str(tmp_path / "dump.5")], manifest=None, boundary_types="3")
+    assert src.refs[0].time == 5.0 and "--dt" in src.time_source
 
 
 def test_random_access_pickled_refs_and_source(tmp_path):
