@@ -30,6 +30,7 @@ from functools import cached_property
 import numpy as np
 from scipy.optimize import brentq
 
+from granular_cg.continuum.roots import bisect
 from granular_cg.errors import GranflowError
 
 ArrayLike = float | np.ndarray
@@ -206,12 +207,8 @@ class VelocityProfile:
             if a == 1.0:
                 return psi.copy()
             return (-a + np.sqrt(a * a + 4.0 * (1.0 - a) * psi)) / (2.0 * (1.0 - a))
-        lo, hi = np.zeros_like(psi), np.ones_like(psi)
-        for _ in range(60):  # psi(z) is strictly increasing: bisection to round-off
-            mid = 0.5 * (lo + hi)
-            below = self.psi(mid) < psi
-            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-        return 0.5 * (lo + hi)
+        # psi(z) is strictly increasing: bisection to round-off
+        return bisect(lambda z: self.psi(z) < psi, np.zeros_like(psi), np.ones_like(psi))
 
 
 def make_closure(kind: str, *, size_ratio: float, density_ratio: float, a: float,

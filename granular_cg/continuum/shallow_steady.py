@@ -25,6 +25,7 @@ from scipy.optimize import brentq
 
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.friction import FrictionLaw
+from granular_cg.continuum.roots import bisect, secant
 from granular_cg.errors import GranflowError
 
 GRAVITY = 1.0
@@ -260,11 +261,8 @@ def critical_point(Q: np.ndarray, ch: Channel, model: ShallowModel) -> CriticalP
     lo = np.full(shape, float(ch.x_m))
     hi = x_end.copy()
     regular = (g1(lo) < 0) & (g1(hi) > 0)
-    for _ in range(60):  # bisection for Gamma(x, 1) = 0, - upstream and + downstream
-        mid = 0.5 * (lo + hi)
-        neg = g1(mid) < 0
-        lo, hi = np.where(neg, mid, lo), np.where(neg, hi, mid)
-    xe = np.where(regular, 0.5 * (lo + hi), x_end)
+    # Gamma(x, 1) = 0: negative upstream, positive downstream
+    xe = np.where(regular, bisect(lambda x: g1(x) < 0, lo, hi), x_end)
     hx = 1e-6 * max(1.0, float(ch.R))
     hF = 1e-6
     gx = (g1(np.minimum(xe + hx, x_end)) - g1(xe - hx)) / (np.minimum(xe + hx, x_end) - xe + hx)
@@ -317,17 +315,9 @@ def upstream_froude_from_nozzle(ch: Channel, model: ShallowModel, branch: str,
         m = nozzle_branch(np.float64(Q), ch, model, branch, float(ch.x_m), n=n)
         return float(m.F[-1]) - Fm
 
-    F_prev, r_prev = F, residual(F)
-    F = F + r_prev
-    for _ in range(max_iter):
-        r = residual(F)
-        if abs(r) < tol:
-            return F
-        if r == r_prev or not np.isfinite(r):
-            break
-        F, F_prev, r_prev = F - r * (F - F_prev) / (r - r_prev), F, r
-    raise GranflowError(f"iteration on the upstream Froude number did not converge for "
-                        f"Bc = {bc} ({branch}critical branch)")
+    return secant(residual, F, tol=tol, max_iter=max_iter,
+                  what=f"iteration on the upstream Froude number for Bc = {bc} "
+                       f"({branch}critical branch)")
 
 
 def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowModel,
@@ -350,13 +340,8 @@ def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowMod
         return Fm < F_target  # and falls with Bc on the supercritical one
 
     ends = too_high(np.full(F_target.shape, 1.0 - 1e-9)), too_high(lo)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        th = too_high(mid)
-        lo, hi = np.where(th, lo, mid), np.where(th, mid, hi)
-        if progress is not None:
-            progress.update()
-    return np.where(ends[0] != ends[1], 0.5 * (lo + hi), np.nan)
+    bc = bisect(lambda b: ~too_high(b), lo, hi, iterations=iterations, progress=progress)
+    return np.where(ends[0] != ends[1], bc, np.nan)
 
 
 def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model: ShallowModel,
@@ -370,13 +355,9 @@ def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model:
     lo = np.full(F_start.shape, BC_MIN)
     hi = np.ones(F_start.shape)
     top = _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, hi, n)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        ch = _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, mid, n)
-        lo, hi = np.where(ch, mid, lo), np.where(ch, hi, mid)
-        if progress is not None:
-            progress.update()
-    return np.where(top, np.nan, 0.5 * (lo + hi))
+    bc = bisect(lambda b: _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, b, n),
+                lo, hi, iterations=iterations, progress=progress)
+    return np.where(top, np.nan, bc)
 
 
 def _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, bc, n) -> np.ndarray:
@@ -494,15 +475,6 @@ def upstream_froude_from_nozzle_at(ch: Channel, model: ShallowModel, h0: float, 
         m = nozzle_branch(np.float64(Q), ch, model, "sub", x_match, n=n)
         return float(m.F[-1]) - F
 
-    F_prev, r_prev = F_guess, residual(F_guess)
-    F = min(0.999, max(1e-6, F_guess + r_prev))
-    for _ in range(max_iter):
-        r = residual(F)
-        if abs(r) < tol:
-            return F
-        if not np.isfinite(r) or r == r_prev:
-            break
-        F, F_prev, r_prev = F - r * (F - F_prev) / (r - r_prev), F, r
-        F = min(0.999999, max(1e-9, F))
-    raise GranflowError(f"iteration on the upstream Froude number did not converge "
-                        f"(h0 = {h0}, Bc = {float(np.asarray(ch.Bc))})")
+    return secant(residual, F_guess, tol=tol, max_iter=max_iter, clip=(1e-9, 0.999999),
+                  what=f"iteration on the upstream Froude number (h0 = {h0}, "
+                       f"Bc = {float(np.asarray(ch.Bc))})")
