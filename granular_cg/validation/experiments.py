@@ -159,7 +159,22 @@ def segregation(c: Campaign) -> dict[str, Entry]:
         out["dcom_box10x5_s1.4_r1"] = Entry(
             f"D_com at (1.4, 1) in the small ({box_label(small[0])}) box", 0.5, m.value,
             m.uncertainty, "1", c.tc, f"runs {[r.name for r in small]}; seeds combined")
+        (bcon, bkin) = TABLE_5_1[(1.4, 1.0)]
+        for part, key, thesis in (("contact", "bcon", bcon), ("kinetic", "bkin", bkin)):
+            m = b_measure(small, part)
+            out[f"{key}_box10x5_s1.4_r1"] = Entry(
+                f"B^1 of the {part} stress fraction at (1.4, 1) in the small "
+                f"({box_label(small[0])}) box", thesis, m.value, m.uncertainty, "1", c.tc,
+                f"runs {[r.name for r in small]}; blocks and seeds")
     return out
+
+
+def b_measure(runs: list[Run], part: str) -> M.Measure:
+    """B^1 of a stress part from every block of every run (seeds combined)."""
+    return M.Measure.combine([M.per_block(run.open("blocks"),
+                                          lambda b, run=run: M.b_values(b, part,
+                                                                        base_top_of(run)))
+                              for run in runs])
 
 
 def half_time_entry(run: Run) -> dict[str, Entry]:
@@ -186,10 +201,7 @@ def table_5_1(c: Campaign) -> dict[str, Entry]:
         box = c.reference_box if c.reference_box in boxes else c.small_box
         runs = [run for run in runs if run.box == box]
         for part, key, thesis in (("contact", "bcon", bcon), ("kinetic", "bkin", bkin)):
-            m = M.Measure.combine([M.per_block(run.open("blocks"),
-                                               lambda b, run=run, part=part:
-                                               M.b_values(b, part, base_top_of(run)))
-                                   for run in runs])
+            m = b_measure(runs, part)
             out[f"{key}_s{s:g}_r{r:g}"] = Entry(
                 f"B^1 of the {part} stress fraction (Eq. 5.13-5.16, least squares)", thesis,
                 m.value, m.uncertainty, "1", c.tc,
