@@ -2,7 +2,8 @@
 # run does not set comes from 'chute'. Per run: 'steady' = [tmin, tmax] of its steady window,
 # judged from its centre-of-mass series; 'minutes' = the wall time it took here on 2 ranks
 # (null: not run yet); 'purpose' = the experiments it serves; 'snapshots' = [tmin, tmax] of
-# per-snapshot profiles to keep (Eq. 3.45).
+# per-snapshot profiles to keep (Eq. 3.45); 'transient' = [tmin, tmax, wt] of time-resolved
+# profiles of the approach to steady state.
 
 outdir: validation/data          # reduced results: committed
 rawdir: validation/raw           # run-chute output (dumps, restarts): never committed
@@ -30,6 +31,7 @@ runs:
     seed: 1
     steady: [800, 1500]
     snapshots: [800, 1500]
+    transient: [10, 790, 10]
     minutes: null
   box10x5_s1.4_r1_seed1:
     purpose: the 10 x 5 box against the 20 x 10 reference
@@ -133,3 +135,10 @@ snapshot_profiles:               # per-snapshot profiles (runs with 'snapshots')
   n: 160
   z: "-2 14"
   fields: density
+
+transient_profiles:              # time-resolved profiles (runs with 'transient')
+  stattype: Z
+  w: 0.5
+  n: 80
+  z: "-2 14"
+  fields: density,volume_fraction,velocity,kinetic_stress,contact_stress,drag,body_force_density,boundary_traction
