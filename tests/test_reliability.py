@@ -149,3 +149,46 @@ def test_granflow_exits_143_on_sigterm_without_traceback(tmp_path):
 
 
 __all__ = ["granflow"]
+
+
+def _rewrite(path: Path, old: str, new: str) -> None:
+    path.write_text(path.read_text().replace(old, new, 1))
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("1 1 0.5 1 1 1 1 1 0 0", "1 1 -0.5 1 1 1 1 1 0 0", "particle id 1 has radius -0.5"),
+    ("2 1 0.5 1 2 2 2 1 0 0", "2 1 0.5 0 2 2 2 1 0 0", "particle id 2 has mass 0"),
+    ("3 2 0.5 1 3 2 3 0.5 0 0", "3 2 0.5 1 3 nan 3 0.5 0 0",
+     "non-finite value 'nan' in column 'y'"),
+])
+def test_non_physical_particles_are_refused_by_snapshot(run, tmp_path, old, new, message):
+    _rewrite(run[2], old, new)
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o", str(tmp_path / "o"))
+    assert res.exit_code == 2 and message in res.output
+    assert run[2].name in res.output and "snapshot 0 (timestep 20)" in res.output
+
+
+def test_every_snapshots_box_is_checked(run, tmp_path):
+    _rewrite(run[1], "0 4\n0 3\n", "0 4\n3 0\n")  # an inverted y range in the second file
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o", str(tmp_path / "o"))
+    assert res.exit_code == 2 and "box bounds along y" in res.output and run[1].name in res.output
+    _rewrite(run[1], "0 4\n3 0\n", "0 5\n0 3\n")  # a changed periodic length in x
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o", str(tmp_path / "o"))
+    assert res.exit_code == 2 and "periodic box length along x is 5" in res.output
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.lammps
+def test_resume_refuses_options_that_contradict_the_manifest(tmp_path):
+    out = tmp_path / "run"
+    args = ["run-chute", "-o", str(out), "--length", "8", "--width", "5", "--height", "4",
+            "--tc", "0.05", "--t-end", "1", "--dump-every", "0.5", "-q"]
+    assert invoke(*args).exit_code == 0
+    manifest = (out / "manifest.json").read_text()
+    res = invoke("run-chute", "-o", str(out), "--resume", "--t-end", "2", "--theta", "30", "-q")
+    assert res.exit_code == 2 and "--theta 30.0 (the run has 26.0)" in res.output
+    assert (out / "manifest.json").read_text() == manifest
+    # the same value as the run's is no contradiction
+    res = invoke("run-chute", "-o", str(out), "--resume", "--t-end", "1.5", "--theta", "26",
+                 "-q")
+    assert res.exit_code == 0, res.output

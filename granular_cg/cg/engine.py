@@ -212,6 +212,18 @@ class Partial:
     n_snapshots: int
 
 
+def check_periodic_box(snap: Snapshot, grid: Grid) -> None:
+    """InputError when a periodic extent of ``snap`` differs from the grid's (the box of the
+    first snapshot): minimum images need one period. A shrink-wrapped open axis may move."""
+    for a, period in enumerate(grid.period):
+        if period > 0 and snap.periodic[a]:
+            length = float(snap.box_hi[a] - snap.box_lo[a])
+            if abs(length - period) > 1e-9 * max(1.0, period):
+                raise InputError(f"the periodic box length along {'xyz'[a]} is {length:g}, "
+                                 f"the first snapshot's is {period:g}: a changing periodic box "
+                                 "is not supported", path=snap.source, where=snap.where())
+
+
 def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights: Any,
               first_snapshot: Snapshot | None = None) -> Partial:
     """Sums of ``refs`` (consecutive used snapshots) into the frames they feed.
@@ -230,6 +242,7 @@ def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights
         if hi == lo:
             continue
         snap = first_snapshot if (c == 0 and first_snapshot is not None) else source.read(ref)
+        check_periodic_box(snap, setups[0].grid)
         one[...] = 0.0
         for i, setup in enumerate(setups):
             snapshot_sums(snap, setup, one[i])

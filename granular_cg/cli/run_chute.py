@@ -8,6 +8,31 @@ import click
 
 from granular_cg.cli.main import Command
 from granular_cg.dem.params import ChuteParams
+from granular_cg.errors import GranflowError
+
+
+def _refuse_contradictions(out: str, given: list[str], values: dict) -> None:
+    """On --resume the physics come from the run's manifest: an option given with another
+    value than the run has is refused (exit 2), naming both values."""
+    from pathlib import Path
+
+    from granular_cg.dem.manifest import read_manifest
+
+    params = read_manifest(Path(out)).get("parameters", {})
+    clash = []
+    for name in given:
+        value = values[name]
+        if name == "species":
+            value = [list(s) for s in _parse_species(value)] if value else []
+        have = params.get(name)
+        same = (have == value or (isinstance(have, float | int) and isinstance(value, float | int)
+                                  and abs(float(have) - float(value)) <= 1e-12 * max(1, abs(have))))
+        if not same:
+            clash.append(f"--{name.replace('_', '-')} {value} (the run has {have})")
+    if clash:
+        raise GranflowError("--resume continues the run with the physics of its manifest; "
+                            f"these options contradict it: {'; '.join(clash)}. Start a new run "
+                            "(another --out) to change them", path=out)
 
 
 def _parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
@@ -82,12 +107,9 @@ def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...
     command_line = ["granflow", *sys.argv[1:]] if sys.argv else []
     if resume:
         source = ctx.get_parameter_source
-        ignored = [name for name in ("engine", "species", *options)
-                   if name not in ("t_end", "omp") and source(name).name != "DEFAULT"]
-        if ignored and not quiet:
-            click.echo("run-chute --resume: physics options come from the run's manifest; "
-                       f"ignoring {', '.join('--' + n.replace('_', '-') for n in ignored)}",
-                       err=True)
+        given = [name for name in ("engine", "species", *options)
+                 if name not in ("t_end", "omp") and source(name).name != "DEFAULT"]
+        _refuse_contradictions(out, given, {"engine": engine, "species": species, **options})
         t_end = options["t_end"] if source("t_end").name != "DEFAULT" else None
         np = nprocs if source("nprocs").name != "DEFAULT" else None
         omp = options["omp"] if source("omp").name != "DEFAULT" else None

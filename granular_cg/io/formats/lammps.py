@@ -112,6 +112,8 @@ class LammpsDumpSource(SnapshotSource):
                    else self._per_type(self._density, types, "density", ref.path, where))
             mass = rho * (4.0 / 3.0 * math.pi) * radius**3
         _check_ids(ids, ref.path, where)
+        _check_physical(x, v, radius, mass, ids, ref.path, where)
+        _check_box(header.box_lo, header.box_hi, ref.path, where)
         return Snapshot(timestep=header.timestep, time=_time(header, ref), box_lo=header.box_lo,
                         box_hi=header.box_hi, periodic=header.periodic, ids=ids, types=types,
                         x=x, v=v, radius=radius, mass=mass, contacts=None, source=ref.path,
@@ -171,6 +173,31 @@ def _check_ids(ids: np.ndarray, path: str, where: str) -> None:
     if dup.size:
         raise InputError(f"particle id {int(dup[0])} appears more than once", path=path,
                          where=where)
+
+
+def _check_physical(x: np.ndarray, v: np.ndarray, radius: np.ndarray, mass: np.ndarray,
+                    ids: np.ndarray, path: str, where: str) -> None:
+    """InputError naming the particle when a radius or mass is not positive, or a position
+    or velocity is not finite."""
+    for name, values in (("radius", radius), ("mass", mass)):
+        bad = np.flatnonzero(~(values > 0) | ~np.isfinite(values))
+        if bad.size:
+            raise InputError(f"particle id {int(ids[bad[0]])} has {name} {values[bad[0]]:g}; "
+                             f"expected a positive number", path=path, where=where)
+    for name, values in (("position", x), ("velocity", v)):
+        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        if bad.size:
+            raise InputError(f"particle id {int(ids[bad[0]])} has a non-finite {name}",
+                             path=path, where=where)
+
+
+def _check_box(lo: np.ndarray, hi: np.ndarray, path: str, where: str) -> None:
+    bad = [a for a, (l0, h0) in zip("xyz", zip(lo, hi, strict=True), strict=True)
+           if not (np.isfinite(l0) and np.isfinite(h0) and h0 > l0)]
+    if bad:
+        raise InputError(f"box bounds along {', '.join(bad)} must be finite with max > min "
+                         f"(ITEM: BOX BOUNDS gives lo {list(lo)}, hi {list(hi)})",
+                         path=path, where=where)
 
 
 def _present(ids: np.ndarray) -> np.ndarray:
