@@ -192,3 +192,53 @@ def test_resume_refuses_options_that_contradict_the_manifest(tmp_path):
     res = invoke("run-chute", "-o", str(out), "--resume", "--t-end", "1.5", "--theta", "26",
                  "-q")
     assert res.exit_code == 0, res.output
+
+
+@pytest.fixture
+def damaged(tmp_path) -> dict[str, Path]:
+    import gzip
+
+    from test_cli_manners import snapshot
+
+    data = gzip.compress(snapshot(0).encode() * 3)
+    out = {}
+    out["truncated"] = tmp_path / "trunc.gz"
+    out["truncated"].write_bytes(data[: len(data) // 2])
+    flip = bytearray(data)
+    flip[30] ^= 0xFF
+    out["corrupt"] = tmp_path / "flip.gz"
+    out["corrupt"].write_bytes(bytes(flip))
+    crc = bytearray(data)
+    crc[-6] ^= 0xFF
+    out["crc"] = tmp_path / "crc.gz"
+    out["crc"].write_bytes(bytes(crc))
+    return out
+
+
+@pytest.mark.parametrize("kind, word", [("truncated", "truncated gzip file"),
+                                        ("corrupt", "corrupt gzip file"),
+                                        ("crc", "CRC check failed")])
+def test_damaged_gzip_dumps_exit_2_naming_the_file(damaged, tmp_path, kind, word):
+    path = damaged[kind]
+    for args in (["coarse-grain", str(path), *CG, "-o", str(tmp_path / "o.nc")],
+                 ["info", str(path)]):
+        res = granflow(*args)
+        assert res.returncode == 2 and word in res.stderr and path.name in res.stderr
+        assert "Traceback" not in res.stderr and "Aborted" not in res.stderr
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_malformed_manifest_and_binary_friction_file_exit_2(run, tmp_path):
+    (run[0].parent / "manifest.json").write_text('{"species": 5}')
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--dt", "1", "-q",
+                 "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and "'species' must be a list of objects" in res.output
+    (run[0].parent / "manifest.json").write_bytes(b"\x89HDF\r\n\x1a\n\x00\xff")
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--dt", "1", "-q",
+                 "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and "manifest" in res.output
+    binary = tmp_path / "law.nc"
+    binary.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(range(256)))
+    res = invoke("solve", "shallow", "--froude", "3", "--bc", "0.6", "--friction", str(binary),
+                 "-o", str(tmp_path / "s.nc"))
+    assert res.exit_code == 2 and "not a text file" in res.output

@@ -63,14 +63,14 @@ def kind_of(path: str) -> str:
     """``netcdf``, ``manifest``, ``json``, ``dump`` or ``contacts`` (LAMMPS), or the name of
     another input format of the registry (``mercury``, ``mdanalysis``, ...)."""
     from granular_cg.io import formats
-    from granular_cg.io.lammps_dump import open_binary
+    from granular_cg.io.lammps_dump import gzip_errors, open_binary
 
     with open(path, "rb") as f:
         magic = f.read(8)
     if any(magic.startswith(m) for m in NETCDF_MAGIC):
         return "netcdf"
     try:
-        with open_binary(path) as f:
+        with gzip_errors(path), open_binary(path) as f:
             head = f.read(_PEEK)
     except OSError as exc:
         raise InputError(f"cannot read the file ({exc})", path=path) from None

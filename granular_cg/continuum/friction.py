@@ -106,6 +106,9 @@ def load_friction_law(path: str | os.PathLike) -> FrictionLaw:
             data = json.load(fh)
     except (OSError, json.JSONDecodeError) as exc:
         raise InputError(f"cannot read friction-law JSON ({exc})", path=str(path)) from exc
+    except UnicodeDecodeError:
+        raise InputError("not a text file: expected friction-law JSON (as 'fit-closure "
+                         "friction' writes)", path=str(path)) from None
     if not isinstance(data, dict):
         raise InputError("expected a JSON object", path=str(path))
     return FrictionLaw.from_dict(data, source=str(path))

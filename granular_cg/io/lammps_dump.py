@@ -26,9 +26,11 @@ Two jobs live here, both shared with the contact reader:
 
 from __future__ import annotations
 
+import contextlib
 import gzip
 import mmap
 import os
+import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import BinaryIO
@@ -60,6 +62,18 @@ class RawRef:
     timestep: int
     time: float | None
     index: int
+
+
+@contextlib.contextmanager
+def gzip_errors(path: str | os.PathLike):
+    """A corrupt or truncated gzip stream as an InputError naming the file."""
+    try:
+        yield
+    except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
+        what = "truncated" if isinstance(exc, EOFError) else "corrupt"
+        raise InputError(f"{what} gzip file ({exc or 'it ends before the end of the stream'})"
+                         "; expected a complete .gz of a LAMMPS dump", path=os.fspath(path)
+                         ) from None
 
 
 def is_gzip(path: str | os.PathLike) -> bool:
@@ -135,7 +149,8 @@ def scan_snapshots(path: str | os.PathLike) -> list[RawRef]:
     if os.path.getsize(path) == 0:
         raise InputError("empty file: expected a LAMMPS dump (ITEM: TIMESTEP ...)", path=path)
     if is_gzip(path):
-        refs = _scan_gzip(path)
+        with gzip_errors(path):
+            refs = _scan_gzip(path)
     else:
         refs = _scan_plain(path)
     if not refs:
@@ -213,9 +228,10 @@ class BlockReader:
         elif self._gz and self._f.tell() > offset:  # backwards in a gzip stream: restart
             self._f.close()
             self._f = open_binary(path)
-        self._f.seek(offset)
         data = bytearray(end - offset + 1)
-        got = self._f.readinto(memoryview(data)[:-1])
+        with gzip_errors(path):
+            self._f.seek(offset)
+            got = self._f.readinto(memoryview(data)[:-1])
         if got != end - offset:
             raise InputError(f"file shrank or is corrupt: expected {end - offset} bytes at "
                              f"offset {offset}, read {got}", path=path)

@@ -51,6 +51,8 @@ def load_manifest(manifest: str | os.PathLike | dict | None, *,
         text = Path(path).read_text()
     except OSError as exc:
         raise InputError(f"cannot read the manifest: {exc.strerror}", path=path) from None
+    except UnicodeDecodeError:
+        raise InputError("not a text file: expected manifest JSON", path=path) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -58,7 +60,28 @@ def load_manifest(manifest: str | os.PathLike | dict | None, *,
                          path=path) from None
     if not isinstance(data, dict):
         raise InputError("expected a JSON object at the top level", path=path)
+    check_manifest(data, path)
     return data, path
+
+
+def check_manifest(data: dict, path: str | None = None) -> None:
+    """InputError naming the key when a manifest's species or boundary is malformed
+    (docs/formats.md): species a list of objects with 'label' and 'types', boundary an object
+    with 'types'."""
+    species = data.get("species", [])
+    if not isinstance(species, list) or not all(
+            isinstance(s, dict) and "label" in s and isinstance(s.get("types"), list)
+            for s in species):
+        raise InputError("'species' must be a list of objects with 'label' and 'types' "
+                         f"(a list of atom types), got {json.dumps(species)[:80]}", path=path)
+    boundary = data.get("boundary", {})
+    if not isinstance(boundary, dict) or not isinstance(boundary.get("types", []), list):
+        raise InputError("'boundary' must be an object with 'types' (a list of atom types), "
+                         f"got {json.dumps(boundary)[:80]}", path=path)
+    for key in ("dt", "theta_deg"):
+        if key in data and not isinstance(data[key], int | float):
+            raise InputError(f"'{key}' must be a number, got {json.dumps(data[key])[:40]}",
+                             path=path)
 
 
 def _types(text: str, option: str) -> tuple[int, ...]:

@@ -8,9 +8,11 @@ built by a byte search; a compiled row parser reads each snapshot (docs/formats.
 
 from __future__ import annotations
 
+import gzip
 import math
 import os
 import warnings
+import zlib
 
 import numpy as np
 
@@ -281,6 +283,8 @@ def can_open(path: str) -> bool:
     try:
         with open_binary(path) as f:
             return f.read(64).lstrip().startswith(b"ITEM:")
+    except (EOFError, zlib.error, gzip.BadGzipFile):
+        return True  # a damaged .gz: the LAMMPS reader reports what is wrong with it
     except OSError:
         return False
 
