@@ -242,3 +242,19 @@ def test_malformed_manifest_and_binary_friction_file_exit_2(run, tmp_path):
     res = invoke("solve", "shallow", "--froude", "3", "--bc", "0.6", "--friction", str(binary),
                  "-o", str(tmp_path / "s.nc"))
     assert res.exit_code == 2 and "not a text file" in res.output
+
+
+@pytest.mark.parametrize("command", ["solve", "coarse-grain"])
+def test_a_full_disk_or_file_size_limit_is_reported_and_leaves_nothing(tmp_path, command):
+    out = tmp_path / "out.nc"
+    if command == "solve":
+        args = f"solve segregation -q -o {out}"
+    else:
+        write_run(tmp_path / "run", 30)
+        args = (f"coarse-grain '{tmp_path}/run/dump.*' --dt 1 --boundary-types none -q "
+                f"--n 400 -o {out}")
+    res = subprocess.run(["bash", "-c", f"ulimit -f 4; {sys.executable} -m granular_cg {args}"],
+                         capture_output=True, text=True)
+    assert res.returncode == 2, res.stderr
+    assert "file-size limit" in res.stderr and "Traceback" not in res.stderr
+    assert [p.name for p in tmp_path.iterdir() if p.name != "run"] == []

@@ -5,9 +5,12 @@ temporary file renamed onto the target, so a failed command leaves nothing half-
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import resource
+import shutil
 import sys
 from datetime import UTC, datetime
 from typing import Any
@@ -122,18 +125,39 @@ def _check_directory(out: str) -> None:
         raise InputError("is a directory; expected a file name", path=out)
 
 
+@contextlib.contextmanager
+def writing(path: str | os.PathLike):
+    """A failed write (full disk, a file-size limit, an I/O error) as an InputError naming
+    the output and the room left, instead of the library's own error."""
+    try:
+        yield
+    except (OSError, RuntimeError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        where = os.path.dirname(os.path.abspath(os.fspath(path)))
+        try:
+            free = f"{shutil.disk_usage(where).free / 1e6:.1f} MB free there"
+        except OSError:
+            free = "free space unknown"
+        limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+        cap = "" if limit == resource.RLIM_INFINITY else f", file-size limit {limit} bytes"
+        raise InputError(f"could not be written ({exc}): the disk may be full or a file-size "
+                         f"limit (ulimit -f) reached ({free}{cap}); nothing was left "
+                         "behind", path=os.fspath(path)) from None
+
+
 def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
     """Write ``ds`` to ``path`` (NetCDF4, numeric variables compressed) atomically."""
     ds = clean_dataset(ds)
     encoding = {name: dict(COMPRESSION) for name, var in ds.data_vars.items()
                 if var.dtype.kind in "fiu"}
-    with atomic_path(path) as tmp:
+    with writing(path), atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
 
 
 def write_json(data: Any, path: str | os.PathLike) -> None:
     """Write ``data`` as indented JSON (numpy values converted, NaN as null) atomically."""
-    with atomic_path(path) as tmp, open(tmp, "w") as fh:
+    with writing(path), atomic_path(path) as tmp, open(tmp, "w") as fh:
         json.dump(jsonable(data), fh, indent=2)
         fh.write("\n")
 
@@ -158,7 +182,7 @@ def save_figure(fig: Any, path: str | os.PathLike, *, dpi: int = 150) -> None:
 
     fmt = figure_format(path)
     try:
-        with atomic_path(path) as tmp:
+        with writing(path), atomic_path(path) as tmp:
             fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")
     finally:
         plt.close(fig)
@@ -166,7 +190,7 @@ def save_figure(fig: Any, path: str | os.PathLike, *, dpi: int = 150) -> None:
 
 def write_text(path: str | os.PathLike, text: str) -> None:
     """Write ``text`` atomically."""
-    with atomic_path(path) as tmp:
+    with writing(path), atomic_path(path) as tmp:
         tmp.write_text(text)
 
 
@@ -185,15 +209,31 @@ class FrameWriter:
         self.variables: list[str] = []
 
     def __enter__(self) -> FrameWriter:
+        self._guard = writing(self.path)
+        self._guard.__enter__()
         self._ctx = atomic_path(self.path)
         self.tmp = self._ctx.__enter__()
         return self
 
     def __exit__(self, *exc: Any) -> bool | None:
+        error = exc[1]
         if self.nc is not None:
-            self.nc.close()
-            self.nc = None
-        return self._ctx.__exit__(*exc)
+            nc, self.nc = self.nc, None
+            try:
+                nc.close()  # the data reach the disk here: a full disk fails here
+            except (OSError, RuntimeError) as err:
+                error = error or err
+        info = (type(error), error, error.__traceback__) if error else (None, None, None)
+        try:
+            self._ctx.__exit__(*info)  # renames on success, removes the temporary otherwise
+        except BaseException as raised:
+            error = raised
+            info = (type(raised), raised, raised.__traceback__)
+        if error is None:
+            return self._guard.__exit__(None, None, None)
+        if not self._guard.__exit__(*info):  # writing() turns disk errors into InputError
+            raise error
+        return True
 
     def start(self, template: xr.Dataset, n_frames: int) -> None:
         import netCDF4
