@@ -258,3 +258,36 @@ def test_a_full_disk_or_file_size_limit_is_reported_and_leaves_nothing(tmp_path,
     assert res.returncode == 2, res.stderr
     assert "file-size limit" in res.stderr and "Traceback" not in res.stderr
     assert [p.name for p in tmp_path.iterdir() if p.name != "run"] == []
+
+
+@pytest.mark.lammps
+def test_resume_falls_back_from_a_half_written_restart(tmp_path, capsys):
+    from granular_cg.dem.chute import resume_chute, run_chute
+    from granular_cg.dem.params import ChuteParams
+
+    out = tmp_path / "run"
+    run_chute(ChuteParams(length=8, width=5, height=4, tc=0.05, t_end=2.0, dump_every=0.5,
+                          restart_every=1.0, seed=3), out, quiet=True)
+    newest = out / "restart.2000"
+    newest.write_bytes(newest.read_bytes()[: newest.stat().st_size // 2])
+    man = resume_chute(out, t_end=3.0)
+    assert "restart.2000 cannot be read" in capsys.readouterr().err
+    assert man["status"] == "complete" and man["resumed"][-1]["from_step"] == 1000
+    assert [r["status"] for r in man["runs"]] == ["complete", "failed", "complete"]
+    assert (out / "dump.3000").is_file()
+
+
+def test_an_interrupted_run_says_so_in_its_manifest(tmp_path, monkeypatch):
+    from granular_cg.dem import chute
+    from granular_cg.dem.params import ChuteParams
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(chute, "run_engine", interrupted)
+    out = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        chute.run_chute(ChuteParams(length=8, width=5, height=4, tc=0.05, t_end=1.0), out,
+                        quiet=True)
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["status"] == "interrupted" and man["runs"][-1]["status"] == "interrupted"

@@ -13,6 +13,7 @@ import contextlib
 import os
 import re
 import shutil
+import sys
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -33,16 +34,6 @@ from granular_cg.io.output import write_text
 
 DECK = "in.chute"
 _RESTART = re.compile(r"^restart\.(\d+)$")
-
-
-def latest_restart(directory: Path) -> tuple[Path, int] | None:
-    """The restart file with the largest timestep in ``directory``, and that timestep."""
-    found = [(int(m.group(1)), f) for f in directory.iterdir()
-             if (m := _RESTART.match(f.name)) and f.stat().st_size > 0]
-    if not found:
-        return None
-    step, path = max(found)
-    return path, step
 
 
 def _check_fresh_directory(out: Path) -> None:
@@ -89,10 +80,11 @@ def _execute(engine: Engine, p: ChuteParams, out: Path, manifest: dict, deck: st
     try:
         stats = run_engine(cmd, cwd=out, env=engine.environment(p.omp), t_end=p.t_end,
                            t_start=start_step * p.dt, quiet=quiet, label=engine.name)
-    except EngineError:
-        record["status"] = "failed"
+    except BaseException as exc:  # an engine error, Ctrl-C or SIGTERM: say so in the manifest
+        state = "failed" if isinstance(exc, EngineError) else "interrupted"
+        record["status"] = state
         manifest["runs"].append(record)
-        manifest["status"] = "failed"
+        manifest["status"] = state
         write_manifest(out, manifest)
         raise
     record.update(stats, status="complete", end_step=manifest["derived"]["steps"])
@@ -144,16 +136,45 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     if omp is not None:
         p.omp = omp
     p.validate()
-    found = latest_restart(out)
-    if found is None:
+    restarts = restarts_newest_first(out)
+    if not restarts:
         raise InputError("no restart.<timestep> file to resume from; run without --resume",
                          path=str(out))
-    restart, step = found
     end_step = p.steps(p.t_end)
-    if step >= end_step:
-        raise GranflowError(f"the newest restart ({restart.name}) is already at t = "
-                            f"{step * p.dt:g} >= --t-end {p.t_end:g}; give a later --t-end",
-                            path=str(out))
+    if restarts[0][1] >= end_step:
+        raise GranflowError(f"the newest restart ({restarts[0][0].name}) is already at t = "
+                            f"{restarts[0][1] * p.dt:g} >= --t-end {p.t_end:g}; give a later "
+                            "--t-end", path=str(out))
+    for k, (restart, step) in enumerate(restarts):
+        try:
+            return _resume_from(out, manifest, p, restart, step, end_step, quiet,
+                                command_line)
+        except EngineError as exc:
+            if k + 1 == len(restarts) or not _unreadable_restart(exc):
+                raise
+            if not quiet:
+                print(f"run-chute --resume: {restart.name} cannot be read (half-written?); "
+                      f"resuming from {restarts[k + 1][0].name}", file=sys.stderr)
+            manifest = read_manifest(out)
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def restarts_newest_first(directory: Path) -> list[tuple[Path, int]]:
+    """Every non-empty restart.<timestep> file of ``directory``, newest first."""
+    found = [(int(m.group(1)), f) for f in directory.iterdir()
+             if (m := _RESTART.match(f.name)) and f.stat().st_size > 0]
+    return [(f, step) for step, f in sorted(found, reverse=True)]
+
+
+def _unreadable_restart(exc: EngineError) -> bool:
+    """Whether the engine stopped because it could not read the restart file."""
+    text = str(exc).lower()
+    return "restart" in text and any(w in text for w in ("read", "invalid", "unexpected",
+                                                         "end of", "corrupt", "truncated"))
+
+
+def _resume_from(out: Path, manifest: dict, p: ChuteParams, restart: Path, step: int,
+                 end_step: int, quiet: bool, command_line: list[str] | None) -> dict:
     engine = get_engine(p.engine)
     species = p.flowing_species()
     layout = chute_layout(p)
