@@ -309,7 +309,8 @@ def test_existing_run_is_not_overwritten(chute):
 def test_engine_error_carries_the_lammps_message(tmp_path):
     out = tmp_path / "broken"
     run_chute(ChuteParams(**{**TINY, "t_end": 1.0, "restart_every": 0.5}), out, quiet=True)
-    (out / "restart.1000").write_bytes(b"this is not a restart file")
+    for restart in out.glob("restart.*"):  # every one: --resume falls back to older ones
+        restart.write_bytes(b"this is not a restart file")
     result = CliRunner().invoke(cli, ["run-chute", "--out", str(out), "--resume",
                                       "--t-end", "2", "-q"])
     assert result.exit_code == 1
