@@ -49,7 +49,7 @@ def test_thesis_benchmark_numbers():
 
 
 def test_n_species_are_normalised():
-    raw = [(1.0, 2.0, 1.0), (2.0, 1.0, 2.0), (3.0, 3.0, 1.0)]
+    raw = [(1.0, 2.0, 0.25), (2.0, 1.0, 0.5), (3.0, 3.0, 0.25)]
     sp = normalise_species(raw, 1000.0)
     phis = np.array([x.volume_fraction for x in sp])
     assert phis == pytest.approx([0.25, 0.5, 0.25])
@@ -59,6 +59,8 @@ def test_n_species_are_normalised():
     assert sp[2].diameter / sp[0].diameter == pytest.approx(3.0)
     assert sp[0].density / sp[1].density == pytest.approx(2.0)
     assert [x.label for x in sp] == ["1", "2", "3"]
+    with pytest.raises(GranflowError, match="sum to 4"):  # fractions are not renormalised
+        normalise_species([(1.0, 2.0, 1.0), (2.0, 1.0, 2.0), (3.0, 3.0, 1.0)], 1000.0)
 
 
 def test_monodisperse_is_one_species_of_unit_size():

@@ -291,3 +291,18 @@ def test_an_interrupted_run_says_so_in_its_manifest(tmp_path, monkeypatch):
                         quiet=True)
     man = json.loads((out / "manifest.json").read_text())
     assert man["status"] == "interrupted" and man["runs"][-1]["status"] == "interrupted"
+
+
+def test_a_grid_too_large_for_memory_is_refused_with_the_estimate(run, tmp_path,
+                                                                  monkeypatch):
+    monkeypatch.setenv("GRANFLOW_MAX_MEMORY", str(10_000_000))
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "--stattype", "XYZ",
+                 "--n", "40", "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2 and "GB for its sums" in res.output and "0.01 GB" in res.output
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_species_fractions_must_sum_to_one(tmp_path):
+    res = invoke("run-chute", "-o", str(tmp_path / "r"), "--dry-run", "-q",
+                 "--species", "1,1,0.6", "--species", "1.4,1,0.6")
+    assert res.exit_code == 2 and "sum to 1.2" in res.output

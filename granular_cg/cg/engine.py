@@ -189,7 +189,29 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
     grid = cg.grid_for(first)
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
     _check_fields(cg)
+    _check_memory(setups, W)
     return Plan(cg, setups, refs, frames, W.tocsc(), last, first)
+
+
+def _check_memory(setups: list[Setup], weights: Any) -> None:
+    """ValueError with the estimate when the sums of the frames open at once would not fit
+    in the memory available (GRANFLOW_MAX_MEMORY, in bytes, sets another limit)."""
+    per_frame = len(setups) * setups[0].empty().nbytes
+    open_frames = max(1, int(np.max(np.diff(weights.tocsc().indptr), initial=1)))
+    need = 3 * per_frame * open_frames  # pending frames, a chunk's partial sums, one frame
+    limit = os.environ.get("GRANFLOW_MAX_MEMORY")
+    if limit is not None:
+        available = float(limit)
+    else:
+        try:
+            available = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+            return
+    if need > available:
+        raise ValueError(f"the grid needs about {need / 1e9:.2f} GB for its sums "
+                         f"({per_frame / 1e9:.3f} GB per frame, {open_frames} frame(s) open "
+                         f"at once) and {available / 1e9:.2f} GB are available: use fewer "
+                         "cells (--n/--nx/--ny/--nz), fewer widths, or a shorter --wt")
 
 
 def _check_fields(cg: CoarseGrain) -> None:

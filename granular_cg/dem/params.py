@@ -57,7 +57,7 @@ class ContactConstants:
 def normalise_species(raw: list[tuple[float, float, float]], volume: float) -> list[SpeciesSpec]:
     """Species from ``(diameter, density, volume_fraction)`` triples (Eq. D.5-D.7).
 
-    Volume fractions are normalised to sum 1; diameters are scaled so that the
+    Volume fractions must sum to 1 (within 1e-6); diameters are scaled so that the
     volume-weighted mean diameter ``sum phi_k d_k`` is 1, densities so that
     ``sum phi_k rho_k = 6/pi``. Counts ``N_k = phi_k V / d_k^3`` (Eq. D.7, with
     ``V = L W H``) make the total particle volume ``(pi/6) V``.
@@ -70,6 +70,9 @@ def normalise_species(raw: list[tuple[float, float, float]], volume: float) -> l
                 f"species {k}: diameter, density and volume fraction must be > 0, "
                 f"got {d}, {rho}, {phi}", where="--species")
     total_phi = sum(phi for _, _, phi in raw)
+    if abs(total_phi - 1.0) > 1e-6:
+        raise GranflowError(f"the volume fractions of the species sum to {total_phi:g}; "
+                            "they must sum to 1", where="--species")
     phis = [phi / total_phi for _, _, phi in raw]
     d_mean = sum(p * d for p, (d, _, _) in zip(phis, raw, strict=True))
     rho_mean = sum(p * rho for p, (_, rho, _) in zip(phis, raw, strict=True))
