@@ -306,3 +306,15 @@ def test_species_fractions_must_sum_to_one(tmp_path):
     res = invoke("run-chute", "-o", str(tmp_path / "r"), "--dry-run", "-q",
                  "--species", "1,1,0.6", "--species", "1.4,1,0.6")
     assert res.exit_code == 2 and "sum to 1.2" in res.output
+
+
+def test_ctrl_c_exits_130_without_traceback(tmp_path):
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "granular_cg", "coarse-grain", "-", "-o",
+                             str(tmp_path / "o.nc")], stdin=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(3)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "Traceback" not in err and "interrupted" in err
