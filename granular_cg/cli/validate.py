@@ -18,7 +18,7 @@ from granular_cg.cli.main import Command
                    "beyond rounding (results.json is then left as it was).")
 @opts.quiet
 def validate(directory: str, check: bool, quiet: bool) -> None:
-    """Regenerate DIRECTORY/results.json and DIRECTORY/figures from DIRECTORY/data.
+    """Regenerate DIRECTORY/results.json, results.md and figures/ from DIRECTORY/data.
 
     The data are the reduced results of the validation campaign (workflows/thesis); no DEM
     runs. Each experiment gets its value, uncertainty (block averages or seeds) and verdict
@@ -28,6 +28,7 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
     Example:
         granflow validate validation --check
     """
+    from granular_cg.io.output import write_text
     from granular_cg.validation import results
     from granular_cg.validation.campaign import Campaign
     from granular_cg.validation.experiments import run_all
@@ -46,6 +47,7 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
                 click.echo(f"  {line}", err=True)
             sys.exit(1)
     results.write(entries, target)
+    write_text(root / "results.md", results.markdown(entries))
     figures = draw_all(campaign, entries, root / "figures")
     if not quiet:
         counts = {v: sum(e.verdict == v for e in entries.values())
