@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 import netCDF4
 import numpy as np
@@ -113,3 +114,36 @@ def test_run_chute_takes_o_like_every_command(tmp_path):
                                        "--length", "8", "--width", "5", "--height", "4"])
         assert res.exit_code == 0, res.output
         assert (out / "in.chute").is_file()
+
+
+def test_every_units_string_of_a_tiny_chain_parses_in_udunits(tmp_path, monkeypatch):
+    """cf-units (UDUNITS-2, what CF tools use) parses every units attribute of the files
+    coarse-grain and solve write; no coordinate has a fill value; x/y/z/time have an axis."""
+    cf_units = __import__("cf_units") if os.environ.get("CI") else \
+        pytest.importorskip("cf_units")  # CI installs it: there the test cannot skip
+    from test_cli_manners import CG, write_run
+
+    run = write_run(tmp_path / "run", 3)
+    outs = {"cg": tmp_path / "cg.nc", "seg": tmp_path / "seg.nc", "reg": tmp_path / "reg.nc"}
+    for args in (["coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o", str(outs["cg"])],
+                 ["solve", "segregation", "--nx", "20", "--nz", "10", "-q", "-o",
+                  str(outs["seg"])],
+                 ["solve", "regimes", "--n-froude", "5", "--n-bc", "5", "-q", "-o",
+                  str(outs["reg"])]):
+        res = CliRunner().invoke(cli, args)
+        assert res.exit_code == 0, res.output
+    for path in outs.values():
+        with netCDF4.Dataset(path) as nc:
+            assert nc.getncattr("Conventions").startswith("CF-")
+            for name, var in nc.variables.items():
+                if "units" in var.ncattrs():
+                    cf_units.Unit(var.getncattr("units"))  # raises if UDUNITS cannot parse
+                if name in nc.dimensions:
+                    assert "_FillValue" not in var.ncattrs(), (path.name, name)
+                    if name in ("x", "y", "z", "time"):
+                        assert var.getncattr("axis") == name.upper()[0] if name != "time" \
+                            else var.getncattr("axis") == "T"
+    with xr.open_dataset(outs["cg"]) as ds:
+        assert ds["density"].attrs["reduced_units"] == "m d^-3"
+        assert ds["z"].attrs["reduced_units"] == "d" and "reduced units" in ds.attrs[
+            "reduced_units"]

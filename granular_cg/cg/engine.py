@@ -92,7 +92,7 @@ class CoarseGrain:
         return {
             "title": "coarse-grained fields",
             "Conventions": "CF-1.8",
-            "conventions": ("stress compression-positive; chute frame: x downslope, "
+            "granflow_conventions": ("stress compression-positive; chute frame: x downslope, "
                             "y cross-slope, z normal to the base; species 'bulk' = sum of "
                             "species, boundary excluded"),
             "kernel": self.kernel.name,

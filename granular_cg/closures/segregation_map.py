@@ -120,8 +120,8 @@ def map_dataset(points: list[MapPoint], fit: ExponentFit | None) -> xr.Dataset:
         coords={"size_ratio": ("size_ratio", su, {"long_name": "size ratio s", "units": "1"}),
                 "density_ratio": ("density_ratio", ru,
                                   {"long_name": "density ratio r", "units": "1"})})
-    ds.attrs["conventions"] = ("D_com > 0: species 2 nearer the free surface (thesis Sec. "
-                               "4.3.2); no-segregation line s^a = r")
+    ds.attrs["granflow_conventions"] = ("D_com > 0: species 2 nearer the free surface "
+                                        "(thesis Sec. 4.3.2); no-segregation line s^a = r")
     if fit is not None:
         ds.attrs.update({"a": fit.a, "a_uncertainty": fit.sigma, "method": fit.method,
                          "fit_parameters": json.dumps(fit.parameters), "rms_residual": fit.rms})

@@ -182,7 +182,7 @@ def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel 
                {"long_name": "nozzle width ratio Bc = Wc/W0", "units": "1"})})
     ds.attrs.update({
         "title": "regime diagram of shallow granular flow through a contraction (thesis Fig. 2.6)",
-        "conventions": "CF-1.8; lengths in the friction law's unit d, g = 1",
+        "granflow_conventions": "lengths in the friction law's unit d, g = 1",
         **{f"geometry_{k}": v for k, v in geometry.items()},
         "inflow_depth": "normal depth h_stop(theta)(F0 + gamma)/beta (Eq. 2.5)" if h0 is None
         else f"{h0}",

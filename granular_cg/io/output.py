@@ -74,12 +74,35 @@ def clean_attrs(attrs: dict[str, Any]) -> dict[str, Any]:
     return {str(k): attr_value(v) for k, v in attrs.items() if v is not None}
 
 
+#: the global attribute that says what "1" means in a granflow file
+REDUCED_UNITS_NOTE = (
+    "values are in the reduced units of the run: d the mean particle diameter, m the mean "
+    "particle mass, g the magnitude of gravity, t = sqrt(d/g) (solver outputs: their own "
+    "scales L, H, U); every 'units' is '1' (UDUNITS reads d as a day and t as a tonne) and "
+    "each variable's 'reduced_units' gives its unit in these scales")
+AXES = {"x": "X", "y": "Y", "z": "Z", "time": "T"}
+
+
+def cf_units(attrs: dict[str, Any]) -> dict[str, Any]:
+    """Units CF tools parse: a reduced unit moves to ``reduced_units`` and ``units`` is '1'."""
+    units = attrs.get("units")
+    if units is None or units == "1" or "reduced_units" in attrs:
+        return attrs
+    return {**attrs, "units": "1", "reduced_units": units}
+
+
 def clean_dataset(ds: xr.Dataset) -> xr.Dataset:
-    """A copy of ``ds`` whose global and variable attributes NetCDF can store."""
+    """A copy of ``ds`` whose attributes NetCDF stores and CF tools read: units UDUNITS
+    parses (:func:`cf_units`), ``axis`` on the x, y, z and time coordinates, the
+    ``Conventions`` and the meaning of the reduced units."""
     ds = ds.copy()
-    ds.attrs = clean_attrs(ds.attrs)
+    ds.attrs = clean_attrs({"Conventions": "CF-1.8", "reduced_units": REDUCED_UNITS_NOTE,
+                            **ds.attrs})
     for name in ds.variables:
-        ds[name].attrs = clean_attrs(ds[name].attrs)
+        attrs = cf_units(ds[name].attrs)
+        if name in ds.dims and str(name) in AXES:
+            attrs = {"axis": AXES[str(name)], **attrs}
+        ds[name].attrs = clean_attrs(attrs)
     return ds
 
 
@@ -151,6 +174,8 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
     ds = clean_dataset(ds)
     encoding = {name: dict(COMPRESSION) for name, var in ds.data_vars.items()
                 if var.dtype.kind in "fiu"}
+    encoding.update({name: {"_FillValue": None} for name in ds.coords
+                     if ds[name].dtype.kind == "f"})  # CF: no fill values on coordinates
     with writing(path), atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
 
@@ -239,6 +264,7 @@ class FrameWriter:
         import netCDF4
 
         template = clean_dataset(template)
+        self._coords = {str(c) for c in template.coords}
         nc = netCDF4.Dataset(self.tmp, "w", format="NETCDF4")
         self.nc = nc
         for dim, size in template.sizes.items():
@@ -264,9 +290,11 @@ class FrameWriter:
             chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, var.shape,
                                                                      strict=True)]
                       if "time" in var.dims else None)
+            coordinate = name in var.dims or name in self._coords
             out = nc.createVariable(name, var.dtype, var.dims, **compression,
                                     chunksizes=chunks,
-                                    fill_value=np.nan if var.dtype.kind == "f" else None)
+                                    fill_value=(np.nan if var.dtype.kind == "f"
+                                                and not coordinate else None))
             if "time" not in var.dims:
                 out[:] = var.values
             else:  # cache no more than the one chunk being written
