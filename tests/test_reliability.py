@@ -134,17 +134,22 @@ def test_engine_killed_by_a_signal_is_named():
     assert _exit_status(3) == "exit code 3"
 
 
-def test_granflow_exits_143_on_sigterm_without_traceback(tmp_path):
-    """The console script, terminated while it waits (reading paths from stdin)."""
+def _signalled_while_waiting(tmp_path: Path, sig: int) -> tuple[int, str]:
+    """The console script, sent ``sig`` while it waits (reading paths from stdin)."""
+    import time
+
     proc = subprocess.Popen([sys.executable, "-m", "granular_cg", "coarse-grain", "-", "-o",
                              str(tmp_path / "o.nc")], stdin=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    import time
-
     time.sleep(3)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 128 + signal.SIGTERM and "Traceback" not in err
+    return proc.returncode, err
+
+
+def test_granflow_exits_143_on_sigterm_without_traceback(tmp_path):
+    code, err = _signalled_while_waiting(tmp_path, signal.SIGTERM)
+    assert code == 128 + signal.SIGTERM and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
 
 
@@ -309,12 +314,5 @@ def test_species_fractions_must_sum_to_one(tmp_path):
 
 
 def test_ctrl_c_exits_130_without_traceback(tmp_path):
-    import time
-
-    proc = subprocess.Popen([sys.executable, "-m", "granular_cg", "coarse-grain", "-", "-o",
-                             str(tmp_path / "o.nc")], stdin=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    time.sleep(3)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 130 and "Traceback" not in err and "interrupted" in err
+    code, err = _signalled_while_waiting(tmp_path, signal.SIGINT)
+    assert code == 130 and "Traceback" not in err and "interrupted" in err
