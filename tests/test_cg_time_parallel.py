@@ -208,3 +208,42 @@ def test_output_file_mode_follows_umask(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask
+
+
+def test_a_wt_scan_equals_separate_runs_at_the_same_frames():
+    """--wt 1,2,3 in one pass: each member equals a separate run with that half-width, at
+    the frame times whose windows are full for the widest (Eq. 3.46, the w_t plateau)."""
+    from cg_helpers import ListSource, random_snapshot
+
+    from granular_cg.cg.api import config
+    from granular_cg.cg.engine import coarse_grain
+
+    rng = np.random.default_rng(11)
+    snaps = [random_snapshot(rng, time=float(t), timestep=t) for t in range(12)]
+    scan = coarse_grain(ListSource(snaps), config(stattype="Z", n=12, wt=[1.0, 2.0, 3.0]))
+    assert scan.sizes["wt"] == 3 and scan["wt"].values.tolist() == [1.0, 2.0, 3.0]
+    np.testing.assert_allclose(scan["time"], np.arange(3.0, 8.0 + 1e-9))  # full windows
+    for wt in (1.0, 2.0, 3.0):
+        one = coarse_grain(ListSource(snaps), config(stattype="Z", n=12, wt=wt))
+        ref = one.sel(time=scan["time"].values)
+        for name in ("density", "stress", "velocity"):
+            np.testing.assert_allclose(scan[name].sel(wt=wt).values, ref[name].values,
+                                       rtol=1e-12, atol=1e-12, equal_nan=True)
+    with pytest.raises(ValueError, match="not both"):
+        config(w=[0.2, 0.4], wt=[1.0, 2.0])
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_wt_scan_from_the_command_line(tmp_path, jobs):
+    from test_cli_manners import invoke as cli_invoke
+    from test_cli_manners import write_run
+
+    write_run(tmp_path / "run", 8)  # timesteps 0, 10, ..., 70: times 0..0.07 with dt 0.001
+    out = tmp_path / "scan.nc"
+    res = cli_invoke("coarse-grain", str(tmp_path / "run" / "dump.*"), "--dt", "0.001",
+                     "--boundary-types", "none", "--wt", "0.01,0.02", "--jobs", jobs, "-q",
+                     "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["wt"] == 2 and ds.sizes["time"] == 4
+        assert list(ds.attrs["wt"]) == [0.01, 0.02]

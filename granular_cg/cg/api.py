@@ -19,13 +19,15 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
            counts: Sequence[int | None] = (None, None, None),
            ranges: Sequence[tuple[float, float] | None] = (None, None, None),
            values: str = "point", averaging: str = "exact", tmin: float | None = None,
-           tmax: float | None = None, wt: float | None = None, t_out: float | None = None,
+           tmax: float | None = None, wt: float | Sequence[float] | None = None,
+           t_out: float | None = None,
            time_kernel: str = "heaviside", gravity: Sequence[float] | None = None,
            fields: Sequence[str] | None = None) -> CoarseGrain:
     """The engine's configuration from the options of ``granflow coarse-grain``.
 
     ``w`` is one width or several (a width scan in one pass, Sec. 3.3.2); without ``w`` and
-    ``cutoff`` the width is 0.5. ``fields`` selects the fields written (default all).
+    ``cutoff`` the width is 0.5. ``wt`` is one time half-width or several (a w_t scan in one
+    pass, Fig. 3.6). ``fields`` selects the fields written (default all).
     ValueError for inconsistent options.
     """
     widths = [float(v) for v in (w if isinstance(w, Sequence) else [w] if w is not None
@@ -34,6 +36,9 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
         raise ValueError(f"repeated kernel width in {widths}")
     if len(widths) > 1 and cutoff is not None:
         raise ValueError("a width scan takes several widths; a cutoff takes one value")
+    if len(widths) > 1 and isinstance(wt, Sequence) and len(wt) > 1:
+        raise ValueError("scan either the kernel width (--w) or the time half-width (--wt), "
+                         "not both in one pass")
     if gravity is not None and not all(math.isfinite(float(g)) for g in gravity):
         raise ValueError(f"the gravity vector must be finite, got {list(gravity)}")
     if fields is not None:

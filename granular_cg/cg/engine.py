@@ -30,7 +30,7 @@ from granular_cg.cg.fields import derive, field_names
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
-from granular_cg.cg.timeavg import TimeSpec, frame_times, weight_matrix
+from granular_cg.cg.timeavg import TimeSpec, frame_times, members, weight_matrix
 from granular_cg.errors import InputError
 from granular_cg.io.output import provenance
 from granular_cg.io.snapshot import Snapshot, TypeMap
@@ -103,7 +103,8 @@ class CoarseGrain:
             "averaged_axes": ("exact marginal of the 3D kernel" if self.averaging == "exact"
                               else "1D kernel in the resolved coordinate (MercuryCG)"),
             "range_lo": list(g.lo), "range_hi": list(g.hi), "cells": list(g.n),
-            "wt": self.time.wt if self.time.wt is not None else "none",
+            "wt": (list(self.time.wt_scan) if self.time.wt_scan else
+                   self.time.wt if self.time.wt is not None else "none"),
             "time_average": self.time.describe(),
             "time_kernel": self.time.kernel if self.time.mode == "moving" else "none",
             "tmin": "none" if self.time.tmin is None else self.time.tmin,
@@ -129,7 +130,18 @@ class Plan:
         return self.setups[0]
 
     def frame_dataset(self, k: int, sums: np.ndarray) -> xr.Dataset:
-        """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan)."""
+        """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan, a
+        ``wt`` dimension for a scan of the time half-width)."""
+        scan = self.cg.time.wt_scan
+        if scan:
+            parts = [self._width_frame(s) for s in sums]
+            ds = xr.concat(parts, dim="wt", data_vars="all", coords="minimal",
+                           join="override", compat="override")
+            return ds.assign_coords(wt=("wt", list(scan), {
+                "long_name": "half-width of the time window (Eq. 3.46)", "units": "t"}))
+        return self._width_frame(sums)
+
+    def _width_frame(self, sums: np.ndarray) -> xr.Dataset:
         g, labels, grav = self.setup.grid, self.setup.type_map.labels, self.cg.gravity
         if not self.cg.widths:
             return self._select(derive(sums[0], g, labels, grav, self.setup.layout))
@@ -276,7 +288,26 @@ def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights
 def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = None,
                 progress: Callable[[int], None] | None = None,
                 chunk: int = CHUNK) -> Iterator[tuple[int, np.ndarray]]:
-    """Yield ``(k, sums)`` for every frame in order, each as soon as it is complete."""
+    """Yield ``(k, sums)`` for every frame in order, each as soon as it is complete; the
+    sums of a w_t scan hold one set per half-width (leading axis)."""
+    m = members(p.cg.time)
+    if m == 1:
+        yield from _iter_rows(p, source, jobs=jobs, mapper=mapper, progress=progress,
+                              chunk=chunk)
+        return
+    group: list[np.ndarray] = []
+    for row, sums in _iter_rows(p, source, jobs=jobs, mapper=mapper, progress=progress,
+                                chunk=chunk):
+        group.append(sums)
+        if len(group) == m:
+            yield row // m, np.stack(group)
+            group = []
+
+
+def _iter_rows(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = None,
+               progress: Callable[[int], None] | None = None,
+               chunk: int = CHUNK) -> Iterator[tuple[int, np.ndarray]]:
+    """Yield ``(r, sums)`` for every row of the weights (frame k, member m: r = k M + m)."""
     n = len(p.refs)
     size = 1 if (jobs <= 1 and mapper is None) else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
@@ -293,7 +324,7 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
                 pending[k] = part.sums[j].copy()
         if progress is not None:
             progress(b - a)
-        while next_frame < len(p.frames) and p.last[next_frame] < b:
+        while next_frame < p.weights.shape[0] and p.last[next_frame] < b:
             yield next_frame, pending.pop(next_frame,
                                           np.zeros((len(p.setups), *p.setup.empty().shape)))
             next_frame += 1

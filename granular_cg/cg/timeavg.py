@@ -14,7 +14,8 @@ Three modes:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import sparse
@@ -32,10 +33,25 @@ class TimeSpec:
     wt: float | None = None
     t_out: float | None = None
     kernel: str = "heaviside"  # time kernel for "moving": heaviside | lucy | gauss
+    #: several half-widths in one pass (the w_t plateau of Fig. 3.6): frames at the times
+    #: whose windows are full for the widest, one set of sums per half-width; wt is the widest
+    wt_scan: tuple[float, ...] | None = None
 
     @classmethod
-    def from_options(cls, tmin: float | None, tmax: float | None, wt: float | None,
-                     t_out: float | None, kernel: str = "heaviside") -> TimeSpec:
+    def from_options(cls, tmin: float | None, tmax: float | None,
+                     wt: float | Sequence[float] | None, t_out: float | None,
+                     kernel: str = "heaviside") -> TimeSpec:
+        if isinstance(wt, Sequence):
+            scan = tuple(sorted(float(v) for v in wt))
+            if len(set(scan)) != len(scan) or not scan:
+                raise ValueError(f"--wt: expected distinct half-widths, got {list(wt)}")
+            if len(scan) > 1:
+                for v in scan:
+                    if not (math.isfinite(v) and v > 0):
+                        raise ValueError(f"--wt must be positive, got {v}")
+                spec = cls.from_options(tmin, tmax, scan[-1], t_out, kernel)
+                return replace(spec, wt_scan=scan)
+            wt = scan[0]
         for name, value in (("--tmin", tmin), ("--tmax", tmax), ("--wt", wt),
                             ("--t-out", t_out)):
             if value is not None and not math.isfinite(value):
@@ -106,11 +122,29 @@ def _in_window(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
     return (times >= lo - _EPS) & (times <= hi + _EPS)
 
 
-def weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> sparse.csc_matrix:
-    """Sparse W[k, s]: weight of snapshot s in frame k; rows sum to one (or are empty).
+def members(spec: TimeSpec) -> int:
+    """Sums kept per frame: one, or one per half-width of a w_t scan."""
+    return len(spec.wt_scan) if spec.wt_scan else 1
 
-    Stored by column, so ``W[:, s]`` (the frames one snapshot feeds) is cheap.
+
+def weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> sparse.csc_matrix:
+    """Sparse W[r, s]: weight of snapshot s in row r; rows sum to one (or are empty). Row
+    r = k M + m is member m of frame k (M = :func:`members`: the half-widths of a w_t scan).
+
+    Stored by column, so ``W[:, s]`` (the rows one snapshot feeds) is cheap.
     """
+    if spec.wt_scan:
+        parts = [_one_weight_matrix(replace(spec, wt=w, wt_scan=None), times, frames).tocsr()
+                 for w in spec.wt_scan]
+        m = len(parts)
+        stacked = sparse.vstack(parts, format="csr")
+        order = np.arange(stacked.shape[0]).reshape(m, len(frames)).T.ravel()
+        return stacked[order].tocsc()
+    return _one_weight_matrix(spec, times, frames)
+
+
+def _one_weight_matrix(spec: TimeSpec, times: np.ndarray,
+                       frames: np.ndarray) -> sparse.csc_matrix:
     times = np.asarray(times, float)
     n = len(times)
     if spec.mode == "each":

@@ -73,8 +73,10 @@ def _range(name: str):
               help="Averaged axes: exact marginal of the 3D kernel, or MercuryCG's 1D kernel.")
 @click.option("--tmin", type=float, default=None, help="Start of the averaging window.")
 @click.option("--tmax", type=float, default=None, help="End of the averaging window.")
-@click.option("--wt", type=float, default=None,
-              help="Time-resolved frames averaged over [t - wt, t + wt] (Eq. 3.46).")
+@click.option("--wt", "wt", default=None, metavar="WT[,WT...]",
+              help="Time-resolved frames averaged over [t - wt, t + wt] (Eq. 3.46). Several "
+              "comma-separated half-widths scan w_t in one pass (output dimension wt), to "
+              "locate its plateau.")
 @click.option("--t-out", type=float, default=None,
               help="With --wt: frame spacing (default: every snapshot time).")
 @click.option("--time-kernel", type=click.Choice(["heaviside", "lucy", "gauss"]),
@@ -122,9 +124,10 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     started = _time.perf_counter()
     files = expand_cli_paths(paths)
     try:
-        cg = config(kernel=kernel, w=_widths(w) or None, cutoff=cutoff, stattype=stattype,
+        cg = config(kernel=kernel, w=_widths(w, "--w") or None, cutoff=cutoff, stattype=stattype,
                     n=n, counts=(nx, ny, nz), ranges=(x_range, y_range, z_range),
-                    values=values, averaging=averaging, tmin=tmin, tmax=tmax, wt=wt,
+                    values=values, averaging=averaging, tmin=tmin, tmax=tmax,
+                    wt=(_widths(wt, "--wt") or None) if wt is not None else None,
                     t_out=t_out, time_kernel=time_kernel, gravity=gravity,
                     fields=[f.strip() for f in field_list.split(",")] if field_list else None)
         jobs = environment_jobs(jobs)
@@ -164,14 +167,14 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         click.echo(json.dumps(summary))
 
 
-def _widths(text: str | None) -> list[float]:
+def _widths(text: str | None, flag: str = "--w") -> list[float]:
     """'0.4' -> [0.4]; '0.1,0.2,0.4' -> [0.1, 0.2, 0.4]; None -> []."""
     if text is None:
         return []
     try:
         return [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
-        raise GranflowError(f"--w: expected numbers separated by commas, got {text!r}"
+        raise GranflowError(f"{flag}: expected numbers separated by commas, got {text!r}"
                             ) from None
 
 
