@@ -57,3 +57,29 @@ def test_scan_needs_two_widths():
     ds = fake_scan([0.5], lambda w, z: z)
     with pytest.raises(ValueError, match="at least two"):
         w_sensitivity(ds)
+
+
+def test_two_plateaus_of_a_scan_at_a_chosen_height():
+    """A field flat for w < 0.15 and for 0.8 < w < 1.6, changing between and beyond: both
+    plateaus are found at the height asked, and a flat profile gives one plateau."""
+    import xarray as xr
+
+    from granular_cg.cg.scan import plateaus, sensitivity_at
+
+    w = np.geomspace(0.005, 5.0, 40)
+    lw = np.log(w)
+    # steps in ln f at w ~ 0.35 and w ~ 2.5 (smooth, 0.02 wide in ln f)
+    f = 0.5 + 0.05 * np.tanh((lw - np.log(0.35)) / 0.25) - 0.1 * np.tanh(
+        (lw - np.log(2.5)) / 0.2)
+    z = np.array([1.0, 5.0])
+    ds = xr.Dataset({"volume_fraction": (("w", "species", "z"),
+                                         np.stack([f, f]).T[:, None, :] * [[1.0, 1.0]])},
+                    coords={"w": w, "species": ["bulk"], "z": z})
+    found = plateaus(ds, z=5.0)
+    assert len(found) >= 2
+    (lo1, hi1), (lo2, hi2) = found[0], found[-1]
+    assert lo1 == pytest.approx(0.005) and 0.08 < hi1 < 0.25
+    assert 0.5 < lo2 < 1.0 and 1.2 < hi2 < 2.0
+    assert sensitivity_at(ds, z=5.0).max() > 0.1
+    flat = ds.assign(volume_fraction=ds.volume_fraction * 0 + 0.55)
+    assert plateaus(flat, z=1.0) == [(0.005, 5.0)]
