@@ -47,7 +47,7 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
                 click.echo(f"  {line}", err=True)
             sys.exit(1)
     results.write(entries, target)
-    write_text(root / "results.md", results.markdown(entries))
+    write_text(root / "results.md", results.markdown(entries, campaign))
     figures = draw_all(campaign, entries, root / "figures")
     if not quiet:
         counts = {v: sum(e.verdict == v for e in entries.values())
