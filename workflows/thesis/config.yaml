@@ -115,6 +115,25 @@ runs:
     seed: 2
     steady: [800, 1500]
     minutes: null
+  s2_r1:
+    purpose: Fig. 3.4 w-plateaus (s = 2), at a bulk and a near-base height
+    size_ratio: 2.0
+    density_ratio: 1.0
+    t_end: 1000.0
+    seed: 1
+    steady: [600, 1000]
+    wscan: [1.0, 5.0]
+    minutes: null
+  unsteady_s2_r1:
+    purpose: Fig. 3.6 w_t plateau during segregation from the mixed start (s = 2)
+    size_ratio: 2.0
+    density_ratio: 1.0
+    t_end: 400.0
+    dump_every: 0.5
+    seed: 2
+    steady: [300, 400]
+    wtscan: [100, 250, 10]
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   stattype: Z
@@ -142,3 +161,17 @@ transient_profiles:              # time-resolved profiles (runs with 'transient'
   n: 80
   z: "-2 14"
   fields: density,volume_fraction,velocity,kinetic_stress,contact_stress,drag,body_force_density,boundary_traction
+
+wscan:                           # width scans at chosen heights (runs with 'wscan')
+  stattype: Z
+  n: 10
+  fields: volume_fraction,density,stress
+  w: "0.005,0.0075,0.01,0.015,0.02,0.03,0.05,0.075,0.1,0.15,0.2,0.3,0.5,0.75,1.0,1.25,1.5,2.0,2.5,3.0,3.5,4.0,5.0"
+
+wtscan:                          # time half-width scans (runs with 'wtscan')
+  stattype: Z
+  w: 0.4
+  n: 80
+  z: "-2 14"
+  fields: volume_fraction,density
+  wt: "1,2,5,10,20,30,45,60,85,100"
