@@ -21,13 +21,29 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.1.0+unknown"
 
-__all__ = ["__version__", "coarse_grain_files"]
+#: the library's entry points, imported on first use (keeps ``import granular_cg`` light)
+_ENTRY_POINTS = {
+    "coarse_grain_files": "granular_cg.cg.api",
+    "open_source": "granular_cg.io.stream",
+    "run_chute": "granular_cg.dem.chute",
+    "resume_chute": "granular_cg.dem.chute",
+    "ChuteParams": "granular_cg.dem.params",
+    "fit_friction_from_files": "granular_cg.closures.pipelines",
+    "segregation_from_files": "granular_cg.closures.pipelines",
+    "segregation_map_from_files": "granular_cg.closures.pipelines",
+}
+
+__all__ = ["__version__", *_ENTRY_POINTS]
 
 
 def __getattr__(name: str):
-    """Lazy access to the main entry points (keeps ``import granular_cg`` light)."""
-    if name == "coarse_grain_files":
-        from granular_cg.cg.api import coarse_grain_files
+    """Lazy access to the main entry points."""
+    if name in _ENTRY_POINTS:
+        import importlib
 
-        return coarse_grain_files
+        return getattr(importlib.import_module(_ENTRY_POINTS[name]), name)
     raise AttributeError(f"module 'granular_cg' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -147,3 +147,19 @@ def test_every_units_string_of_a_tiny_chain_parses_in_udunits(tmp_path, monkeypa
         assert ds["density"].attrs["reduced_units"] == "m d^-3"
         assert ds["z"].attrs["reduced_units"] == "d" and "reduced units" in ds.attrs[
             "reduced_units"]
+
+
+def test_python_api_is_discoverable_and_takes_the_cli_spellings(tmp_path):
+    from test_cli_manners import write_run
+
+    import granular_cg
+
+    for name in ("coarse_grain_files", "open_source", "run_chute", "ChuteParams",
+                 "fit_friction_from_files", "segregation_from_files"):
+        assert name in dir(granular_cg) and name in granular_cg.__all__
+        assert callable(getattr(granular_cg, name))
+    run = write_run(tmp_path / "run", 2)
+    ds = granular_cg.coarse_grain_files(str(run[0].parent / "dump.*"), z=(0, 5), n=10,
+                                        contacts="none", manifest="none", dt=0.001,
+                                        boundary_types="none")
+    assert float(ds.z.min()) == pytest.approx(0.25) and ds.sizes["z"] == 10

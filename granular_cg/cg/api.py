@@ -66,13 +66,17 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
                        time_kernel: str = "heaviside",
                        gravity: Sequence[float] | None = None,
                        fields: Sequence[str] | None = None, jobs: int = 1,
+                       x: tuple[float, float] | None = None,
+                       y: tuple[float, float] | None = None,
+                       z: tuple[float, float] | None = None,
                        **source_options: Any) -> xr.Dataset:
     """Coarse-grain dump files (or glob patterns) as ``granflow coarse-grain`` does (the
     engine configured by :func:`config`).
 
     ``source_options`` go to :func:`granular_cg.io.stream.open_source` (``contacts``,
     ``contact_columns``, ``manifest``, ``dt``, ``species_types``, ``boundary_types``,
-    ``format``). Example::
+    ``format``); the command line's spellings work too: ``z=(-2, 8)`` for a grid range,
+    ``contacts="none"``, ``manifest="none"``. Example::
 
         ds = coarse_grain_files("runs/s1.4/dump.*", w=0.4, stattype="Z", n=200,
                                 tmin=600, tmax=800)
@@ -80,6 +84,11 @@ def coarse_grain_files(paths: Sequence[str] | str, *, kernel: str = "lucy",
     """
     from granular_cg.io.stream import open_source
 
+    ranges = tuple(given if given is not None else r
+                   for given, r in zip((x, y, z), ranges, strict=True))
+    for key in ("contacts", "manifest"):
+        if source_options.get(key) == "none":
+            source_options[key] = None
     cg = config(kernel=kernel, w=w, cutoff=cutoff, stattype=stattype, n=n, counts=counts,
                 ranges=ranges, values=values, averaging=averaging, tmin=tmin, tmax=tmax,
                 wt=wt, t_out=t_out, time_kernel=time_kernel, gravity=gravity, fields=fields)
