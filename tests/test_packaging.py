@@ -31,8 +31,8 @@ def _tracked_text_files() -> list[Path]:
 def _missing_docs(text: str, where: Path) -> list[str]:
     missing = []
     for name in DOC_REF.findall(text):
-        if not ((ROOT / name).exists() or (where.parent / name).exists()
-                or (ROOT / "docs" / name).exists()):
+        if not any((base / name).exists() for base in (ROOT, where.parent, ROOT / "docs",
+                                                      ROOT / "validation")):
             missing.append(name)
     return missing
 
