@@ -111,7 +111,8 @@ def markdown(entries: dict[str, Entry], campaign: Any = None) -> str:
         e = entries[key]
         value = num(e.value) + (f" +- {num(e.uncertainty)}" if e.uncertainty is not None
                                 else "")
-        rows.append(f"| `{key}` | {e.quantity} | {num(e.thesis)} | {value} | {e.units} | "
+        quantity = e.quantity.replace("|", "\\|")  # a |x| inside a table cell
+        rows.append(f"| `{key}` | {quantity} | {num(e.thesis)} | {value} | {e.units} | "
                     f"{num(e.tc)} | {e.verdict} |")
     notes = [f"- `{key}`: {entries[key].note}" for key in sorted(entries)]
     runs = ("\n\n## Runs\n\n" + run_table(campaign)) if campaign is not None else ""
