@@ -186,3 +186,26 @@ def test_bad_closure_parameters_are_rejected():
         VelocityProfile(1.5)
     with pytest.raises(GranflowError, match="closure"):
         make_closure("nope", size_ratio=1, density_ratio=1, a=1)
+
+
+@pytest.mark.parametrize("s, r, sinks", [(1.4, 1.0, True), (1.0, 1.4, False),
+                                         (0.5, 0.6, False)])
+def test_shipped_closure_segregates_table_5_1_mixtures_as_the_dem_does(tmp_path, s, r, sinks):
+    """solve segregation (pressure scaling, a = 3, the default) sends species 1 where the
+    thesis-stiff DEM of validation/ puts it: down at (1.4, 1), up at (1.0, 1.4) and at
+    (0.5, 0.6) (docs/validation.md; the stress-fraction closure with the measured B^1 gets
+    (0.5, 0.6) wrong)."""
+    import xarray as xr
+    from click.testing import CliRunner
+
+    from granular_cg.cli.main import cli
+
+    out = tmp_path / "seg.nc"
+    res = CliRunner().invoke(cli, ["solve", "segregation", "--size-ratio", str(s),
+                                   "--density-ratio", str(r), "--a", "3", "--sr", "1",
+                                   "--nx", "60", "--nz", "40", "-q", "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        outlet = ds["phi"].isel(x=-1)
+        bottom, top = float(outlet.isel(z=0)), float(outlet.isel(z=-1))
+    assert (bottom > top) == sinks
