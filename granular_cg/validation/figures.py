@@ -141,7 +141,9 @@ def dcom_series(c: Campaign, path: Path) -> bool:
 def table_5_1(c: Campaign, path: Path) -> bool:
     cases = [(sr, c.select(size_ratio=sr[0], density_ratio=sr[1], tc=c.tc))
              for sr in E.TABLE_5_1]
-    cases = [(sr, runs[0]) for sr, runs in cases if runs]
+    # the run the table entry uses first: the reference box where there is one
+    cases = [(sr, sorted(runs, key=lambda r: r.box != c.reference_box)[0])
+             for sr, runs in cases if runs]
     if not cases:
         return False
     fig, axes = _figure(len(cases), 2, width=3.0, height=2.8)
@@ -166,7 +168,7 @@ def table_5_1(c: Campaign, path: Path) -> bool:
             ax.plot(grid, grid, color="0.6", lw=0.8)
             ax.set_xlabel(r"$\phi^\nu$")
             ax.set_ylabel(rf"$\phi^\nu f^\nu_{{{part[:3]}}}$")
-            ax.set_title(f"(s, r) = ({s:g}, {r:g}), {part}")
+            ax.set_title(f"(s, r) = ({s:g}, {r:g}), {part} ({run.box[0]:g} x {run.box[1]:g})")
             ax.legend(fontsize=6)
     _save(fig, path)
     return True
