@@ -171,10 +171,11 @@ def segregation(c: Campaign) -> dict[str, Entry]:
 
 def b_measure(runs: list[Run], part: str) -> M.Measure:
     """B^1 of a stress part from every block of every run (seeds combined)."""
-    return M.Measure.combine([M.per_block(run.open("blocks"),
-                                          lambda b, run=run: M.b_values(b, part,
-                                                                        base_top_of(run)))
-                              for run in runs])
+    per_run = []
+    for run in runs:
+        zb = base_top_of(run)  # once per run, not once per block
+        per_run.append(M.per_block(run.open("blocks"), lambda b, zb=zb: M.b_values(b, part, zb)))
+    return M.Measure.combine(per_run)
 
 
 def half_time_entry(run: Run) -> dict[str, Entry]:
