@@ -134,6 +134,116 @@ runs:
     steady: [300, 400]
     wtscan: [100, 250, 10]
     minutes: null
+  map_s1.2_r1:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.2
+    density_ratio: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.2_r1.5:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.2
+    density_ratio: 1.5
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.2_r2:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.2
+    density_ratio: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.2_r3:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.2
+    density_ratio: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.4_r2:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.4
+    density_ratio: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.4_r3:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.4
+    density_ratio: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.3_r1.5:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.3
+    density_ratio: 1.5
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.3_r3:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.3
+    density_ratio: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.6_r2:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.6
+    density_ratio: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s1.6_r3:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 1.6
+    density_ratio: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
+  map_s2_r3:
+    purpose: the segregation map (Fig. 4.4) and a_exponent
+    size_ratio: 2.0
+    density_ratio: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [700, 1000]
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   stattype: Z
