@@ -14,6 +14,7 @@ b_ij = r_i - c_ij; each particle carries the stress along its own branch.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -30,6 +31,7 @@ from granular_cg.cg.deposit import (
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
+from granular_cg.cg.moments import Line, Stencil, line_sums, stencil
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
 
@@ -44,6 +46,7 @@ class Setup:
     values: str = "point"  # "point" (cell midpoints) or "cell" (exact cell averages)
     averaging: str = "exact"  # "exact" marginals or MercuryCG's "kernel1d"
     layout: SumsLayout = LAYOUT  # the slots of the sums
+    direct: bool = False  # True: always the direct loops (no cell moments)
 
     @property
     def n_species(self) -> int:
@@ -51,6 +54,24 @@ class Setup:
 
     def empty(self) -> np.ndarray:
         return np.zeros((self.n_species, *self.grid.n, self.layout.ncomp))
+
+    @cached_property
+    def stencil(self) -> Stencil | None:
+        """The moments table of the one-axis fast path (None: use the direct loops)."""
+        g = self.grid
+        if self.direct or g.ndim != 1 or self.values != "point":
+            return None
+        a = g.resolved.index(True)
+        if g.period[a] > 0 and abs(g.n[a] * g.h[a] - g.period[a]) > 1e-9 * g.period[a]:
+            return None  # a periodic axis whose grid does not tile one period
+        return stencil(self.kernel.kid_for(self.averaging), self.kernel.cutoff, float(g.h[a]))
+
+    @property
+    def line(self) -> Line:
+        """The resolved axis of a one-axis grid."""
+        g = self.grid
+        a = g.resolved.index(True)
+        return Line(a, float(g.lo[a]), float(g.h[a]), int(g.n[a]), float(g.period[a]))
 
     @property
     def contact_offsets(self) -> tuple[int, int, int]:
@@ -66,12 +87,55 @@ def snapshot_sums(snap: Snapshot, setup: Setup, out: np.ndarray | None = None) -
     """
     sums = setup.empty() if out is None else out
     spec = _species(snap, setup.type_map)
+    if setup.stencil is not None:
+        _line(snap, spec, setup, sums)
+        return sums
     ncontact = np.zeros(len(snap), dtype=np.float64)
     if snap.contacts is not None and len(snap.contacts):
         _contacts(snap, spec, setup, sums, ncontact)
     vals = setup.layout.particle_values(snap, ncontact)
     _deposit(snap.x, None, spec, vals, 0, sums, setup, snap)
     return sums
+
+
+def _line(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray) -> None:
+    """One resolved axis, polynomial kernel, midpoint values: particles and contacts in one
+    pass by cell moments (:mod:`granular_cg.cg.moments`)."""
+    i, j, f, si, sj, ncontact = _contact_arrays(snap, spec)
+    vals = np.ascontiguousarray(setup.layout.particle_values(snap, ncontact), np.float64)
+    bad = line_sums(np.ascontiguousarray(snap.x, np.float64),
+                    np.ascontiguousarray(snap.radius, np.float64),
+                    np.ascontiguousarray(spec, np.int64), vals, (i, j, f, si, sj),
+                    np.asarray(snap.box_length, dtype=np.float64), np.array(snap.periodic),
+                    tuple(setup.line), tuple(setup.stencil), setup.contact_offsets,
+                    _line_view(sums, setup.line.axis))
+    if bad >= 0:
+        _coincident(snap, i, j, bad)
+
+
+def _contact_arrays(snap: Snapshot, spec: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Indices, forces and species of the contacts that carry something, and the number of
+    contacts of every particle (boundary contacts included)."""
+    n = len(snap)
+    c = snap.contacts
+    if c is None or not len(c):
+        none = np.zeros(0, np.int64)
+        return none, none, np.zeros((0, 3)), none, none, np.zeros(n)
+    i, j = _index_of(snap, c.id1), _index_of(snap, c.id2)
+    f = np.ascontiguousarray(c.force, dtype=np.float64)
+    si, sj = spec[i], spec[j]
+    keep = (si >= 0) | (sj >= 0)  # boundary-boundary contacts carry nothing
+    if not keep.all():
+        i, j, f, si, sj = i[keep], j[keep], f[keep], si[keep], sj[keep]
+    ncontact = (np.bincount(i[si >= 0], minlength=n)
+                + np.bincount(j[sj >= 0], minlength=n)).astype(np.float64)
+    return (i.astype(np.int64), j.astype(np.int64), f, si.astype(np.int64),
+            sj.astype(np.int64), ncontact)
+
+
+def _coincident(snap: Snapshot, i: np.ndarray, j: np.ndarray, bad: int) -> None:
+    raise InputError(f"particles {snap.ids[i[bad]]} and {snap.ids[j[bad]]} are in contact "
+                     "at the same position", path=snap.contacts.source, where=snap.where())
 
 
 def _species(snap: Snapshot, type_map: TypeMap) -> np.ndarray:
@@ -88,21 +152,13 @@ def _species(snap: Snapshot, type_map: TypeMap) -> np.ndarray:
 
 def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
               ncontact: np.ndarray) -> None:
-    c = snap.contacts
-    i, j = _index_of(snap, c.id1), _index_of(snap, c.id2)
-    f = np.ascontiguousarray(c.force, dtype=np.float64)
-    si, sj = spec[i], spec[j]
-    keep = (si >= 0) | (sj >= 0)  # boundary-boundary contacts carry nothing
-    if not keep.all():
-        i, j, f, si, sj = i[keep], j[keep], f[keep], si[keep], sj[keep]
+    i, j, f, si, sj, count = _contact_arrays(snap, spec)
+    ncontact += count
     box = np.asarray(snap.box_length, dtype=np.float64)
     xj, cpt, nrm, li, lj, bad = contact_geometry(snap.x, snap.radius, i, j, box,
                                                  np.array(snap.periodic))
     if bad >= 0:
-        raise InputError(f"particles {snap.ids[i[bad]]} and {snap.ids[j[bad]]} are in contact "
-                         "at the same position", path=c.source, where=snap.where())
-    n = len(snap)
-    ncontact += np.bincount(i[si >= 0], minlength=n) + np.bincount(j[sj >= 0], minlength=n)
+        _coincident(snap, i, j, bad)
     g = setup.grid
     if g.ndim == 1:
         a = g.resolved.index(True)
