@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
-
-import xarray as xr
+from typing import TYPE_CHECKING, Any
 
 from granular_cg.cg.engine import CoarseGrain, coarse_grain
 from granular_cg.cg.fields import field_names
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.timeavg import TimeSpec
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,

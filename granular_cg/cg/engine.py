@@ -20,13 +20,13 @@ import os
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from granular_cg.cg.accumulate import Setup, snapshot_sums
 from granular_cg.cg.fields import derive, field_names
+from granular_cg.cg.frame import Frame, Var, stack
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
@@ -34,6 +34,9 @@ from granular_cg.cg.timeavg import TimeSpec, frame_times, members, weight_matrix
 from granular_cg.errors import InputError
 from granular_cg.io.output import provenance
 from granular_cg.io.snapshot import Snapshot, TypeMap
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 DEFAULT_CELLS = {1: 100, 2: 50, 3: 20}
 #: snapshots per chunk of work sent to a process or Dask worker
@@ -129,34 +132,30 @@ class Plan:
     def setup(self) -> Setup:
         return self.setups[0]
 
-    def frame_dataset(self, k: int, sums: np.ndarray) -> xr.Dataset:
-        """Fields of frame ``k`` (no time dimension; a ``w`` dimension for a width scan, a
+    def frame(self, sums: np.ndarray) -> Frame:
+        """Fields of one frame (no time dimension; a ``w`` dimension for a width scan, a
         ``wt`` dimension for a scan of the time half-width)."""
         scan = self.cg.time.wt_scan
         if scan:
-            parts = [self._width_frame(s) for s in sums]
-            ds = xr.concat(parts, dim="wt", data_vars="all", coords="minimal",
-                           join="override", compat="override")
-            return ds.assign_coords(wt=("wt", list(scan), {
-                "long_name": "half-width of the time window (Eq. 3.46)", "units": "t"}))
+            return stack([self._width_frame(s) for s in sums], "wt", Var(
+                ("wt",), np.asarray(scan, float),
+                {"long_name": "half-width of the time window (Eq. 3.46)", "units": "t"}))
         return self._width_frame(sums)
 
-    def _width_frame(self, sums: np.ndarray) -> xr.Dataset:
+    def frame_dataset(self, k: int, sums: np.ndarray) -> xr.Dataset:
+        """:meth:`frame` as an ``xarray.Dataset``."""
+        return self.frame(sums).to_dataset()
+
+    def _width_frame(self, sums: np.ndarray) -> Frame:
         g, labels, grav = self.setup.grid, self.setup.type_map.labels, self.cg.gravity
         if not self.cg.widths:
-            return self._select(derive(sums[0], g, labels, grav, self.setup.layout))
-        parts = [self._select(derive(s, g, labels, grav, self.setup.layout)) for s in sums]
-        ds = xr.concat(parts, dim="w", data_vars="all", coords="minimal", join="override",
-                       compat="override")
-        return ds.assign_coords(
-            w=("w", [st.kernel.w for st in self.setups],
-                {"long_name": "kernel width", "units": "d"}),
-            cutoff=("w", [st.kernel.cutoff for st in self.setups],
-                    {"long_name": "kernel cutoff radius", "units": "d"}))
-
-
-    def _select(self, ds: xr.Dataset) -> xr.Dataset:
-        return ds if self.cg.fields is None else ds[list(self.cg.fields)]
+            return derive(sums[0], g, labels, grav, self.setup.layout).select(self.cg.fields)
+        parts = [derive(s, g, labels, grav, self.setup.layout).select(self.cg.fields)
+                 for s in sums]
+        return stack(parts, "w", Var(("w",), np.array([st.kernel.w for st in self.setups]),
+                                     {"long_name": "kernel width", "units": "d"}),
+                     {"cutoff": Var(("w",), np.array([st.kernel.cutoff for st in self.setups]),
+                                    {"long_name": "kernel cutoff radius", "units": "d"})})
 
 
 def snapshot_times(source: Any) -> np.ndarray:
@@ -352,12 +351,10 @@ def coarse_grain(source: Any, cg: CoarseGrain, *, jobs: int = 1,
     as they complete.
     """
     p = plan(source, cg)
-    frames = [p.frame_dataset(k, s) for k, s in iter_frames(p, source, jobs=jobs,
-                                                             mapper=mapper,
-                                                             progress=progress)]
-    ds = xr.concat(frames, dim="time", data_vars="all", coords="minimal", join="override",
-                   compat="override")
-    return finish(ds.assign_coords(time=("time", p.frames)), p, source, attrs)
+    frames = [p.frame(s) for _, s in iter_frames(p, source, jobs=jobs, mapper=mapper,
+                                                 progress=progress)]
+    series = stack(frames, "time", Var(("time",), np.asarray(p.frames, float)))
+    return finish(series, p, source, attrs).to_dataset()
 
 
 def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike, *,
@@ -370,7 +367,7 @@ def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike
     p = plan(source, cg)
     with FrameWriter(path) as writer:
         for k, sums in iter_frames(p, source, jobs=jobs, mapper=mapper, progress=progress):
-            frame = p.frame_dataset(k, sums).expand_dims(time=[p.frames[k]])
+            frame = p.frame(sums).expand("time", float(p.frames[k]))
             if k == 0:
                 writer.start(finish(frame, p, source, attrs), len(p.frames))
             writer.write(k, frame)
@@ -380,23 +377,24 @@ def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike
             "dims": writer.dims, "variables": writer.variables}
 
 
-def finish(ds: xr.Dataset, p: Plan, source: Any, attrs: dict[str, Any] | None) -> xr.Dataset:
+def finish(frame: Frame, p: Plan, source: Any, attrs: dict[str, Any] | None) -> Frame:
     """Time and species coordinates, and the global attributes."""
-    ds = ds.assign_coords(time=ds.time.assign_attrs(long_name="time of the frame", units="t"))
-    ds.attrs.update(p.cg.attrs(p.setup))
-    extra = {**provenance(), **(attrs or {})}
-    extra.setdefault("inputs", json.dumps(sorted({str(getattr(r, "path", ""))
-                                                  for r in source.refs})))
+    time = frame.coords["time"]
+    frame = frame.assign_coords(time=Var(time.dims, time.values, {
+        **time.attrs, "long_name": "time of the frame", "units": "t"}))
+    out = {**p.cg.attrs(p.setup), **provenance(), **(attrs or {})}
+    out.setdefault("inputs", json.dumps(sorted({str(getattr(r, "path", ""))
+                                                for r in source.refs})))
     manifest = getattr(source, "manifest", None)
     if manifest:
-        extra.setdefault("manifest", json.dumps(manifest))
+        out.setdefault("manifest", json.dumps(manifest))
         if "theta_deg" in manifest:
-            extra.setdefault("theta_deg", float(manifest["theta_deg"]))
-    ds.attrs.update(extra)
-    ds.attrs["time_source"] = getattr(source, "time_source", "the reader")
-    ds.attrs["n_snapshots_used"] = len(p.refs)
-    ds.attrs["n_frames"] = len(p.frames)
-    return _species_coords(ds, source)
+            out.setdefault("theta_deg", float(manifest["theta_deg"]))
+    out["time_source"] = getattr(source, "time_source", "the reader")
+    out["n_snapshots_used"] = len(p.refs)
+    out["n_frames"] = len(p.frames)
+    frame.attrs = {**frame.attrs, **out}
+    return _species_coords(frame, source)
 
 
 def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
@@ -407,11 +405,11 @@ def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
             f"(need t_last - t_first >= 2 wt)")
 
 
-def _species_coords(ds: xr.Dataset, source: Any) -> xr.Dataset:
+def _species_coords(frame: Frame, source: Any) -> Frame:
     """Add intrinsic_density(species) and diameter(species) from the manifest if known."""
     manifest = getattr(source, "manifest", None) or {}
     by_label = {str(s.get("label")): s for s in manifest.get("species") or []}
-    labels = [str(v) for v in ds.species.values][1:]
+    labels = [str(v) for v in frame.coords["species"].values][1:]
     rho_p = [float(by_label.get(lab, {}).get("density", np.nan)) for lab in labels]
     diam = [float(by_label.get(lab, {}).get("diameter", np.nan)) for lab in labels]
     phi = np.array([float(by_label.get(lab, {}).get("volume_fraction", np.nan))
@@ -419,12 +417,13 @@ def _species_coords(ds: xr.Dataset, source: Any) -> xr.Dataset:
     ok = np.all(np.isfinite(phi)) and phi.sum() > 0
     bulk_rho = float(np.average(rho_p, weights=phi)) if ok else np.nan
     bulk_d = float(np.average(diam, weights=phi)) if ok else np.nan
-    return ds.assign_coords(
-        intrinsic_density=("species", [bulk_rho, *rho_p],
-                           {"long_name": "intrinsic (material) density", "units": "m d^-3"}),
-        diameter=("species", [bulk_d, *diam],
-                  {"long_name": "particle diameter (bulk: volume-weighted mean)",
-                   "units": "d"}))
+    return frame.assign_coords(
+        intrinsic_density=Var(("species",), np.array([bulk_rho, *rho_p]),
+                              {"long_name": "intrinsic (material) density",
+                               "units": "m d^-3"}),
+        diameter=Var(("species",), np.array([bulk_d, *diam]),
+                     {"long_name": "particle diameter (bulk: volume-weighted mean)",
+                      "units": "d"}))
 
 
 def environment_jobs(jobs: int | None) -> int:

@@ -1,4 +1,4 @@
-"""Continuum fields from (time-averaged) additive sums, as a labelled xarray Dataset.
+"""Continuum fields from (time-averaged) additive sums, as a labelled frame (cg.frame).
 
 Additive fields (density, momentum density and flux, stresses, force densities) are the sums
 divided by the extent of the averaged axes; derived fields follow from the averaged additive
@@ -18,8 +18,8 @@ Bulk fields are sums over the species (the boundary is excluded); the bulk drag 
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
 
+from granular_cg.cg.frame import Frame, Var
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.layout import LAYOUT, SumsLayout
 
@@ -81,7 +81,7 @@ def _shape(size: int) -> tuple[int, ...]:
 
 
 def derive(sums: np.ndarray, grid: Grid, labels: list[str],
-           gravity: np.ndarray | None = None, layout: SumsLayout = LAYOUT) -> xr.Dataset:
+           gravity: np.ndarray | None = None, layout: SumsLayout = LAYOUT) -> Frame:
     """Fields of one frame from its (averaged) sums of shape (n_species, nx, ny, nz, ncomp):
     the additive fields of the layout, then the derived ones."""
     s = sums / grid.averaged_extent
@@ -115,9 +115,10 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
     for name, arr in data.items():
         extra = arr.ndim - len(space)
         dims = (*space, *(("i",) if extra == 1 else TENSOR[:extra]))
-        variables[name] = (dims, arr, ATTRS.get(name) or _layout_attrs(layout, name))
-    coords = {"species": ["bulk", *labels], "i": list("xyz"), "j": list("xyz")}
+        variables[name] = Var(dims, arr, dict(ATTRS.get(name) or _layout_attrs(layout, name)))
+    coords = {"species": Var(("species",), np.array(["bulk", *labels])),
+              "i": Var(("i",), np.array(list("xyz"))), "j": Var(("j",), np.array(list("xyz")))}
     for name, mid in grid.coords().items():
-        coords[name] = (name, mid, {"long_name": f"{name} (chute frame, cell midpoint)",
-                                    "units": "d"})
-    return xr.Dataset(variables, coords=coords)
+        coords[name] = Var((name,), np.asarray(mid, dtype=float),
+                           {"long_name": f"{name} (chute frame, cell midpoint)", "units": "d"})
+    return Frame(variables, coords)

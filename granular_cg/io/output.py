@@ -13,13 +13,17 @@ import resource
 import shutil
 import sys
 from datetime import UTC, datetime
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from granular_cg.errors import InputError
 from granular_cg.io.atomic import atomic_path
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from granular_cg.cg.frame import Frame, Var
 
 #: deflate level 1 with shuffle: nearly all of the size gain at a small fraction of the cost
 COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
@@ -91,18 +95,28 @@ def cf_units(attrs: dict[str, Any]) -> dict[str, Any]:
     return {**attrs, "units": "1", "reduced_units": units}
 
 
+def global_attrs(attrs: dict[str, Any]) -> dict[str, Any]:
+    """A file's global attributes: ``Conventions``, the meaning of the reduced units, then
+    ``attrs``, cleaned (:func:`clean_attrs`)."""
+    return clean_attrs({"Conventions": "CF-1.8", "reduced_units": REDUCED_UNITS_NOTE, **attrs})
+
+
+def variable_attrs(name: str, attrs: dict[str, Any], is_dim: bool) -> dict[str, Any]:
+    """A variable's attributes as CF tools read them: units UDUNITS parses
+    (:func:`cf_units`), ``axis`` on the x, y, z and time coordinates."""
+    attrs = cf_units(attrs)
+    if is_dim and name in AXES:
+        attrs = {"axis": AXES[name], **attrs}
+    return clean_attrs(attrs)
+
+
 def clean_dataset(ds: xr.Dataset) -> xr.Dataset:
-    """A copy of ``ds`` whose attributes NetCDF stores and CF tools read: units UDUNITS
-    parses (:func:`cf_units`), ``axis`` on the x, y, z and time coordinates, the
-    ``Conventions`` and the meaning of the reduced units."""
+    """A copy of ``ds`` whose attributes NetCDF stores and CF tools read
+    (:func:`global_attrs`, :func:`variable_attrs`)."""
     ds = ds.copy()
-    ds.attrs = clean_attrs({"Conventions": "CF-1.8", "reduced_units": REDUCED_UNITS_NOTE,
-                            **ds.attrs})
+    ds.attrs = global_attrs(ds.attrs)
     for name in ds.variables:
-        attrs = cf_units(ds[name].attrs)
-        if name in ds.dims and str(name) in AXES:
-            attrs = {"axis": AXES[str(name)], **attrs}
-        ds[name].attrs = clean_attrs(attrs)
+        ds[name].attrs = variable_attrs(str(name), ds[name].attrs, name in ds.dims)
     return ds
 
 
@@ -260,50 +274,53 @@ class FrameWriter:
             raise error
         return True
 
-    def start(self, template: xr.Dataset, n_frames: int) -> None:
+    def start(self, template: Frame, n_frames: int) -> None:
+        """Create the file from the first frame: dimensions (time of length ``n_frames``),
+        coordinates, variables and attributes."""
         import netCDF4
 
-        template = clean_dataset(template)
-        self._coords = {str(c) for c in template.coords}
+        self._coords = set(template.coords)
         nc = netCDF4.Dataset(self.tmp, "w", format="NETCDF4")
         self.nc = nc
         for dim, size in template.sizes.items():
             nc.createDimension(dim, n_frames if dim == "time" else size)
             self.dims[dim] = n_frames if dim == "time" else int(size)
-        aux = [str(c) for c in template.coords if c not in template.dims]
+        dims = set(template.sizes)
+        aux = [c for c in template.coords if c not in dims]
         for name, var in template.variables.items():
-            self._define(nc, str(name), var)
+            self._define(nc, name, var, name in dims)
             if name in template.data_vars:  # CF: auxiliary coordinates, as xarray writes them
-                mine = [c for c in aux if set(template[c].dims) <= set(var.dims)]
+                mine = [c for c in aux if set(template.coords[c].dims) <= set(var.dims)]
                 if mine:
-                    nc[str(name)].setncattr("coordinates", " ".join(mine))
-        nc.setncatts(template.attrs)
-        self.variables = sorted(str(v) for v in template.data_vars)
+                    nc[name].setncattr("coordinates", " ".join(mine))
+        nc.setncatts(global_attrs(template.attrs))
+        self.variables = sorted(template.data_vars)
 
-    def _define(self, nc: Any, name: str, var: xr.Variable) -> None:
-        if var.dtype.kind in "UO":
+    def _define(self, nc: Any, name: str, var: Var, is_dim: bool) -> None:
+        values = np.asarray(var.values)
+        if values.dtype.kind in "UO":
             out = nc.createVariable(name, str, var.dims)
-            out[:] = np.asarray(var.values, dtype=object)
+            out[:] = values.astype(object)
         else:
             compression = COMPRESSION if name not in var.dims else {"zlib": False}
             # one frame per chunk: a frame is final once written, so nothing stays cached
-            chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, var.shape,
+            chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, values.shape,
                                                                      strict=True)]
                       if "time" in var.dims else None)
             coordinate = name in var.dims or name in self._coords
-            out = nc.createVariable(name, var.dtype, var.dims, **compression,
+            out = nc.createVariable(name, values.dtype, var.dims, **compression,
                                     chunksizes=chunks,
-                                    fill_value=(np.nan if var.dtype.kind == "f"
+                                    fill_value=(np.nan if values.dtype.kind == "f"
                                                 and not coordinate else None))
             if "time" not in var.dims:
-                out[:] = var.values
+                out[:] = values
             else:  # cache no more than the one chunk being written
-                out.set_var_chunk_cache(size=max(1 << 16, 2 * var.nbytes), nelems=7,
+                out.set_var_chunk_cache(size=max(1 << 16, 2 * values.nbytes), nelems=7,
                                         preemption=1.0)
-        out.setncatts(var.attrs)
+        out.setncatts(variable_attrs(name, var.attrs, is_dim))
 
-    def write(self, k: int, frame: xr.Dataset) -> None:
-        """Store frame ``k`` (a dataset with time of length one)."""
+    def write(self, k: int, frame: Frame) -> None:
+        """Store frame ``k`` (a frame with time of length one)."""
         for name, var in frame.variables.items():
             if "time" in var.dims:
-                self.nc[str(name)][k] = np.asarray(var.values)[0]
+                self.nc[name][k] = np.asarray(var.values)[0]
