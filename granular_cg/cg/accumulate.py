@@ -121,7 +121,7 @@ def _contact_arrays(snap: Snapshot, spec: np.ndarray) -> tuple[np.ndarray, ...]:
     if c is None or not len(c):
         none = np.zeros(0, np.int64)
         return none, none, np.zeros((0, 3)), none, none, np.zeros(n)
-    i, j = _index_of(snap, c.id1), _index_of(snap, c.id2)
+    i, j = index_of(snap, c.id1), index_of(snap, c.id2)
     f = np.ascontiguousarray(c.force, dtype=np.float64)
     si, sj = spec[i], spec[j]
     keep = (si >= 0) | (sj >= 0)  # boundary-boundary contacts carry nothing
@@ -174,7 +174,7 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
                 *setup.contact_offsets)
 
 
-def _index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:
+def index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:
     """Positions of contact ids in the particle arrays; InputError for unknown ids."""
     top = int(snap.ids.max(initial=-1))
     if len(snap) and 0 <= int(snap.ids.min()) and top <= 4 * len(snap) + 1024:

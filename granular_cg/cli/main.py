@@ -56,6 +56,7 @@ COMMANDS: dict[str, str] = {
     "fit-closure": "granular_cg.cli.fit_closure:fit_closure",
     "solve": "granular_cg.cli.solve:solve",
     "info": "granular_cg.cli.info:info",
+    "export": "granular_cg.cli.export:export",
     "validate": "granular_cg.cli.validate:validate",
 }
 

@@ -1,0 +1,139 @@
+"""granflow export: VTK files read back with VTK itself (what ParaView uses)."""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from granular_cg.cli.main import cli
+
+vtk = pytest.importorskip("vtkmodules.all")
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from synthetic import write_synthetic_run  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("export")
+    write_synthetic_run(root / "run", 300, 3)
+    return root
+
+
+def _cli(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args])
+
+
+def _coarse(run, name, *args):
+    out = run / name
+    res = _cli("coarse-grain", run / "run" / "dump.*", "-o", out, "-q", *args)
+    assert res.exit_code == 0, res.output
+    return out
+
+
+def _read(path):
+    reader = {".vti": vtk.vtkXMLImageDataReader, ".vtr": vtk.vtkXMLRectilinearGridReader,
+              ".vtp": vtk.vtkXMLPolyDataReader}[Path(path).suffix]()
+    reader.SetFileName(str(path))
+    reader.Update()
+    return reader.GetOutput()
+
+
+def _array(data, name):
+    arr = data.GetPointData().GetArray(name)
+    assert arr is not None, name
+    return vtk_to_numpy(arr)
+
+
+@pytest.mark.parametrize("suffix", [".vti", ".vtr"])
+def test_fields_frame_on_its_grid_with_every_array(run, suffix):
+    nc = _coarse(run, "xyz.nc", "--stattype", "XYZ", "--nx", "6", "--ny", "4", "--nz", "5",
+                 "--tmin", "0", "--tmax", "1e9")
+    out = run / f"xyz{suffix}"
+    res = _cli("export", nc, "-o", out, "-q")
+    assert res.exit_code == 0, res.output
+    data = _read(out)
+    assert data.GetDimensions() == (6, 4, 5)
+    with xr.open_dataset(nc) as ds:
+        f = ds.isel(time=0)
+        xs, zs = f.x.values, f.z.values
+        bounds = data.GetBounds()
+        assert bounds[0] == pytest.approx(xs[0]) and bounds[1] == pytest.approx(xs[-1])
+        assert bounds[4] == pytest.approx(zs[0]) and bounds[5] == pytest.approx(zs[-1])
+        rho = f.density.sel(species="bulk").transpose("x", "y", "z").values
+        np.testing.assert_allclose(_array(data, "density_bulk"), rho.ravel(order="F"))
+        sxz = f.stress.sel(species="1", i="x", j="z").transpose("x", "y", "z").values
+        np.testing.assert_allclose(_array(data, "stress_1_xz"), sxz.ravel(order="F"))
+        u = f.velocity.sel(species="2").transpose("x", "y", "z", "i").values
+        np.testing.assert_allclose(_array(data, "velocity_2"), u.reshape(-1, 3, order="F"),
+                                   equal_nan=True)
+        labels = [str(s) for s in f.species.values]
+        n_scalar = sum(len(labels) * (1 if v.ndim == 4 else 4 if v.ndim == 5 else 10)
+                       for v in f.data_vars.values())
+    assert data.GetPointData().GetNumberOfArrays() == n_scalar
+
+
+def test_fields_profile_series_as_pvd(run):
+    nc = _coarse(run, "z_series.nc", "--stattype", "Z", "--n", "40")
+    out = run / "series" / "z.pvd"
+    res = _cli("export", nc, "-o", out, "-q", "--fields", "density,stress")
+    assert res.exit_code == 0, res.output
+    text = out.read_text()
+    files = re.findall(r'file="([^"]+)"', text)
+    times = [float(t) for t in re.findall(r'timestep="([^"]+)"', text)]
+    with xr.open_dataset(nc) as ds:
+        np.testing.assert_allclose(times, ds.time.values)
+        assert len(files) == ds.sizes["time"] == 3
+        last = _read(out.parent / files[-1])
+        assert last.GetDimensions() == (1, 1, 40)
+        rho = ds.density.isel(time=-1).sel(species="bulk").values
+        np.testing.assert_allclose(_array(last, "density_bulk"), rho)
+        assert last.GetPointData().GetArray("velocity_bulk") is None  # --fields honoured
+    assert not list(out.parent.glob(".granflow-export*"))
+
+
+def test_particles_and_contacts_as_polydata(run):
+    out = run / "vtk"
+    res = _cli("export", run / "run" / "dump.*", "-o", out, "-q")
+    assert res.exit_code == 0, res.output
+    pvd = (out / "particles.pvd").read_text()
+    files = re.findall(r'file="([^"]+)"', pvd)
+    assert len(files) == 3 and (out / "contacts.pvd").exists()
+    first = sorted((run / "run").glob("dump.*"), key=lambda p: int(p.suffix[1:]))[0]
+    rows = np.loadtxt(first, skiprows=9)
+    data = _read(out / files[0])
+    assert data.GetNumberOfPoints() == len(rows) == data.GetNumberOfVerts()
+    np.testing.assert_allclose(vtk_to_numpy(data.GetPoints().GetData()), rows[:, 4:7])
+    np.testing.assert_allclose(_array(data, "radius"), rows[:, 2])
+    assert set(np.unique(_array(data, "species"))) <= {-1, 0, 1}
+    contacts = _read(out / files[0].replace("particles", "contacts"))
+    n_contacts = sum(1 for _ in open(first.with_name(first.name.replace("dump", "contacts")))
+                     ) - 9
+    assert contacts.GetNumberOfLines() == n_contacts
+    force = vtk_to_numpy(contacts.GetCellData().GetArray("force"))
+    assert force.shape == (n_contacts, 3)
+
+
+def test_export_refuses_what_it_cannot_write_and_leaves_nothing(run):
+    scan = _coarse(run, "wscan.nc", "--stattype", "Z", "--n", "20", "--w", "0.3,0.6",
+                   "--tmin", "0", "--tmax", "1e9")
+    res = _cli("export", scan, "-o", run / "scan.vti", "-q")
+    assert res.exit_code == 2 and "--w" in res.output and "0.3" in res.output
+    assert not (run / "scan.vti").exists()
+    res = _cli("export", scan, "-o", run / "scan.vti", "--w", "0.6", "-q")
+    assert res.exit_code == 0, res.output
+    res = _cli("export", scan, "-o", run / "scan.vtk", "--w", "0.6", "-q")
+    assert res.exit_code == 2 and ".vti" in res.output
+    busy = run / "busy"
+    busy.mkdir()
+    (busy / "keep.txt").write_text("mine")
+    res = _cli("export", run / "run" / "dump.*", "-o", busy, "-q")
+    assert res.exit_code == 2 and "not an empty directory" in res.output
+    assert [p.name for p in busy.iterdir()] == ["keep.txt"]
