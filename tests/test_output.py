@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import gzip
 import json
 import math
 import os
+from pathlib import Path
 
 import netCDF4
 import numpy as np
@@ -118,7 +120,8 @@ def test_run_chute_takes_o_like_every_command(tmp_path):
 
 def test_every_units_string_of_a_tiny_chain_parses_in_udunits(tmp_path, monkeypatch):
     """cf-units (UDUNITS-2, what CF tools use) parses every units attribute of the files
-    coarse-grain and solve write; no coordinate has a fill value; x/y/z/time have an axis."""
+    coarse-grain and solve write; no coordinate has a fill value; x/y/z have an axis (time
+    in reduced units has no epoch: an ordinary coordinate)."""
     cf_units = __import__("cf_units") if os.environ.get("CI") else \
         pytest.importorskip("cf_units")  # CI installs it: there the test cannot skip
     from test_cli_manners import CG, write_run
@@ -140,9 +143,10 @@ def test_every_units_string_of_a_tiny_chain_parses_in_udunits(tmp_path, monkeypa
                     cf_units.Unit(var.getncattr("units"))  # raises if UDUNITS cannot parse
                 if name in nc.dimensions:
                     assert "_FillValue" not in var.ncattrs(), (path.name, name)
-                    if name in ("x", "y", "z", "time"):
-                        assert var.getncattr("axis") == name.upper()[0] if name != "time" \
-                            else var.getncattr("axis") == "T"
+                    if name in ("x", "y", "z"):
+                        assert var.getncattr("axis") == name.upper()
+                    if name == "z":
+                        assert var.getncattr("positive") == "up"
     with xr.open_dataset(outs["cg"]) as ds:
         assert ds["density"].attrs["reduced_units"] == "m d^-3"
         assert ds["z"].attrs["reduced_units"] == "d" and "reduced units" in ds.attrs[
@@ -163,3 +167,49 @@ def test_python_api_is_discoverable_and_takes_the_cli_spellings(tmp_path):
                                         contacts="none", manifest="none", dt=0.001,
                                         boundary_types="none")
     assert float(ds.z.min()) == pytest.approx(0.25) and ds.sizes["z"] == 10
+
+
+CF_TABLES = Path(__file__).parent / "data" / "cf"
+
+
+def test_every_file_of_a_tiny_chain_passes_cfchecker(tmp_path):
+    """cfchecker (the CF conventions checker, with UDUNITS-2) reports no error on any NetCDF
+    file of a tiny chain: steady and time-resolved fields, width scans, every solver
+    output. The standard-name table ships with the tests (no network); granflow writes no
+    area types or region names, so those two tables are empty."""
+    if os.environ.get("CI"):  # CI installs cfchecker and libudunits2: there it cannot skip
+        from cfchecker.cfchecks import CFChecker
+    else:
+        CFChecker = pytest.importorskip("cfchecker.cfchecks").CFChecker
+    from test_cli_manners import CG, write_run
+
+    names = tmp_path / "cf-standard-name-table.xml"
+    names.write_bytes(gzip.decompress((CF_TABLES / "cf-standard-name-table.xml.gz")
+                                      .read_bytes()))
+    run = write_run(tmp_path / "run", 3)
+    dumps = str(run[0].parent / "dump.*")
+    commands = {
+        "series": ["coarse-grain", dumps, "--dt", "0.001", "--boundary-types", "none", "-q"],
+        "steady": ["coarse-grain", dumps, *CG],
+        "wscan": ["coarse-grain", dumps, *CG, "--w", "0.3,0.6"],
+        "seg": ["solve", "segregation", "--nx", "20", "--nz", "10", "-q"],
+        "segt": ["solve", "segregation", "--nx", "12", "--nz", "8", "--unsteady", "--t-end",
+                 "0.2", "-q"],
+        "reg": ["solve", "regimes", "--n-froude", "5", "--n-bc", "5", "-q"],
+        "shallow": ["solve", "shallow", "--froude", "2", "--bc", "0.7", "-q"],
+        "shallowt": ["solve", "shallow", "--froude", "2", "--bc", "0.7", "--unsteady",
+                     "--t-end", "2", "-q"],
+    }
+    checker = CFChecker(cfStandardNamesXML=str(names), silent=True,
+                        cfAreaTypesXML=str(CF_TABLES / "cf-area-type-table.xml"),
+                        cfRegionNamesXML=str(CF_TABLES / "cf-region-table.xml"))
+    for key, args in commands.items():
+        out = tmp_path / f"{key}.nc"
+        res = CliRunner().invoke(cli, [*args, "-o", str(out)])
+        assert res.exit_code == 0, (key, res.output)
+        report = checker.checker(str(out))
+        errors = {name: v["ERROR"] for name, v in report["variables"].items() if v["ERROR"]}
+        assert not report["global"]["ERROR"] and not errors, (key, report["global"], errors)
+    with xr.open_dataset(tmp_path / "steady.nc") as ds:  # labels read back as strings
+        assert list(ds.species.values) == ["bulk", "1", "2"]
+        assert ds.stress.sel(species="bulk", i="z", j="z").size > 0

@@ -116,8 +116,11 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
         extra = arr.ndim - len(space)
         dims = (*space, *(("i",) if extra == 1 else TENSOR[:extra]))
         variables[name] = Var(dims, arr, dict(ATTRS.get(name) or _layout_attrs(layout, name)))
-    coords = {"species": Var(("species",), np.array(["bulk", *labels])),
-              "i": Var(("i",), np.array(list("xyz"))), "j": Var(("j",), np.array(list("xyz")))}
+    coords = {"species": Var(("species",), np.array(["bulk", *labels]),
+                             {"long_name": "species label (bulk: all species together)"}),
+              "i": Var(("i",), np.array(list("xyz")),
+                       {"long_name": "vector component; tensor row"}),
+              "j": Var(("j",), np.array(list("xyz")), {"long_name": "tensor column"})}
     for name, mid in grid.coords().items():
         coords[name] = Var((name,), np.asarray(mid, dtype=float),
                            {"long_name": f"{name} (chute frame, cell midpoint)", "units": "d"})

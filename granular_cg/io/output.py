@@ -84,7 +84,10 @@ REDUCED_UNITS_NOTE = (
     "particle mass, g the magnitude of gravity, t = sqrt(d/g) (solver outputs: their own "
     "scales L, H, U); every 'units' is '1' (UDUNITS reads d as a day and t as a tonne) and "
     "each variable's 'reduced_units' gives its unit in these scales")
-AXES = {"x": "X", "y": "Y", "z": "Z", "time": "T"}
+#: CF axis of the chute-frame coordinates (z normal to the base, upward). Time in reduced
+#: units t has no reference epoch, so it is an ordinary coordinate, not a CF time axis
+AXES = {"x": "X", "y": "Y", "z": "Z"}
+POSITIVE = {"z": "up"}
 
 
 def cf_units(attrs: dict[str, Any]) -> dict[str, Any]:
@@ -106,7 +109,8 @@ def variable_attrs(name: str, attrs: dict[str, Any], is_dim: bool) -> dict[str, 
     (:func:`cf_units`), ``axis`` on the x, y, z and time coordinates."""
     attrs = cf_units(attrs)
     if is_dim and name in AXES:
-        attrs = {"axis": AXES[name], **attrs}
+        attrs = {"axis": AXES[name], **({"positive": POSITIVE[name]} if name in POSITIVE
+                                        else {}), **attrs}
     return clean_attrs(attrs)
 
 
@@ -190,6 +194,8 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
                 if var.dtype.kind in "fiu"}
     encoding.update({name: {"_FillValue": None} for name in ds.coords
                      if ds[name].dtype.kind == "f"})  # CF: no fill values on coordinates
+    encoding.update({name: {"dtype": "S1"} for name in ds.variables
+                     if ds[name].dtype.kind in "UO"})  # labels as CF character arrays
     with writing(path), atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
 
@@ -298,9 +304,15 @@ class FrameWriter:
 
     def _define(self, nc: Any, name: str, var: Var, is_dim: bool) -> None:
         values = np.asarray(var.values)
-        if values.dtype.kind in "UO":
-            out = nc.createVariable(name, str, var.dims)
-            out[:] = values.astype(object)
+        if values.dtype.kind in "UO":  # labels: CF character arrays, decoded by xarray
+            text = np.asarray(values, dtype=str)
+            width = max(1, int(max((len(v.encode()) for v in text.ravel()), default=1)))
+            strlen = f"string{width}"
+            if strlen not in nc.dimensions:
+                nc.createDimension(strlen, width)
+            out = nc.createVariable(name, "S1", (*var.dims, strlen))
+            out._Encoding = "utf-8"
+            out[:] = text
         else:
             compression = COMPRESSION if name not in var.dims else {"zlib": False}
             # one frame per chunk: a frame is final once written, so nothing stays cached
