@@ -52,7 +52,7 @@ rule coarse_grain:
         runtime=runtime("coarse_grain", 30),
     params:
         window=lambda wc: "--tmin {} --tmax {}".format(*steady_window(wc.run)),
-        options=options(section("coarse_grain", drop=("jobs",))),
+        options=lambda wc: profile_options(wc.run),
     shell:
         "{GRANFLOW} coarse-grain '{input}/dump.*' {params.window} {params.options} "
         "--jobs {threads} -o {output.fields} -q --json > {output.summary} 2> {log}"

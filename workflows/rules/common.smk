@@ -64,6 +64,13 @@ def steady_window(run=None):
     return float(steady.get("tmin", t_end / 2)), float(steady.get("tmax", t_end))
 
 
+def profile_options(run):
+    """coarse-grain options of a run's steady profile: config coarse_grain, with the run's
+    own height range where the Snakefile defines CG_RANGE (run name -> "zmin zmax")."""
+    own = globals().get("CG_RANGE", {}).get(run)
+    return options({**section("coarse_grain", drop=("jobs",)), **({"z": own} if own else {})})
+
+
 def run_options(run):
     """run-chute options of one run: the shared config section 'chute' overridden by the
     run's own values."""

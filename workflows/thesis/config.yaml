@@ -244,12 +244,183 @@ runs:
     seed: 1
     steady: [700, 1000]
     minutes: null
+  mono_t22_H8:
+    purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 22, H = 8
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 300.0
+    seed: 1
+    steady: [200, 300]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t22_H14:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 22, H = 14
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.0
+    height: 14.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 20"
+    minutes: null
+  mono_t24_H4:
+    purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 24, H = 4
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 300.0
+    seed: 1
+    steady: [200, 300]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t24_H8:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 24, H = 8
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t24_H12:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 24, H = 12
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 12.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 18"
+    minutes: null
+  mono_t26_H2:
+    purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 26, H = 2
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 300.0
+    seed: 1
+    steady: [200, 300]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t26_H6:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 6
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t26_H10:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 10
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 10.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 16"
+    minutes: null
+  mono_t26_H16:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 16
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 16.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 22"
+    minutes: null
+  mono_t28_H1:
+    purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 28, H = 1
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 300.0
+    seed: 1
+    steady: [200, 300]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t28_H4:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 4
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t28_H8:
+    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 8
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   stattype: Z
   w: 0.5
   n: 160
   z: "-2 14"
+
+fit_friction:                    # runs with 'friction: true' -> the law (Eq. 2.5-2.7)
+  hstop_estimate: bracket
 
 fit_segregation:
   z_base: 0.0
