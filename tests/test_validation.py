@@ -75,3 +75,22 @@ def test_block_means_and_half_time():
          float(series.sel(time=slice(300, 399)).mean())])
     # exact half time of 1 - exp(-t/100): 100 ln 2, to the running mean's resolution
     assert M.half_time(series, 0.4, smooth=5.0) == pytest.approx(100 * math.log(2), abs=2.0)
+
+
+def test_a_exponent_fit_recovers_a_known_line():
+    """D_com = A tanh(k (a ln s - ln r)) with a = 2.4 on a map of 10 mixtures, noise
+    0.01: the fit returns a within its uncertainty, and the uncertainty is finite."""
+    import numpy as np
+
+    from granular_cg.validation.experiments import fit_a_exponent
+    from granular_cg.validation.measures import Measure
+
+    rng = np.random.default_rng(3)
+    pts = []
+    for s, r in [(1.2, 1.0), (1.2, 1.5), (1.2, 2.0), (1.4, 1.0), (1.4, 2.0), (1.4, 3.0),
+                 (1.6, 2.0), (1.6, 3.0), (1.3, 1.5), (1.3, 3.0)]:
+        d = 0.4 * np.tanh(2.0 * (2.4 * np.log(s) - np.log(r))) + rng.normal(0, 0.01)
+        pts.append((s, r, Measure(float(d), 0.01), ["synthetic"]))
+    (A, k, a), (sA, sk, sa) = fit_a_exponent(pts)
+    assert abs(a - 2.4) < 3 * sa and 0 < sa < 0.3
+    assert A == pytest.approx(0.4, abs=5 * sA)

@@ -40,11 +40,11 @@ def block_length(run: Run) -> float:
     return float(t[1] - t[0]) if t.size > 1 else tmax - tmin
 
 
-def dcom_measure(run: Run) -> M.Measure:
+def dcom_measure(run: Run, species: int = 2) -> M.Measure:
     """D_com over the steady window from the particles, block-averaged (Sec. 4.3.2) with the
-    blocks of the profiles."""
+    blocks of the profiles (``species=1``: labels swapped)."""
     tmin, tmax = steady_window(run)
-    d = M.d_com(run.open("com"), base_top_of(run))
+    d = M.d_com(run.open("com"), base_top_of(run), species)
     return M.Measure.of(M.block_means(d, tmin, tmax, block_length(run)))
 
 
@@ -250,8 +250,84 @@ def closure_direction(c: Campaign) -> dict[str, Entry]:
         f"{len(rows)} of 3 mixtures. All closures ({verdicts}). {detail}")}
 
 
+def map_points(c: Campaign) -> list[tuple[float, float, M.Measure, list[str]]]:
+    """(s, r, D_com, runs) of every mixture of the small box at the campaign's tc, seeds
+    combined, labelled so that s >= 1 (a mixture with s < 1 is the same mixture with the
+    species swapped: s -> 1/s, r -> 1/r, D_com of species 1). Single-seed points carry the
+    seed scatter measured at (1.4, 1) in quadrature (seeds scatter ~10x the block error)."""
+    groups: dict[tuple[float, float], list[Run]] = {}
+    for run in c.runs.values():
+        if run.tc != c.tc or run.box != c.small_box:
+            continue
+        s, r = run.size_ratio, run.density_ratio
+        if s == 1.0 and r == 1.0:
+            continue  # monodisperse (friction runs)
+        groups.setdefault((round(s, 6), round(r, 6)), []).append(run)
+    scatter = seed_scatter(groups.get((1.4, 1.0), []))
+    out = []
+    for (s, r), runs in sorted(groups.items()):
+        swap = s < 1.0
+        m = M.Measure.combine([dcom_measure(run, 1 if swap else 2) for run in runs])
+        if len(runs) == 1 and scatter is not None:
+            m = M.Measure(m.value, math.hypot(m.uncertainty or 0.0, scatter), m.n)
+        out.append((1 / s if swap else s, 1 / r if swap else r, m, [x.name for x in runs]))
+    return out
+
+
+def seed_scatter(runs: list[Run]) -> float | None:
+    """Standard deviation of D_com between seeds of one mixture (None: fewer than two)."""
+    vals = [dcom_measure(run).value for run in runs]
+    return float(np.std(vals, ddof=1)) if len(vals) > 1 else None
+
+
+def fit_a_exponent(points: list[tuple[float, float, M.Measure, list[str]]]
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Fit D_com = A tanh(k (a ln s - ln r)) (weights 1/sigma): the no-segregation line is
+    s^a = r (Fig. 4.4). Returns the parameters (A, k, a) and their standard errors."""
+    from scipy.optimize import least_squares
+
+    s = np.array([p[0] for p in points])
+    r = np.array([p[1] for p in points])
+    d = np.array([p[2].value for p in points])
+    w = 1.0 / np.array([p[2].uncertainty or 0.02 for p in points])
+
+    def resid(q: np.ndarray) -> np.ndarray:
+        A, k, a = q
+        return w * (A * np.tanh(k * (a * np.log(s) - np.log(r))) - d)
+
+    best = min((least_squares(resid, [0.5, 1.0, a0]) for a0 in (1.5, 3.0, 5.0)),
+               key=lambda f: f.cost)
+    cov = covariance(best.jac, best.fun)
+    return best.x, sigmas(cov)
+
+
+def segregation_map(c: Campaign) -> dict[str, Entry]:
+    """D_com over the (s, r) plane and the exponent a of its no-segregation line s^a = r."""
+    points = map_points(c)
+    out = {}
+    for s, r, m, runs in points:
+        out[f"map_dcom_s{s:.3g}_r{r:.3g}"] = Entry(
+            f"D_com at (s, r) = ({s:.3g}, {r:.3g}) (species 2 larger by s, denser by r)", None,
+            m.value, m.uncertainty, "1", c.tc, f"runs {runs} ({box_label_of(c)}); Fig. 4.4")
+    signs = {np.sign(p[2].value) for p in points}
+    if len(points) < 4 or len(signs) < 2:
+        return out
+    (A, k, a), (sA, sk, sa) = fit_a_exponent(points)
+    out["a_exponent"] = Entry(
+        "exponent a of the no-segregation line s^a = r of the segregation map", 3.0,
+        float(a), float(sa), "1", c.tc,
+        f"{len(points)} mixtures of the {box_label_of(c)} box, D_com = A tanh(k (a ln s - "
+        f"ln r)) fitted by weighted least squares (A = {A:.3f} +- {sA:.3f}, k = {k:.3f} +- "
+        f"{sk:.3f}); thesis Fig. 4.4 (a = 3: equal particle masses)")
+    return out
+
+
+def box_label_of(c: Campaign) -> str:
+    return f"{c.small_box[0]:g} x {c.small_box[1]:g}"
+
+
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
-                                       table_5_1, closure_direction)
+                                       table_5_1, closure_direction, segregation_map)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

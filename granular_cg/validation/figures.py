@@ -174,6 +174,63 @@ def table_5_1(c: Campaign, path: Path) -> bool:
     return True
 
 
+def segregation_map(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
+    """D_com over (s, r) (Fig. 4.4) with the fitted no-segregation line and a = 3."""
+    points = E.map_points(c)
+    if len(points) < 2:
+        return False
+    import matplotlib.colors as mcolors
+
+    fig, axes = _figure(2, width=3.8, height=3.2)
+    ax, ax2 = axes[0]
+    s = np.array([p[0] for p in points])
+    r = np.array([p[1] for p in points])
+    d = np.array([p[2].value for p in points])
+    u = np.array([p[2].uncertainty or 0.0 for p in points])
+    lim = max(0.05, float(np.nanmax(np.abs(d))))
+    sc = ax.scatter(s, r, c=d, cmap="RdBu_r", norm=mcolors.TwoSlopeNorm(0.0, -lim, lim),
+                    s=60, edgecolors="k", linewidths=0.5, zorder=3)
+    for si, ri, di in zip(s, r, d, strict=True):
+        ax.annotate(f"{di:+.2f}", (si, ri), textcoords="offset points", xytext=(5, 5),
+                    fontsize=6)
+    grid = np.linspace(1.0, max(2.05, float(s.max()) + 0.05), 100)
+    ax.plot(grid, grid ** 3, "k--", lw=1, label="thesis $r = s^3$")
+    fit = entries.get("a_exponent")
+    if fit is not None:
+        a, sa = fit.value, fit.uncertainty or 0.0
+        ax.plot(grid, grid ** a, "C3-", lw=1.2, label=f"fit $r = s^{{{a:.2f}}}$")
+        ax.fill_between(grid, grid ** (a - 2 * sa), grid ** (a + 2 * sa), color="C3",
+                        alpha=0.15, lw=0, label=r"fit $\pm 2\sigma$")
+    ax.set_yscale("log")
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
+    ax.yaxis.set_major_locator(FixedLocator([0.5, 1, 1.5, 2, 3, 4, 6, 8]))
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlim(0.95, grid[-1] + 0.12)
+    ax.set_ylim(0.8, max(4.0, float(r.max()) * 1.3))
+    ax.set_xlabel(r"size ratio $s = d_2/d_1$")
+    ax.set_ylabel(r"density ratio $r = \rho_2/\rho_1$")
+    ax.set_title(r"$D_{com}$ (species 2 up: $>0$), 10 x 5 box")
+    ax.legend(loc="lower right")
+    fig.colorbar(sc, ax=ax, label=r"$D_{com}$")
+    a = fit.value if fit is not None else 3.0
+    x = a * np.log(s) - np.log(r)
+    ax2.errorbar(x, d, yerr=2 * u, fmt="o", ms=4, color="k", capsize=2)
+    if fit is not None:
+        (A, k, _), _ = E.fit_a_exponent(points)
+        xx = np.linspace(x.min() - 0.1, x.max() + 0.1, 100)
+        ax2.plot(xx, A * np.tanh(k * xx), "C3-", lw=1, label="fit")
+        ax2.legend()
+    ax2.axhline(0, color="0.6", lw=0.8)
+    ax2.axvline(0, color="0.6", lw=0.8)
+    ax2.set_xlabel(rf"$a \ln s - \ln r$ (a = {a:.2f})")
+    ax2.set_ylabel(r"$D_{com}$ ($\pm 2\sigma$)")
+    ax2.set_title("collapse on the distance from the line")
+    _save(fig, path)
+    return True
+
+
 def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
     """Every figure whose data are present; returns the names written."""
     made = []
@@ -181,7 +238,8 @@ def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
                        ("snapshot_error.png", lambda p: snapshot_error(c, p)),
                        ("balances.png", lambda p: balances(c, p)),
                        ("dcom_series.png", lambda p: dcom_series(c, p)),
-                       ("table_5_1.png", lambda p: table_5_1(c, p))):
+                       ("table_5_1.png", lambda p: table_5_1(c, p)),
+                       ("segregation_map.png", lambda p: segregation_map(c, entries, p))):
         if make(outdir / name):
             made.append(name)
     return made

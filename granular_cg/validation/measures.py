@@ -176,13 +176,15 @@ def b_values(p: xr.Dataset, part: str, z_base: float) -> float:
 # ---------------------------------------------------------------------- series quantities
 
 
-def d_com(series: xr.Dataset, z_base: float) -> xr.DataArray:
+def d_com(series: xr.Dataset, z_base: float, species: int = 2) -> xr.DataArray:
     """D_com(t) = (COM2 - COMB)/COMB with heights from ``z_base`` (Sec. 4.3.2); the series
-    stores heights from its own origin (attribute ``z_origin`` of ``com``, default 0)."""
+    stores heights from its own origin (attribute ``z_origin`` of ``com``, default 0).
+    ``species=1`` gives (COM1 - COMB)/COMB: D_com with the labels swapped."""
     origin = float(series["com"].attrs.get("z_origin", 0.0))
     com = series["com"] + origin - z_base
     labels = [str(s) for s in series["species"].values if str(s) != "bulk"]
-    return (com.sel(species=labels[1]) - com.sel(species="bulk")) / com.sel(species="bulk")
+    return (com.sel(species=labels[species - 1]) - com.sel(species="bulk")) / com.sel(
+        species="bulk")
 
 
 def block_means(da: xr.DataArray, tmin: float, tmax: float, length: float) -> list[float]:
