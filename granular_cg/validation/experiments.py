@@ -322,12 +322,49 @@ def segregation_map(c: Campaign) -> dict[str, Entry]:
     return out
 
 
+#: Weinhart, Thornton, Luding & Bokhove (2012), "Closure relations for shallow granular
+#: flows from particle simulations", Granular Matter 14:531-552 (arXiv:1108.5033): the law
+#: fitted to their chute runs over a base of fixed particles of the flow's size (lambda = 1),
+#: contact friction 0.5, e = 0.88 - the thesis's base
+WEINHART_2012 = {"delta1": 17.561, "delta2": 32.257, "A": 3.836, "beta": 0.191,
+                 "gamma": 0.045}
+FRICTION_UNITS = {"delta1": "degree", "delta2": "degree", "A": "d", "beta": "1", "gamma": "1"}
+
+
+def friction_law(c: Campaign) -> dict[str, Entry]:
+    """The friction law of Eq. 2.5-2.7 fitted to the monodisperse sweep (``rule friction``
+    of workflows/thesis), against the published law for the same base."""
+    law_path = c.data / "friction" / "law.json"
+    if not law_path.is_file():
+        return {}
+    import json
+
+    law = json.loads(law_path.read_text())
+    points = law.get("points", [])
+    flowing = [p for p in points if p.get("kind") == "flowing"]
+    hstop = [p for p in points if p.get("kind") == "h_stop"]
+    out = {}
+    for key, ref in WEINHART_2012.items():
+        value, unc = law[key], (law.get("uncertainty") or {}).get(key)
+        near = unc is not None and abs(value - ref) <= 2 * unc
+        out[f"friction_{key}"] = Entry(
+            f"{key} of the friction law (Eq. 2.5-2.7)", None, float(value),
+            None if unc is None else float(unc), FRICTION_UNITS[key], c.tc,
+            f"{len(flowing)} steady flows and {len(hstop)} h_stop brackets of the "
+            f"monodisperse sweep (validation/data/friction/law.json; {law.get('method', '')}); "
+            f"the published value {ref:g} lies {'within' if near else 'outside'} two "
+            "uncertainties", f"{ref:g}: Weinhart et al. 2012, Granular Matter 14:531 "
+            "(lambda = 1 base; arXiv:1108.5033)")
+    return out
+
+
 def box_label_of(c: Campaign) -> str:
     return f"{c.small_box[0]:g} x {c.small_box[1]:g}"
 
 
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
-                                       table_5_1, closure_direction, segregation_map)
+                                       table_5_1, closure_direction, segregation_map,
+                                       friction_law)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

@@ -231,6 +231,56 @@ def segregation_map(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
     return True
 
 
+def friction_collapse(c: Campaign, path: Path) -> bool:
+    """F against h/h_stop(theta) of the sweep (Eq. 2.5) with the fitted and the published law,
+    and h_stop(theta) (Eq. 2.6)."""
+    import json
+
+    from granular_cg.continuum.friction import FrictionLaw
+
+    law_path = c.data / "friction" / "law.json"
+    if not law_path.is_file():
+        return False
+    data = json.loads(law_path.read_text())
+    law = FrictionLaw.from_dict(data, source=str(law_path))
+    ref = FrictionLaw(**E.WEINHART_2012)
+    pts = [p for p in data.get("points", []) if p.get("kind") == "flowing"]
+    stops = [p for p in data.get("points", []) if p.get("kind") == "h_stop"]
+    fig, axes = _figure(2, width=3.6, height=3.0)
+    ax, ax2 = axes[0]
+    thetas = sorted({p["theta_deg"] for p in pts})
+    for k, th in enumerate(thetas):
+        mine = [p for p in pts if p["theta_deg"] == th]
+        x = [p["h"] / float(law.h_stop(th)) for p in mine]
+        ax.plot(x, [p["F"] for p in mine], "os^vD"[k % 5], color=f"C{k}", ms=5,
+                label=rf"$\theta = {th:g}^\circ$")
+    xx = np.linspace(0.0, max([3.0, *[p["h"] / float(law.h_stop(p["theta_deg"]))
+                                       for p in pts]]) * 1.05, 50)
+    ax.plot(xx, law.beta * xx - law.gamma, "k-", lw=1,
+            label=rf"fit $\beta$={law.beta:.3f}, $\gamma$={law.gamma:.3f}")
+    ax.plot(xx, ref.beta * xx - ref.gamma, "k--", lw=1, label="Weinhart et al. 2012")
+    ax.set_xlabel(r"$h / h_{stop}(\theta)$")
+    ax.set_ylabel(r"$F = \bar u / \sqrt{g h \cos\theta}$")
+    ax.set_title("steady flows (Eq. 2.5)")
+    ax.legend(fontsize=6)
+    tt = np.linspace(law.delta1 + 0.3, min(law.delta2 - 0.3, 31.0), 100)
+    ax2.plot(tt, law.h_stop(tt), "k-", lw=1, label="fit")
+    tr = np.linspace(ref.delta1 + 0.3, min(ref.delta2 - 0.3, 31.0), 100)
+    ax2.plot(tr, ref.h_stop(tr), "k--", lw=1, label="Weinhart et al. 2012")
+    if stops:
+        ax2.plot([p["theta_deg"] for p in stops], [p["h_stop"] for p in stops], "C3s", ms=5,
+                 label=r"$h_{stop}$ brackets (arrested/flowing)")
+    ax2.plot([p["theta_deg"] for p in pts], [p["h"] for p in pts], "k.", ms=4,
+             label="flowing runs")
+    ax2.set_yscale("log")
+    ax2.set_xlabel(r"$\theta$ (degrees)")
+    ax2.set_ylabel(r"$h_{stop}$ ($d$)")
+    ax2.set_title("arrest thickness (Eq. 2.6)")
+    ax2.legend(fontsize=6)
+    _save(fig, path)
+    return True
+
+
 def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
     """Every figure whose data are present; returns the names written."""
     made = []
@@ -239,7 +289,8 @@ def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
                        ("balances.png", lambda p: balances(c, p)),
                        ("dcom_series.png", lambda p: dcom_series(c, p)),
                        ("table_5_1.png", lambda p: table_5_1(c, p)),
-                       ("segregation_map.png", lambda p: segregation_map(c, entries, p))):
+                       ("segregation_map.png", lambda p: segregation_map(c, entries, p)),
+                       ("friction.png", lambda p: friction_collapse(c, p))):
         if make(outdir / name):
             made.append(name)
     return made
