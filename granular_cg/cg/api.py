@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 from granular_cg.cg.engine import CoarseGrain, coarse_grain
 from granular_cg.cg.fields import field_names
 from granular_cg.cg.kernels import Kernel
+from granular_cg.cg.layout import LAYOUT, LAYOUT_2D
 from granular_cg.cg.timeavg import TimeSpec
 
 if TYPE_CHECKING:
@@ -23,12 +24,13 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
            tmax: float | None = None, wt: float | Sequence[float] | None = None,
            t_out: float | None = None,
            time_kernel: str = "heaviside", gravity: Sequence[float] | None = None,
-           fields: Sequence[str] | None = None) -> CoarseGrain:
+           fields: Sequence[str] | None = None, dimension: int = 3) -> CoarseGrain:
     """The engine's configuration from the options of ``granflow coarse-grain``.
 
     ``w`` is one width or several (a width scan in one pass, Sec. 3.3.2); without ``w`` and
     ``cutoff`` the width is 0.5. ``wt`` is one time half-width or several (a w_t scan in one
-    pass, Fig. 3.6). ``fields`` selects the fields written (default all).
+    pass, Fig. 3.6). ``fields`` selects the fields written (default all). ``dimension=2``
+    for a 2D run (discs in the x-y plane): area fractions, fields per unit area.
     ValueError for inconsistent options.
     """
     widths = [float(v) for v in (w if isinstance(w, Sequence) else [w] if w is not None
@@ -49,7 +51,10 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
             raise ValueError(f"unknown field(s) {unknown}; expected some of {sorted(known)}")
     first = widths[0] if widths else (None if cutoff is not None else 0.5)
     kern = Kernel.make(kernel, w=first, cutoff=cutoff)
+    if dimension not in (2, 3):
+        raise ValueError(f"dimension must be 2 or 3, got {dimension}")
     return CoarseGrain(kern, stattype.upper(), n=n, counts=counts, ranges=ranges,
+                       dimension=dimension, layout=LAYOUT_2D if dimension == 2 else LAYOUT,
                        values=values, averaging=averaging, gravity=gravity,
                        time=TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel),
                        widths=widths if len(widths) > 1 else None,

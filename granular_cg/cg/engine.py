@@ -66,6 +66,8 @@ class CoarseGrain:
     layout: SumsLayout = LAYOUT
     #: the fields to write (None: all); names as in the fields file
     fields: Sequence[str] | None = None
+    #: 3, or 2 for a 2D run (LAMMPS 'dimension 2'): area fractions, fields per unit area
+    dimension: int = 3
 
     @property
     def kernels(self) -> list[Kernel]:
@@ -78,7 +80,7 @@ class CoarseGrain:
         nres = sum(a in self.stattype.upper() for a in "XYZ")
         n = self.n if self.n is not None else DEFAULT_CELLS.get(nres, 1)
         grid = Grid.make(self.stattype, snap.box_lo, snap.box_hi, snap.periodic, n=n,
-                         counts=self.counts, ranges=self.ranges)
+                         counts=self.counts, ranges=self.ranges, dimension=self.dimension)
         if self.values == "cell" and grid.ndim > 1:
             raise ValueError("exact cell averages (--values cell) need exactly one resolved "
                              "axis (stattype X, Y or Z)")
@@ -98,6 +100,7 @@ class CoarseGrain:
             "granflow_conventions": ("stress compression-positive; chute frame: x downslope, "
                             "y cross-slope, z normal to the base; species 'bulk' = sum of "
                             "species, boundary excluded"),
+            "dimension": g.dimension,
             "kernel": self.kernel.name,
             "w": [k.w for k in self.kernels] if self.widths else self.kernel.w,
             "cutoff": [k.cutoff for k in self.kernels] if self.widths else self.kernel.cutoff,

@@ -76,6 +76,45 @@ def _layout_attrs(layout: SumsLayout, name: str) -> dict[str, str]:
             **({"equation": sm.equation} if sm.equation else {})}
 
 
+#: fields that are not densities per unit volume: the same in 2D
+_INTENSIVE = {"velocity", "granular_temperature", "coordination_number"}
+
+
+def attrs_2d(name: str, attrs: dict[str, str]) -> dict[str, str]:
+    """Attributes of a field of a 2D run: densities per unit area (the exponent of d in the
+    units one higher), the volume fraction an area fraction, traces over the plane."""
+    out = dict(attrs)
+    if name == "volume_fraction":
+        out.update(long_name="solid area fraction (2D)",
+                   definition="sum of disc areas times kernel")
+        return out
+    if name == "granular_temperature":
+        out["long_name"] = "granular temperature tr(kinetic_stress)/(2 rho) (2D)"
+    if name == "pressure":
+        out["long_name"] = "pressure tr(stress)/2 (2D)"
+    if name in _INTENSIVE or "units" not in out:
+        return out
+    out["units"] = _per_area(out["units"])
+    return out
+
+
+def _per_area(units: str) -> str:
+    """'m d^-3' -> 'm d^-2', 'm d^-1 t^-2' -> 'm t^-2', 'd^-3' -> 'd^-2' (per area, not per
+    volume)."""
+    parts, seen = [], False
+    for tok in units.split():
+        if tok == "d" or tok.startswith("d^"):
+            seen = True
+            power = 1 + (int(tok[2:]) if tok.startswith("d^") else 1)
+            if power != 0:
+                parts.append("d" if power == 1 else f"d^{power}")
+        else:
+            parts.append(tok)
+    if not seen:
+        parts.append("d")
+    return " ".join(parts) or "1"
+
+
 def _shape(size: int) -> tuple[int, ...]:
     return {1: (), 3: (3,), 9: (3, 3)}[size]
 
@@ -97,7 +136,8 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
         kin = flux - np.where(has[..., None, None],
                               p[..., :, None] * p[..., None, :]
                               / np.where(has, rho, 1.0)[..., None, None], 0.0)
-        temp = np.where(has, np.trace(kin, axis1=-2, axis2=-1) / (3.0 * np.where(has, rho, 1)),
+        dim = float(grid.dimension)  # 2D: the trace over the plane (z components vanish)
+        temp = np.where(has, np.trace(kin, axis1=-2, axis2=-1) / (dim * np.where(has, rho, 1)),
                         np.nan)
         num = s[..., layout.index("number")]
         coord = np.where(num > 0, s[..., layout.index("contacts")] / np.where(num > 0, num, 1.0),
@@ -105,7 +145,8 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
     stress = kin + additive["contact_stress"]
     data = {
         **additive, "velocity": u, "kinetic_stress": kin, "stress": stress,
-        "granular_temperature": temp, "pressure": np.trace(stress, axis1=-2, axis2=-1) / 3.0,
+        "granular_temperature": temp,
+        "pressure": np.trace(stress, axis1=-2, axis2=-1) / float(grid.dimension),
         "coordination_number": coord,
     }
     if gravity is not None:
@@ -115,7 +156,8 @@ def derive(sums: np.ndarray, grid: Grid, labels: list[str],
     for name, arr in data.items():
         extra = arr.ndim - len(space)
         dims = (*space, *(("i",) if extra == 1 else TENSOR[:extra]))
-        variables[name] = Var(dims, arr, dict(ATTRS.get(name) or _layout_attrs(layout, name)))
+        attrs = dict(ATTRS.get(name) or _layout_attrs(layout, name))
+        variables[name] = Var(dims, arr, attrs_2d(name, attrs) if grid.dimension == 2 else attrs)
     coords = {"species": Var(("species",), np.array(["bulk", *labels]),
                              {"long_name": "species label (bulk: all species together)"}),
               "i": Var(("i",), np.array(list("xyz")),

@@ -31,6 +31,9 @@ class Grid:
     hi: tuple[float, float, float]
     n: tuple[int, int, int]
     period: tuple[float, float, float]
+    #: 3, or 2 for a 2D run (discs in the x-y plane): z is then out of the plane, never
+    #: resolved, and fields are per unit area (z is integrated over, not averaged)
+    dimension: int = 3
 
     @property
     def resolved(self) -> tuple[bool, bool, bool]:
@@ -50,9 +53,11 @@ class Grid:
 
     @property
     def averaged_extent(self) -> float:
-        """Product of the extents of the averaged axes (the divisor of the marginal sums)."""
+        """Product of the extents of the averaged axes (the divisor of the marginal sums);
+        in 2D the out-of-plane z is integrated over, not averaged (fields per unit area)."""
         ext = np.asarray(self.hi) - np.asarray(self.lo)
-        return float(np.prod([e for e, r in zip(ext, self.resolved, strict=True) if not r]))
+        return float(np.prod([e for a, (e, r) in enumerate(zip(ext, self.resolved, strict=True))
+                              if not r and not (self.dimension == 2 and a == 2)]))
 
     def midpoints(self, axis: int) -> np.ndarray:
         return self.lo[axis] + (np.arange(self.n[axis]) + 0.5) * self.h[axis]
@@ -64,12 +69,18 @@ class Grid:
     def make(cls, stattype: str, box_lo: Sequence[float], box_hi: Sequence[float],
              periodic: Sequence[bool], n: int | None = None,
              counts: Sequence[int | None] = (None, None, None),
-             ranges: Sequence[tuple[float, float] | None] = (None, None, None)) -> Grid:
+             ranges: Sequence[tuple[float, float] | None] = (None, None, None),
+             dimension: int = 3) -> Grid:
         """Grid from options: ``n`` for every resolved axis unless ``counts`` says otherwise;
         ranges default to the box."""
         stattype = stattype.upper()
         if stattype not in STATTYPES:
             raise ValueError(f"unknown stattype {stattype!r}; expected one of {STATTYPES}")
+        if dimension not in (2, 3):
+            raise ValueError(f"dimension must be 2 or 3, got {dimension}")
+        if dimension == 2 and "Z" in stattype:
+            raise ValueError(f"a 2D run lies in the x-y plane: stattype {stattype} resolves "
+                             "z; use O, X, Y or XY")
         lo, hi, cells, period = [], [], [], []
         for a in range(3):
             rng = ranges[a] or (float(box_lo[a]), float(box_hi[a]))
@@ -83,4 +94,5 @@ class Grid:
                 raise ValueError(f"number of cells along {AXES[a]} must be >= 1, got {c}")
             cells.append(int(c) if res else 1)
             period.append(float(box_hi[a]) - float(box_lo[a]) if periodic[a] else 0.0)
-        return cls(stattype, tuple(lo), tuple(hi), tuple(cells), tuple(period))  # type: ignore[arg-type]
+        return cls(stattype, tuple(lo), tuple(hi), tuple(cells), tuple(period),  # type: ignore[arg-type]
+                   dimension)

@@ -54,6 +54,11 @@ def volume(snap: Snapshot, _: np.ndarray) -> np.ndarray:
     return (4.0 / 3.0) * np.pi * snap.radius ** 3
 
 
+def area(snap: Snapshot, _: np.ndarray) -> np.ndarray:
+    """Disc area pi r^2: the 'volume' of a particle of a 2D run."""
+    return np.pi * snap.radius ** 2
+
+
 def one(snap: Snapshot, _: np.ndarray) -> np.ndarray:
     return np.ones(len(snap))
 
@@ -137,3 +142,9 @@ class SumsLayout:
 
 LAYOUT = SumsLayout(SUMS)
 NCOMP = LAYOUT.ncomp
+
+#: the sums of a 2D run (LAMMPS 'dimension 2': discs in the x-y plane): the volume sum holds
+#: disc areas, so volume_fraction is the area fraction
+LAYOUT_2D = SumsLayout(tuple(
+    Sum(s.name, s.size, s.kind, "sum_i pi r_i^2 psi_i (2D: disc areas)", s.equation, s.field,
+        area) if s.name == "volume" else s for s in SUMS))

@@ -85,6 +85,10 @@ def _range(name: str):
               help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
 @click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
               help="Gravity vector for the body force (default: from the manifest).")
+@click.option("--dimension", type=click.Choice(["auto", "2", "3"]), default="auto",
+              help="2 for a 2D run (discs in the x-y plane: area fractions, fields per unit "
+              "area); auto: the manifest, else a LAMMPS input or log beside the dumps "
+              "('dimension 2'), else 3.")
 @click.option("--jobs", type=int, default=1, help="Processes (0: one per core).")
 @click.option("--dask", "dask_address", default=None, metavar="ADDRESS|FILE",
               help="Dask scheduler address or scheduler file: map snapshots over the cluster.")
@@ -96,8 +100,8 @@ def _range(name: str):
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 field_list, gravity, jobs, dask_address, plot_path, as_json, quiet,
-                 **reader_opts):
+                 field_list, gravity, dimension, jobs, dask_address, plot_path, as_json,
+                 quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -118,32 +122,39 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     from granular_cg.cg.api import config
     from granular_cg.cg.engine import coarse_grain_to_netcdf as run
     from granular_cg.cg.engine import environment_jobs
+    from granular_cg.io.dimension import detect_dimension
     from granular_cg.io.stream import open_source
     from granular_cg.progress import progress_bar
 
     started = _time.perf_counter()
     files = expand_cli_paths(paths)
+    source = open_source(files, contacts=None if contacts == "none" else contacts,
+                         contact_columns=contact_columns,
+                         manifest=None if manifest == "none" else manifest, dt=dt,
+                         species_types=species_types, boundary_types=boundary_types,
+                         format=fmt, **_reader_options(fmt, files, reader_opts))
+    dim, dim_source = detect_dimension(dimension, getattr(source, "manifest", None),
+                                       list(getattr(source, "inputs", files)))
     try:
         cg = config(kernel=kernel, w=_widths(w, "--w") or None, cutoff=cutoff, stattype=stattype,
                     n=n, counts=(nx, ny, nz), ranges=(x_range, y_range, z_range),
                     values=values, averaging=averaging, tmin=tmin, tmax=tmax,
                     wt=(_widths(wt, "--wt") or None) if wt is not None else None,
                     t_out=t_out, time_kernel=time_kernel, gravity=gravity,
-                    fields=[f.strip() for f in field_list.split(",")] if field_list else None)
+                    fields=[f.strip() for f in field_list.split(",")] if field_list else None,
+                    dimension=dim)
         jobs = environment_jobs(jobs)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
-    source = open_source(files, contacts=None if contacts == "none" else contacts,
-                         contact_columns=contact_columns,
-                         manifest=None if manifest == "none" else manifest, dt=dt,
-                         species_types=species_types, boundary_types=boundary_types,
-                         format=fmt, **_reader_options(fmt, files, reader_opts))
+    if dim == 2 and not quiet:
+        click.echo(f"coarse-grain: a 2D run ({dim_source})", err=True)
     if getattr(source, "time_source", "").startswith("timestep:") and not quiet:
         click.echo(f"coarse-grain: times are {source.time_source}", err=True)
     check_outputs([output, plot_path],
                   [*source.inputs, *source.contact_inputs, source.manifest_path])
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
-                       contact_inputs=json.dumps(getattr(source, "contact_inputs", [])))
+                       contact_inputs=json.dumps(getattr(source, "contact_inputs", [])),
+                       dimension_source=dim_source)
     mapper, client = _dask_mapper(dask_address)
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
