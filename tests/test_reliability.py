@@ -316,3 +316,77 @@ def test_species_fractions_must_sum_to_one(tmp_path):
 def test_ctrl_c_exits_130_without_traceback(tmp_path):
     code, err = _signalled_while_waiting(tmp_path, signal.SIGINT)
     assert code == 130 and "Traceback" not in err and "interrupted" in err
+
+
+def test_an_empty_time_axis_is_refused_by_name(run, tmp_path):
+    """A fields file with no frames: exit 2 naming it, for the fit and the export."""
+    import xarray as xr
+
+    steady = tmp_path / "steady.nc"
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "--n", "12", "-o",
+                 str(steady))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(steady) as ds:
+        ds.isel(time=slice(0, 0)).load().to_netcdf(tmp_path / "empty.nc")
+    for args in (["fit-closure", "segregation", str(tmp_path / "empty.nc"), "-o",
+                  str(tmp_path / "s.json"), "-q"],
+                 ["export", str(tmp_path / "empty.nc"), "-o", str(tmp_path / "e.vti"), "-q"]):
+        res = invoke(*args)
+        assert res.exit_code == 2 and "empty time axis" in res.output, res.output
+        assert "Traceback" not in res.output
+    assert not (tmp_path / "s.json").exists() and not (tmp_path / "e.vti").exists()
+
+
+def test_messages_speak_of_the_file_not_of_internals(run, tmp_path):
+    """Bad tokens are quoted as text (no bytearray(...)); a file that is not NetCDF is
+    called that (no advice on installing xarray backends); warnings have no source line."""
+    bad = tmp_path / "bad" / "dump.0"
+    bad.parent.mkdir()
+    lines = run[0].read_text().splitlines()
+    row = len(lines) - 1
+    parts = lines[row].split()
+    parts[4] = "99.5.3"
+    lines[row] = " ".join(parts)
+    bad.write_text("\n".join(lines) + "\n")
+    res = invoke("coarse-grain", str(bad), *CG, "-o", str(tmp_path / "b.nc"))
+    assert res.exit_code == 2 and "found '99.5.3'" in res.output
+    assert "bytearray" not in res.output and "np.float64" not in res.output
+    notnc = tmp_path / "x.nc"
+    notnc.write_text("plain text\n" * 20)
+    res = invoke("fit-closure", "segregation", str(notnc), "-o", str(tmp_path / "s.json"))
+    assert res.exit_code == 2 and "not a NetCDF file" in res.output
+    assert "installing" not in res.output and "backends" not in res.output
+    from granular_cg.cli.main import _warning_line
+
+    assert _warning_line(RuntimeWarning("Mean of empty slice"), RuntimeWarning, "/x.py", 3) \
+        == "granflow: warning: Mean of empty slice\n"
+
+
+def test_run_chute_refuses_a_zero_collision_time_before_rendering(tmp_path):
+    for flag, value, message in (("--tc", "0", "--tc: expected a positive collision time"),
+                                 ("--restitution", "0", "--restitution")):
+        res = invoke("run-chute", "--out", str(tmp_path / "r"), flag, value, "--dry-run", "-q")
+        assert res.exit_code == 2 and message in res.output, res.output
+        assert not (tmp_path / "r").exists()
+
+
+def test_info_reports_truncated_snapshots_in_every_kind_of_file(run, tmp_path):
+    """A combined (multi-snapshot) dump and a contact dump cut short: info names the
+    snapshot and how many rows it has of those announced; intact files carry no entry."""
+    combined = tmp_path / "combined.dump"
+    combined.write_bytes(b"".join(p.read_bytes() for p in run))
+    cut = tmp_path / "cut.dump"
+    cut.write_bytes(combined.read_bytes()[:-20])
+    res = invoke("info", str(cut), "--json")
+    assert res.exit_code == 0, res.output
+    (entry,) = json.loads(res.output)
+    assert entry["truncated"] == [f"{cut}: snapshot 2 (timestep 20) has 2 of the 3 rows its "
+                                  "header announces"]
+    (whole,) = json.loads(invoke("info", str(combined), "--json").output)
+    assert "truncated" not in whole
+    contacts = tmp_path / "contacts.0"
+    contacts.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n3\nITEM: BOX BOUNDS pp pp "
+                        "ff\n0 4\n0 3\n0 5\nITEM: ENTRIES id1 id2 fx fy fz\n1 2 0 0 1\n")
+    (c,) = json.loads(invoke("info", str(contacts), "--json").output)
+    assert c["truncated"] == [f"{contacts}: snapshot 0 (timestep 0) has 1 of the 3 rows its "
+                              "header announces"]

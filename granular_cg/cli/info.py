@@ -206,6 +206,28 @@ def _files_label(paths: list[str]) -> str:
     return paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} files)"
 
 
+def truncations(path: str) -> list[str]:
+    """Every snapshot of a dump or contact file whose rows fall short of the count its
+    header announces (a run killed while writing, a file cut by a full disk)."""
+    from granular_cg.io.lammps_dump import BlockReader, scan_snapshots
+
+    contacts = _is_contact_file(path)
+    reader = BlockReader()
+    out = []
+    for ref in scan_snapshots(path):
+        block = reader.read(path, ref.offset, ref.end)[:-1]  # without the NUL sentinel
+        head = _parse(block, path, ref.index, contacts)
+        rows = bytes(block[head.body:]).strip()
+        found = rows.count(b"\n") + 1 if rows else 0
+        last = rows[rows.rfind(b"\n") + 1:]
+        if found and len(last.split()) < len(head.columns):  # a row cut inside
+            found -= 1
+        if found < head.count:
+            out.append(f"snapshot {ref.index} (timestep {head.timestep}) has {found} of the "
+                       f"{head.count} rows its header announces")
+    return out
+
+
 def _set_headers(paths: list[str]) -> list[Any]:
     """Headers of every snapshot of one or several files, in timestep order."""
     heads = [h for p in paths for h in _headers(p)]
@@ -238,7 +260,15 @@ def describe_dump(paths: str | list[str]) -> dict[str, Any]:
     if not np.allclose(first.box_lo, last.box_lo) or not np.allclose(first.box_hi, last.box_hi):
         info["box_last"] = _box(last)
     info["manifest"] = man_path or "none beside the file"
+    _add_truncations(info, paths)
     return info
+
+
+def _add_truncations(info: dict[str, Any], paths: list[str]) -> None:
+    """A ``truncated`` entry naming every short snapshot of every file (none: no entry)."""
+    short = [f"{p}: {msg}" for p in paths for msg in truncations(p)]
+    if short:
+        info["truncated"] = short
 
 
 def describe_contacts(paths: str | list[str]) -> dict[str, Any]:
@@ -253,13 +283,15 @@ def describe_contacts(paths: str | list[str]) -> dict[str, Any]:
     layout = parse_contact_columns(mf.manifest_contact_columns(man))
     source = "manifest dumps.contact_columns" if layout is not None else "header names"
     layout = layout or detect_layout(first.columns)
-    return {"path": _files_label(paths), "kind": "contacts", "format": "LAMMPS local dump",
+    info = {"path": _files_label(paths), "kind": "contacts", "format": "LAMMPS local dump",
             "n_files": len(paths), **_time_summary(headers, mf.manifest_dt(man)),
             "contacts": _counts(headers), "columns": first.columns,
             "layout": layout.description if layout else
             "not recognised: pass --contact-columns to coarse-grain",
             "layout_from": source if layout else "none", "box": _box(first),
             "manifest": man_path or "none beside the file"}
+    _add_truncations(info, paths)
+    return info
 
 
 # --------------------------------------------------------------------------------------------
@@ -318,7 +350,9 @@ def describe_netcdf(path: str) -> dict[str, Any]:
     try:
         ds = xr.open_dataset(path, engine="netcdf4")
     except (OSError, ValueError) as exc:
-        raise InputError(f"cannot open as NetCDF ({exc})", path=path) from None
+        from granular_cg.closures.fields import netcdf_problem
+
+        raise InputError(f"cannot open as NetCDF ({netcdf_problem(exc)})", path=path) from None
     with ds:
         def var(v: Any) -> dict[str, Any]:
             d = {"dims": list(v.dims), "dtype": str(v.dtype)}

@@ -10,6 +10,7 @@ import importlib
 import importlib.util
 import signal
 import threading
+import warnings
 
 import click
 
@@ -61,6 +62,13 @@ COMMANDS: dict[str, str] = {
 }
 
 
+def _warning_line(message: Warning | str, category: type[Warning], *_: object,
+                  **__: object) -> str:
+    """A warning as a user reads it: 'granflow: warning: ...', without the path and line of
+    the library code that raised it."""
+    return f"granflow: warning: {message}\n"
+
+
 def _terminate(signum: int, _frame: object) -> None:
     """SIGTERM (a scheduler's time limit) stops granflow as Ctrl-C does: outputs being
     written are removed, engines are stopped; exit status 128 + signal."""
@@ -73,6 +81,7 @@ class LazyGroup(Group):
     def invoke(self, ctx: click.Context):
         if threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGTERM, _terminate)
+        warnings.formatwarning = _warning_line
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt:

@@ -37,11 +37,23 @@ def open_fields(path: str | os.PathLike, *, need: tuple[str, ...] = ()) -> xr.Da
         with xr.open_dataset(path) as ds:
             ds = ds.load()
     except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read as NetCDF fields ({exc})", path=path) from exc
+        raise InputError(f"cannot read as NetCDF fields ({netcdf_problem(exc)})",
+                         path=path) from None
     check_fields(ds, source=path, need=need)
     ds = depth_profile(ds)
     ds.attrs["source"] = path
     return ds
+
+
+def netcdf_problem(exc: Exception) -> str:
+    """What went wrong opening a NetCDF file, in the user's terms (not xarray's advice on
+    installing IO backends, which is what it says of a file that is not NetCDF at all)."""
+    text = str(exc)
+    if "IO backends" in text or "did not find a match" in text:
+        return "not a NetCDF file: no NetCDF signature"
+    if "HDF error" in text or "NetCDF: " in text:
+        return "damaged or truncated NetCDF file: " + text.split(":", 1)[-1].strip()
+    return text
 
 
 def depth_profile(ds: xr.Dataset) -> xr.Dataset:
@@ -56,6 +68,9 @@ def depth_profile(ds: xr.Dataset) -> xr.Dataset:
 
 def check_fields(ds: xr.Dataset, *, source: str, need: tuple[str, ...] = ()) -> None:
     """Raise :class:`InputError` unless ``ds`` has the layout of docs/formats.md."""
+    if "time" in ds.dims and ds.sizes["time"] == 0:
+        raise InputError("the fields have no frames (an empty time axis): nothing to average",
+                         path=source)
     if "z" not in ds.dims:
         raise InputError(f"expected a depth profile with a 'z' dimension (stattype Z), "
                          f"found dimensions {sorted(map(str, ds.dims))}", path=source)
@@ -80,6 +95,8 @@ def time_window(data: xr.Dataset | xr.DataArray, tmin: float | None = None,
                 tmax: float | None = None) -> xr.Dataset | xr.DataArray:
     """The snapshots (frames) with ``tmin <= time <= tmax``; InputError when none is."""
     t = data["time"].values
+    if t.size == 0:
+        raise InputError("no frames (an empty time axis)", path=data.attrs.get("source"))
     keep = np.ones(t.shape, dtype=bool)
     if tmin is not None:
         keep &= t >= tmin

@@ -532,10 +532,12 @@ def _raise_table_error(block: bytes, header: Header, status: int, row: int, col:
                              f"{ncols} ({' '.join(header.columns)})", path=path, where=where)
         raise InputError(f"{what} row {row + 1} (line {line}) has more than {ncols} values "
                          f"({' '.join(header.columns)})", path=path, where=where)
-    token = block[pos: pos + 30].split()[0] if block[pos: pos + 30].split() else b""
-    if status == _NONFINITE:
-        raise InputError(f"non-finite value {token.decode('ascii', 'replace')!r} in column "
-                         f"'{name}' of {what} row {row + 1} (line {line})",
-                         path=path, where=where)
+    raw = bytes(block[pos: pos + 30])
+    token = raw.split()[0] if raw.split() else b""
+    text = "".join(ch if ch.isprintable() else f"\\x{ord(ch):02x}"
+                   for ch in token[:30].decode("ascii", "replace"))
+    if status == _NONFINITE and text.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+        raise InputError(f"non-finite value '{text}' in column '{name}' of {what} row "
+                         f"{row + 1} (line {line})", path=path, where=where)
     raise InputError(f"expected a number in column '{name}' of {what} row {row + 1} "
-                     f"(line {line}), found {token[:30]!r}", path=path, where=where)
+                     f"(line {line}), found '{text}'", path=path, where=where)

@@ -185,6 +185,8 @@ def export_fields(path: str, output: str, *, scans: dict[str, float | None] | No
         if "species" not in ds.dims or not any(a in ds.dims for a in SPATIAL + ("time",)):
             raise InputError("not a coarse-grain fields file (expected a species dimension "
                              "and grid coordinates)", path=path)
+        if "time" in ds.dims and ds.sizes["time"] == 0:
+            raise InputError("the fields have no frames (an empty time axis)", path=path)
         ds = select_frames(ds, scans or {})
         if fields:
             missing = [f for f in fields if f not in ds.data_vars]

@@ -163,7 +163,8 @@ def _universe(args: tuple, kwargs: dict):
         try:
             return mda.Universe(*args, **kwargs)
         except Exception as exc:  # MDAnalysis raises many kinds for unreadable input
-            raise InputError(f"MDAnalysis cannot read the input: {exc}",
+            raise InputError(f"MDAnalysis cannot read the input: "
+                             f"{str(exc).removeprefix('Error: ')}",
                              path=str(args[0]) if args else None) from None
 
 
