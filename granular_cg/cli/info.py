@@ -92,6 +92,9 @@ def _load_json(path: str) -> Any:
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON (line {exc.lineno}, column {exc.colno}): {exc.msg}",
                          path=path) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not valid JSON: byte {exc.start} is not UTF-8 text", path=path
+                         ) from None
 
 
 def _looks_like_manifest(path: str) -> bool:
@@ -345,14 +348,18 @@ def _attr(v: Any) -> Any:
 
 def describe_netcdf(path: str) -> dict[str, Any]:
     """Dimensions, coordinates, variables (dims, units, long_name) and attributes."""
-    import xarray as xr
+    from granular_cg.closures.fields import NETCDF_ERRORS, netcdf_problem
 
     try:
-        ds = xr.open_dataset(path, engine="netcdf4")
-    except (OSError, ValueError) as exc:
-        from granular_cg.closures.fields import netcdf_problem
-
+        return _netcdf_summary(path)
+    except NETCDF_ERRORS as exc:
         raise InputError(f"cannot open as NetCDF ({netcdf_problem(exc)})", path=path) from None
+
+
+def _netcdf_summary(path: str) -> dict[str, Any]:
+    import xarray as xr
+
+    ds = xr.open_dataset(path, engine="netcdf4")
     with ds:
         def var(v: Any) -> dict[str, Any]:
             d = {"dims": list(v.dims), "dtype": str(v.dtype)}

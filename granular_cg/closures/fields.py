@@ -36,13 +36,19 @@ def open_fields(path: str | os.PathLike, *, need: tuple[str, ...] = ()) -> xr.Da
     try:
         with xr.open_dataset(path) as ds:
             ds = ds.load()
-    except (OSError, ValueError) as exc:
+    except NETCDF_ERRORS as exc:
         raise InputError(f"cannot read as NetCDF fields ({netcdf_problem(exc)})",
                          path=path) from None
     check_fields(ds, source=path, need=need)
     ds = depth_profile(ds)
     ds.attrs["source"] = path
     return ds
+
+
+#: what reading a damaged NetCDF file raises (netCDF4/HDF5 report some damage only when the
+#: data are read: RuntimeError "NetCDF: HDF error")
+NETCDF_ERRORS = (OSError, ValueError, RuntimeError, KeyError, IndexError, TypeError,
+                 AttributeError, UnicodeError)
 
 
 def netcdf_problem(exc: Exception) -> str:

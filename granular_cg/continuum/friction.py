@@ -94,9 +94,17 @@ class FrictionLaw:
         except (TypeError, ValueError) as exc:
             raise InputError(f"friction parameters must be numbers ({exc})", path=source) from exc
         extra = {k: v for k, v in data.items() if k not in (*REQUIRED, "uncertainty", "law")}
-        unc = {k: float(v) for k, v in dict(data.get("uncertainty") or {}).items()
-               if v is not None}
-        return cls(**values, uncertainty=unc, extra=extra)
+        try:
+            unc = {k: float(v) for k, v in dict(data.get("uncertainty") or {}).items()
+                   if v is not None}
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"uncertainties must be numbers ({exc})", path=source) from None
+        try:
+            return cls(**values, uncertainty=unc, extra=extra)
+        except InputError as exc:
+            if exc.path is not None:
+                raise
+            raise InputError(exc.message, path=source) from None
 
 
 def load_friction_law(path: str | os.PathLike) -> FrictionLaw:

@@ -177,34 +177,43 @@ def export_fields(path: str, output: str, *, scans: dict[str, float | None] | No
     kind = out.suffix.lower()
     if kind not in (*GRID_SUFFIXES, ".pvd"):
         raise InputError("expected an output ending in .vti, .vtr or .pvd", path=output)
+    from granular_cg.closures.fields import NETCDF_ERRORS, netcdf_problem
+
     try:
         ds = xr.open_dataset(path)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"not a fields file ({exc})", path=path) from None
-    with ds:
-        if "species" not in ds.dims or not any(a in ds.dims for a in SPATIAL + ("time",)):
-            raise InputError("not a coarse-grain fields file (expected a species dimension "
-                             "and grid coordinates)", path=path)
-        if "time" in ds.dims and ds.sizes["time"] == 0:
-            raise InputError("the fields have no frames (an empty time axis)", path=path)
-        ds = select_frames(ds, scans or {})
-        if fields:
-            missing = [f for f in fields if f not in ds.data_vars]
-            if missing:
-                raise InputError(f"no field(s) {missing}; the file has "
-                                 f"{sorted(ds.data_vars)}", path=path)
-            ds = ds[list(fields)]
-        coords = grid_points(ds)
-        frame_kind = ".vti" if kind == ".pvd" else kind
-        if frame_kind == ".vti" and not all(uniform(c) for c in coords):
-            raise InputError("the grid is not uniform: export to .vtr", path=path)
-        times = ds["time"].values if "time" in ds.dims else None
-        if times is None or (len(times) == 1 and kind != ".pvd"):
-            frame = ds.isel(time=0) if times is not None else ds
-            with _atomic(out) as tmp:
-                n = write_field_frame(frame, coords, tmp, frame_kind)
-            return {"files": [str(out)], "frames": 1, "arrays": n}
-        return _series(ds, times, coords, out, frame_kind, progress)
+        with ds:
+            return _export_open(ds, path, out, kind, scans, fields, progress)
+    except NETCDF_ERRORS as exc:
+        raise InputError(f"cannot read the fields ({netcdf_problem(exc)})", path=path) from None
+
+
+def _export_open(ds: Any, path: str, out: Path, kind: str, scans: dict[str, float | None] | None,
+                 fields: Sequence[str] | None, progress: Callable[[int], None] | None
+                 ) -> dict[str, Any]:
+    """export_fields on the open Dataset."""
+    if "species" not in ds.dims or not any(a in ds.dims for a in SPATIAL + ("time",)):
+        raise InputError("not a coarse-grain fields file (expected a species dimension "
+                         "and grid coordinates)", path=path)
+    if "time" in ds.dims and ds.sizes["time"] == 0:
+        raise InputError("the fields have no frames (an empty time axis)", path=path)
+    ds = select_frames(ds, scans or {})
+    if fields:
+        missing = [f for f in fields if f not in ds.data_vars]
+        if missing:
+            raise InputError(f"no field(s) {missing}; the file has "
+                             f"{sorted(ds.data_vars)}", path=path)
+        ds = ds[list(fields)]
+    coords = grid_points(ds)
+    frame_kind = ".vti" if kind == ".pvd" else kind
+    if frame_kind == ".vti" and not all(uniform(c) for c in coords):
+        raise InputError("the grid is not uniform: export to .vtr", path=path)
+    times = ds["time"].values if "time" in ds.dims else None
+    if times is None or (len(times) == 1 and kind != ".pvd"):
+        frame = ds.isel(time=0) if times is not None else ds
+        with _atomic(out) as tmp:
+            n = write_field_frame(frame, coords, tmp, frame_kind)
+        return {"files": [str(out)], "frames": 1, "arrays": n}
+    return _series(ds, times, coords, out, frame_kind, progress)
 
 
 def _series(ds: Any, times: np.ndarray, coords: list[np.ndarray], out: Path, kind: str,
