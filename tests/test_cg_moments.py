@@ -109,3 +109,22 @@ def test_fast_path_near_normal_and_flat_branches():
     snap = make_snapshot(x, radius=0.5, types=[1, 2, 1, 2, 1, 3, 2], contacts=c)
     fast, slow = _setups(snap, "Z", w=0.3, n=40)
     _agree(snap, fast, slow)
+
+
+def test_a_force_map_without_a_tangential_or_normal_part_is_flagged():
+    """Normal-only forces (pair/local fx fy fz of a granular style) and tangential-only
+    forces (p1 p2 p3 alone) give a warning naming the fix; mixed forces none."""
+    from granular_cg.cg.accumulate import force_warning
+
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0.5, 1.4, (30, 3))  # closer than half the periodic box
+    pairs = [(k + 1, k + 2) for k in range(29)]
+    n = np.array([(x[a - 1] - x[b - 1]) / np.linalg.norm(x[a - 1] - x[b - 1]) for a, b in pairs])
+    t = np.cross(n, [0.3, 0.5, 0.8])
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    for force, expect in ((2.0 * n, "along the contact normals"),
+                          (0.5 * t, "perpendicular to the contact normals"),
+                          (2.0 * n + 0.3 * t, None)):
+        snap = make_snapshot(x, radius=0.5, types=1, contacts=contacts(pairs, force))
+        msg = force_warning(snap)
+        assert (msg is None) if expect is None else (expect in msg), msg

@@ -174,6 +174,39 @@ def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
                 *setup.contact_offsets)
 
 
+def force_warning(snap: Snapshot) -> str | None:
+    """A warning when the contact forces of a snapshot are all along the contact normals
+    (a map of ``compute pair/local fx fy fz``, which for the granular pair styles holds only
+    the normal force) or all across them (only the tangential p1 p2 p3): the contact stress
+    is then wrong. None when forces have both parts, or too few contacts to tell."""
+    c = snap.contacts
+    if c is None or len(c) < 10:
+        return None
+    i, j = index_of(snap, c.id1), index_of(snap, c.id2)
+    box = np.asarray(snap.box_length, dtype=np.float64)
+    _, _, nrm, _, _, bad = contact_geometry(np.ascontiguousarray(snap.x, np.float64),
+                                            np.ascontiguousarray(snap.radius, np.float64),
+                                            i.astype(np.int64), j.astype(np.int64), box,
+                                            np.array(snap.periodic))
+    f = np.asarray(c.force, dtype=np.float64)
+    mag = np.linalg.norm(f, axis=1)
+    use = mag > 0
+    if bad >= 0 or use.sum() < 10:
+        return None
+    along = np.abs(np.einsum("ka,ka->k", f[use], nrm[use])) / mag[use]
+    where = f"contacts of {c.source or snap.source}"
+    if np.all(along > 1 - 1e-9):
+        return (f"the {where} are all along the contact normals (no tangential part): for "
+                "pair styles gran/* and granular, 'compute pair/local fx fy fz' gives only the "
+                "normal force; map the tangential p1 p2 p3 too (--contact-columns "
+                "lammps-pair-local, or fn=...,ft=...), or the stress lacks friction")
+    if np.all(along < 1e-9):
+        return (f"the {where} are all perpendicular to the contact normals (tangential "
+                "only): the normal force is missing from the map (--contact-columns "
+                "'...,fn=fx:fy:fz,ft=p1:p2:p3'); the contact stress would be far too small")
+    return None
+
+
 def index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:
     """Positions of contact ids in the particle arrays; InputError for unknown ids."""
     top = int(snap.ids.max(initial=-1))

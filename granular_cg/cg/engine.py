@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -24,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from granular_cg.cg.accumulate import Setup, snapshot_sums
+from granular_cg.cg.accumulate import Setup, force_warning, snapshot_sums
 from granular_cg.cg.fields import derive, field_names
 from granular_cg.cg.frame import Frame, Var, stack
 from granular_cg.cg.grid import Grid
@@ -198,6 +199,9 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
                      for k in range(W.shape[0])])
     refs = [source.refs[int(order[u])] for u in used]
     first = source.read(refs[0])
+    note = force_warning(first)
+    if note is not None:
+        warnings.warn(note, stacklevel=2)
     if cg.gravity is None and getattr(source, "gravity", None) is not None:
         cg = replace(cg, gravity=tuple(source.gravity))
     grid = cg.grid_for(first)
