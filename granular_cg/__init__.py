@@ -31,6 +31,18 @@ _ENTRY_POINTS = {
     "fit_friction_from_files": "granular_cg.closures.pipelines",
     "segregation_from_files": "granular_cg.closures.pipelines",
     "segregation_map_from_files": "granular_cg.closures.pipelines",
+    "FrictionLaw": "granular_cg.continuum.friction",
+    "load_friction_law": "granular_cg.continuum.friction",
+    "ShallowProblem": "granular_cg.continuum.shallow_solve",
+    "solve_shallow_steady": "granular_cg.continuum.shallow_solve",
+    "solve_shallow_transient": "granular_cg.continuum.shallow_solve",
+    "regime_dataset": "granular_cg.continuum.regimes",
+    "SegregationProblem": "granular_cg.continuum.segregation_solve",
+    "solve_segregation_steady": "granular_cg.continuum.segregation_solve",
+    "solve_segregation_unsteady": "granular_cg.continuum.segregation_solve",
+    "plot_fields": "granular_cg.cg.plot",
+    "export_fields": "granular_cg.io.vtk_export",
+    "export_particles": "granular_cg.io.vtk_export",
 }
 
 __all__ = ["__version__", *_ENTRY_POINTS]

@@ -159,7 +159,9 @@ def test_python_api_is_discoverable_and_takes_the_cli_spellings(tmp_path):
     import granular_cg
 
     for name in ("coarse_grain_files", "open_source", "run_chute", "ChuteParams",
-                 "fit_friction_from_files", "segregation_from_files"):
+                 "fit_friction_from_files", "segregation_from_files", "solve_shallow_steady",
+                 "solve_segregation_steady", "regime_dataset", "FrictionLaw", "plot_fields",
+                 "export_fields", "export_particles"):
         assert name in dir(granular_cg) and name in granular_cg.__all__
         assert callable(getattr(granular_cg, name))
     run = write_run(tmp_path / "run", 2)
