@@ -201,6 +201,8 @@ def test_every_file_of_a_tiny_chain_passes_cfchecker(tmp_path):
         "shallow": ["solve", "shallow", "--froude", "2", "--bc", "0.7", "-q"],
         "shallowt": ["solve", "shallow", "--froude", "2", "--bc", "0.7", "--unsteady",
                      "--t-end", "2", "-q"],
+        "shallow2d": ["solve", "shallow2d", "--froude", "3", "--bc", "0.6", "--w0", "1",
+                      "--nx", "40", "--ny", "4", "--t-end", "1", "-q"],
     }
     checker = CFChecker(cfStandardNamesXML=str(names), silent=True,
                         cfAreaTypesXML=str(CF_TABLES / "cf-area-type-table.xml"),

@@ -211,6 +211,52 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
     _write(ds, output, plot, "plot_shallow")
 
 
+@solve.command("shallow2d")
+@click.option("--froude", type=float, required=True, help="Inflow Froude number F0.")
+@click.option("--bc", type=float, required=True, help="Nozzle width ratio Bc = Wc/W0.")
+@click.option("--theta", type=float, default=26.0, show_default=True,
+              help="Chute inclination in degrees.")
+@click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
+              help="Friction-law JSON (fit-closure friction); without it the flow is "
+              "inviscid (no source).")
+@click.option("--h0", type=float, default=None,
+              help="Inflow depth. [default: the normal depth at F0, or 1 when inviscid]")
+@geometry_options
+@click.option("--nx", type=int, default=240, show_default=True, help="Cells along x.")
+@click.option("--ny", type=int, default=16, show_default=True, help="Cells across.")
+@click.option("--t-end", type=float, default=None,
+              help="Latest end time of the march. [default: 40 transits of the inflow]")
+@click.option("--steady-tol", type=float, default=1e-8, show_default=True,
+              help="Stop when max|dh/dt|/max h falls below this.")
+@click.option("--k", "K", type=float, default=1.0, show_default=True,
+              help="Earth-pressure coefficient K.")
+@click.option("--cfl", type=float, default=0.4, show_default=True, help="CFL number.")
+@opts.outputs("NetCDF file to write.")
+def shallow2d(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, ny,
+              t_end, steady_tol, K, cfl, output, plot, quiet) -> None:
+    """Depth-averaged 2D shallow granular flow through the contraction (thesis Eq. 2.1).
+
+    Marches the 2D equations to steady state on the geometry of 'solve shallow' and writes
+    h, u, v and F on (x, eta) (y = eta W(x)/2 as a coordinate), their width averages and
+    the 1D steady profile for comparison (thesis Sec. 2.3, Fig. 2.8).
+
+    \b
+    Example:
+      granflow solve shallow2d --froude 3 --bc 0.6 --w0 1 -o flow2d.nc --plot flow2d.png
+    """
+    from granular_cg.continuum.shallow_solve import ShallowProblem, solve_shallow2d_problem
+
+    _finite(froude=froude, bc=bc, theta=theta, w0=w0, cfl=cfl)
+    check_outputs([output, plot], [friction])
+    p = ShallowProblem(froude=froude, bc=bc, model=_model(theta, friction), h0=h0, w0=w0,
+                       x_entrance=x_entrance, x_exit=x_exit, radius=radius)
+    if t_end is None:
+        t_end = 40.0 * float(p.channel.x_end) / max(p.inflow_velocity, 1e-12)
+    ds = solve_shallow2d_problem(p, nx, ny, t_end, K=K, cfl=cfl, steady_tol=steady_tol,
+                                 quiet=quiet)
+    _write(ds, output, plot, "plot_shallow2d")
+
+
 @solve.command("regimes")
 @click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
               help="Friction-law JSON; without it only the inviscid curves are computed.")

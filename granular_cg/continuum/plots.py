@@ -64,4 +64,42 @@ def plot_shallow(ds: xr.Dataset, path: str) -> None:
     plt.close(fig)
 
 
-__all__ = ["plot_segregation", "plot_shallow"]
+def plot_shallow2d(ds: xr.Dataset, path: str) -> None:
+    """h and F over the channel (x, y), and the width-averaged depth against the 1D profile."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig = plt.figure(figsize=(8, 7.5))
+    grid = fig.add_gridspec(3, 2, width_ratios=[40, 1], hspace=0.3)
+    x = ds["x"].values
+    dx = float(x[1] - x[0])
+    xf = np.concatenate([x - 0.5 * dx, [x[-1] + 0.5 * dx]])
+    Wf = np.interp(xf, x, ds["W"].values)
+    eta = np.linspace(-1.0, 1.0, ds.sizes["eta"] + 1)
+    X = np.broadcast_to(xf[:, None], (len(xf), len(eta)))
+    Y = 0.5 * Wf[:, None] * eta[None, :]
+    axes = [fig.add_subplot(grid[k, 0]) for k in range(3)]
+    for k, (name, label) in enumerate((("h", r"depth $h$ ($d$)"),
+                                       ("froude", r"Froude number $F$"))):
+        ax = axes[k]
+        mesh = ax.pcolormesh(X, Y, ds[name].values, shading="flat", cmap="viridis")
+        fig.colorbar(mesh, cax=fig.add_subplot(grid[k, 1]), label=label)
+        ax.plot(xf, 0.5 * Wf, "k-", lw=0.8)
+        ax.plot(xf, -0.5 * Wf, "k-", lw=0.8)
+        ax.set_ylabel(r"$y$ ($d$)")
+        ax.set_xlim(xf[0], xf[-1])
+    a = axes[2]
+    a.plot(x, ds["h_width_averaged"], "C0-", label="2D, width-averaged")
+    a.plot(x, ds["h_steady_1d"], "k--", lw=1, label="1D steady (Eq. 2.11)")
+    a.axvspan(float(ds.attrs["x_m"]), float(ds.attrs["x_end"]), color="0.92")
+    a.set_xlim(xf[0], xf[-1])
+    a.set_xlabel(r"$x$ ($d$)")
+    a.set_ylabel(r"$\bar h$ ($d$)")
+    a.legend(fontsize=8)
+    axes[0].set_title(f"F0 = {ds.attrs.get('froude_inflow')}, Bc = {ds.attrs.get('bc')}; "
+                      f"1D regime: {ds.attrs.get('steady_regime_1d')}", fontsize=9)
+    _save(fig, path)
+    plt.close(fig)
+
+
+__all__ = ["plot_segregation", "plot_shallow", "plot_shallow2d"]

@@ -136,3 +136,53 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
                                    "supercritical, critical free overfall if subcritical)"})
     return finish(ds, "unsteady width-averaged shallow granular flow through a contraction "
                       "(thesis Eq. 2.2)")
+
+
+def solve_shallow2d_problem(p: ShallowProblem, nx: int, ny: int, t_end: float, *,
+                            K: float = 1.0, cfl: float = 0.4, steady_tol: float = 1e-8,
+                            quiet: bool = True) -> xr.Dataset:
+    """The depth-averaged 2D equations (Eq. 2.1) on the contraction, marched to steady state
+    from the uniform inflow state; its width average beside the 1D profiles (steady ODE,
+    and the 1D unsteady scheme with the same boundaries) for comparison (Sec. 2.3)."""
+    from granular_cg.continuum.shallow2d import solve_shallow2d
+
+    res = solve_shallow2d(p.channel, p.model, p.inflow_depth, p.inflow_velocity, nx, ny,
+                          t_end, K=K, cfl=cfl, steady_tol=steady_tol, quiet=quiet, n_out=1)
+    g = res.grid
+    x = 0.5 * (g.xf[:-1] + g.xf[1:])
+    eta = np.linspace(-1.0, 1.0, ny + 1)
+    eta = 0.5 * (eta[:-1] + eta[1:])
+    h, u, v = res.h[-1], res.u[-1], res.v[-1]
+    F = np.hypot(u, v) / np.sqrt(p.model.gn * h)
+    hb, ub = res.width_average()
+    eq = "h_t + div(h u) = 0, (h u)_t + div(h u u + g_n K h^2 I/2) = g_n h (tan(theta) e_x - mu u/|u|)"
+    two = ("x", "eta")
+    ds = xr.Dataset(
+        {"h": (two, h, {"long_name": "flow depth", "units": "d", "equation": eq}),
+         "u": (two, u, {"long_name": "depth-averaged downslope velocity",
+                        "units": "sqrt(g d)"}),
+         "v": (two, v, {"long_name": "depth-averaged cross-slope velocity",
+                        "units": "sqrt(g d)"}),
+         "froude": (two, F, {"long_name": "Froude number |u|/sqrt(g cos(theta) h)",
+                             "units": "1"}),
+         "h_width_averaged": _var("h", hb, definition="(1/W) int h dy"),
+         "u_width_averaged": _var("u", ub, definition="int h u dy / int h dy")},
+        coords={"x": ("x", x, {"long_name": "downslope position (cell centres)",
+                               "units": "d"}),
+                "eta": ("eta", eta, {"long_name": "mapped cross-slope coordinate 2y/W(x)",
+                                     "units": "1"}),
+                "y": (two, g.yc, {"long_name": "cross-slope position of the cell centroid",
+                                  "units": "d"}),
+                "W": ("x", g.W, {"long_name": "channel width W(x)", "units": "d"})})
+    st = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=4 * nx + 1)
+    ds["h_steady_1d"] = _var("h", np.interp(x, st.x, st.h), equation="Eq. 2.11 (RK4)")
+    ds.attrs.update({**p.attrs(), "method": "2d", "equation": eq + " (thesis Eq. 2.1)",
+                     "scheme": "HLL finite volumes on a mapped quadrilateral grid, MUSCL "
+                               "(minmod), SSP-RK2", "K": K, "cfl": cfl, "nx": nx, "ny": ny,
+                     "steps": res.steps, "t_final": float(res.t[-1]),
+                     "final_residual": res.residual, "steady_regime_1d": st.regime,
+                     "steady_shock_x_1d": st.shock_x,
+                     "boundaries": "inflow h0, u0, v = 0 at x = 0; reflecting walls at "
+                                   "y = +-W(x)/2; free outflow at the exit (as the 1D scheme)"})
+    return finish(ds, "depth-averaged 2D shallow granular flow through a contraction "
+                      "(thesis Eq. 2.1)")
