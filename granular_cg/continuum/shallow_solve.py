@@ -155,7 +155,8 @@ def solve_shallow2d_problem(p: ShallowProblem, nx: int, ny: int, t_end: float, *
     h, u, v = res.h[-1], res.u[-1], res.v[-1]
     F = np.hypot(u, v) / np.sqrt(p.model.gn * h)
     hb, ub = res.width_average()
-    eq = "h_t + div(h u) = 0, (h u)_t + div(h u u + g_n K h^2 I/2) = g_n h (tan(theta) e_x - mu u/|u|)"
+    eq = ("h_t + div(h u) = 0, (h u)_t + div(h u u + g_n K h^2 I/2) = "
+          "g_n h (tan(theta) e_x - mu u/|u|)")
     two = ("x", "eta")
     ds = xr.Dataset(
         {"h": (two, h, {"long_name": "flow depth", "units": "d", "equation": eq}),
