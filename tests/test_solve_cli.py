@@ -112,3 +112,36 @@ def test_bad_friction_file_is_named(tmp_path):
     bad.write_text('{"delta1": 20}')
     r = run("shallow", "--froude", 3, "--bc", 0.5, "--friction", bad, "-o", tmp_path / "o.nc")
     assert r.exit_code == 2 and "f.json" in r.output and "missing keys" in r.output
+
+
+def test_branch_choice_in_the_multiple_state_region(tmp_path):
+    """F0 = 2, Bc = 0.75 lies in the multiple-state region (Fig. 2.7): the smooth branch by
+    default, the steady shock in the contraction with --branch shock, an error where only one
+    state exists; --h-init/--u-init start the unsteady solve (a reservoir at rest)."""
+    import xarray as xr
+
+    out = {}
+    for name, extra in (("smooth", []), ("shock", ["--branch", "shock"])):
+        out[name] = tmp_path / f"{name}.nc"
+        res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "2", "--bc", "0.75",
+                                       "-o", str(out[name]), "-q", *extra])
+        assert res.exit_code == 0, res.output
+    with xr.open_dataset(out["smooth"]) as a, xr.open_dataset(out["shock"]) as b:
+        assert a.attrs["regime"] == "supercritical smooth (i)"
+        assert b.attrs["regime"] == "steady shock in the contraction (iv)"
+        assert b.attrs["x_m"] < b.attrs["shock_x"] < b.attrs["x_end"]
+        assert float(b.h.max()) > float(a.h.max())  # the subcritical branch behind the jump
+    res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "3", "--bc", "0.9",
+                                   "--branch", "shock", "-o", str(tmp_path / "x.nc"), "-q"])
+    assert res.exit_code == 2 and "only the smooth branch exists" in res.output
+    rest = tmp_path / "rest.nc"
+    res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "2", "--bc", "0.75",
+                                   "--unsteady", "--h-init", "2", "--u-init", "0", "--t-end",
+                                   "1", "--frames", "2", "-o", str(rest), "-q"])
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(rest) as ds:
+        assert float(ds.u.isel(t=0).max()) == 0.0 and float(ds.h.isel(t=0).min()) == 2.0
+        assert ds.attrs["initial_state"] == "h = 2.0, u = 0.0"
+    res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "2", "--bc", "0.75",
+                                   "--h-init", "2", "-o", str(tmp_path / "y.nc"), "-q"])
+    assert res.exit_code == 2 and "--unsteady" in res.output

@@ -164,7 +164,16 @@ def _write(ds, output: str, plot: str | None, plotter: str) -> None:
               help="Output points (steady) or cells (--unsteady).")
 @click.option("--steps", type=int, default=4000, show_default=True,
               help="RK4 steps of the steady march.")
+@click.option("--branch", type=click.Choice(["smooth", "shock"]), default="smooth",
+              show_default=True,
+              help="Steady state in the multiple-state region (Fig. 2.7): the smooth "
+              "supercritical flow or the one with a steady shock.")
 @click.option("--unsteady", is_flag=True, help="Solve Eq. 2.2 in time instead.")
+@click.option("--h-init", type=float, default=None,
+              help="--unsteady: uniform initial depth [default: h0/2].")
+@click.option("--u-init", type=float, default=None,
+              help="--unsteady: uniform initial velocity [default: u0/2; 0: a reservoir "
+              "at rest].")
 @click.option("--t-end", type=float, default=None,
               help="End time of --unsteady. [default: 40 passages at the inflow velocity, "
                    "or earlier when steady, see --steady-tol]")
@@ -179,7 +188,8 @@ def _write(ds, output: str, plot: str | None, plotter: str) -> None:
               default="minmod", show_default=True, help="Slope limiter.")
 @opts.outputs("NetCDF file to write.")
 def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, steps,
-            unsteady, t_end, steady_tol, frames, K, cfl, limiter, output, plot, quiet) -> None:
+            branch, unsteady, h_init, u_init, t_end, steady_tol, frames, K, cfl, limiter,
+            output, plot, quiet) -> None:
     """Width-averaged shallow granular flow through a contraction (thesis Ch. 2).
 
     Writes h, u and froude on x (and t with --unsteady), the width W(x), and the regime
@@ -197,7 +207,11 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
         solve_shallow_transient,
     )
 
-    _finite(froude=froude, bc=bc, theta=theta, w0=w0, cfl=cfl)
+    _finite(froude=froude, bc=bc, theta=theta, w0=w0, cfl=cfl, h_init=h_init, u_init=u_init)
+    if h_init is not None and not h_init > 0:
+        raise GranflowError(f"--h-init must be > 0, got {h_init}")
+    if (h_init is not None or u_init is not None) and not unsteady:
+        raise GranflowError("--h-init and --u-init set the initial state of --unsteady")
     check_outputs([output, plot], [friction])
     p = ShallowProblem(froude=froude, bc=bc, model=_model(theta, friction), h0=h0, w0=w0,
                        x_entrance=x_entrance, x_exit=x_exit, radius=radius)
@@ -205,9 +219,10 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
         if t_end is None:
             t_end = 40.0 * float(p.channel.x_end) / max(p.inflow_velocity, 1e-12)
         ds = solve_shallow_transient(p, nx, t_end, frames, K=K, cfl=cfl, limiter=limiter,
-                                     steady_tol=steady_tol, quiet=quiet)
+                                     steady_tol=steady_tol, quiet=quiet, h_init=h_init,
+                                     u_init=u_init)
     else:
-        ds = solve_shallow_steady(p, nx, steps)
+        ds = solve_shallow_steady(p, nx, steps, branch=branch)
     _write(ds, output, plot, "plot_shallow")
 
 

@@ -84,11 +84,14 @@ def _var(name: str, data, dims=("x",), **extra) -> tuple:
     return dims, data, {**meta[name.split("_")[0]], **extra}
 
 
-def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000) -> xr.Dataset:
-    """The steady profile (RK4 of Eq. 2.11, nozzle control, steady shocks)."""
+def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000,
+                         branch: str = "smooth") -> xr.Dataset:
+    """The steady profile (RK4 of Eq. 2.11, nozzle control, steady shocks); ``branch``
+    chooses the state in the multiple-state region (smooth or shock)."""
     if nx < 2 or steps < 16:
         raise GranflowError(f"need --nx >= 2 and --steps >= 16, got {nx}, {steps}")
-    sol = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, n=steps)
+    sol = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, n=steps,
+                          branch=branch)
     eq = "RK4 march of dF/dx (thesis Eq. 2.11, A.25), h = (Q/(W F sqrt(g_n)))^(2/3) (Eq. 2.10)"
     ds = xr.Dataset({"h": _var("h", sol.h, equation=eq), "u": _var("u", sol.u, equation=eq),
                      "froude": _var("froude", sol.F, equation=eq)},
@@ -104,12 +107,16 @@ def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000) ->
 
 def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: int, *,
                             K: float = 1.0, cfl: float = 0.45, limiter: str = "minmod",
-                            steady_tol: float = 0.0, quiet: bool = True) -> xr.Dataset:
-    """The unsteady problem (Eq. 2.2) from half the inflow depth and velocity; the steady
-    ODE profile is added as h_steady/froude_steady for comparison."""
+                            steady_tol: float = 0.0, quiet: bool = True,
+                            h_init: float | None = None, u_init: float | None = None
+                            ) -> xr.Dataset:
+    """The unsteady problem (Eq. 2.2) from a uniform initial state (default half the inflow
+    depth and velocity; ``h_init``/``u_init`` set it, e.g. a reservoir at rest with
+    ``u_init=0``); the steady ODE profile is added as h_steady/froude_steady."""
     res = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, nx,
                                  t_end, K=K, n_out=frames, cfl=cfl, limiter=limiter,
-                                 steady_tol=steady_tol, quiet=quiet)
+                                 steady_tol=steady_tol, quiet=quiet, h_init=h_init,
+                                 u_init=u_init)
     F = froude(res.h, res.u, p.model.gn)
     eq = "(hW)_t + (huW)_x = 0, (huW)_t + (hu^2W)_x + g_n K W (h^2)_x/2 = g_n h W (tan theta - mu)"
     ds = xr.Dataset({"h": _var("h", res.h, ("t", "x"), equation=eq),
@@ -129,6 +136,8 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
                                    equation="Eq. 2.11 (RK4)")
         ds.attrs.update({"steady_regime": st.regime, "steady_shock_x": st.shock_x})
     ds.attrs.update({**p.attrs(), "method": "unsteady", "equation": eq + " (thesis Eq. 2.2)",
+                     "initial_state": (f"h = {h_init if h_init is not None else 'h0/2'}, "
+                                       f"u = {u_init if u_init is not None else 'u0/2'}"),
                      "scheme": "well-balanced HLL finite volumes, MUSCL, SSP-RK2",
                      "K": K, "cfl": cfl, "limiter": limiter, "steps": res.steps,
                      "final_residual": res.residual,

@@ -406,7 +406,7 @@ def _nozzle_profile(Q: float, ch: Channel, model: ShallowModel, x: np.ndarray, n
 
 
 def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, nx: int = 501,
-                    n: int = 4000) -> SteadySolution:
+                    n: int = 4000, branch: str = "smooth") -> SteadySolution:
     """The steady flow entering at x = 0 with Froude number F0 and depth h0 (Sec. 2.2.2-2.2.3):
 
     - smooth (supercritical or subcritical) when the downstream RK4 march from the inflow
@@ -418,7 +418,13 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
       conjugate depth of the supercritical branch meets the nozzle-controlled subcritical
       branch of the same mass flux; without such a point the shock travels upstream (no
       steady state in the channel) and the nozzle-controlled flow it leaves is returned.
+
+    ``branch="shock"`` picks the other state of the multiple-state region (Fig. 2.7 (iii),
+    (iv)): for supercritical inflow whose smooth march does not choke, the steady shock
+    solution of the same mass flux where one exists (GranflowError where none does).
     """
+    if branch not in ("smooth", "shock"):
+        raise GranflowError(f"branch must be smooth or shock, got {branch!r}")
     if not F0 > 0 or not h0 > 0:
         raise GranflowError(f"inflow Froude number and depth must be > 0, got F0={F0}, h0={h0}")
     if not np.ndim(ch.Bc) == 0:
@@ -431,7 +437,11 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
                  n=n)
     shock_x = float("nan")
     info: dict = {}
-    if not bool(down.choked):
+    if branch == "shock" and F0 <= 1:
+        raise GranflowError("--branch shock needs supercritical inflow (F0 > 1): a shock "
+                            "stands where supercritical flow meets the nozzle's subcritical "
+                            "branch")
+    if not bool(down.choked) and branch == "smooth":
         F = _sample(down.x.ravel(), down.F.ravel(), x)
         regime = "supercritical smooth (i)" if F0 > 1 else "subcritical smooth (ii)"
     elif F0 < 1:
@@ -455,9 +465,14 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
             F = np.where(x < shock_x, F_sup, F_sub)
             regime = ("steady shock in the contraction (iv)" if shock_x >= ch.x_m
                       else "steady shock upstream of the contraction (iii)")
+        elif branch == "shock" and not bool(down.choked):
+            raise GranflowError(f"no steady shock state at F0 = {F0}, Bc = "
+                                f"{float(np.asarray(ch.Bc))}: only the smooth branch exists")
         else:
             F = F_sub
             regime = "upstream-moving shock (iii): no steady shock in the channel"
+        if branch == "shock":
+            info["branch"] = "shock (the multiple-state region's other state)"
     h = depth(F, W, Q, model.gn)
     u = F * np.sqrt(model.gn * h)
     return SteadySolution(x=x, W=W, h=h, u=u, F=F, Q=Q, regime=regime, shock_x=shock_x,
