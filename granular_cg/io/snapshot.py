@@ -33,6 +33,10 @@ class Contacts:
         return int(self.id1.shape[0])
 
 
+#: atom type of the virtual particles that stand for walls (see granular_cg.io.walls)
+WALL_TYPE = -1
+
+
 @dataclass
 class Snapshot:
     """Particles of one snapshot (arrays of equal length N) and their contacts."""
@@ -90,4 +94,6 @@ class TypeMap:
             lut[list(ts)] = k
         if self.boundary:
             lut[list(self.boundary)] = -1
-        return lut[types]
+        out = lut[np.clip(types, 0, None)]
+        out[types == WALL_TYPE] = -1  # the contact points of wall contacts: boundary
+        return out

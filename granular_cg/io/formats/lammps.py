@@ -24,7 +24,7 @@ from granular_cg.io.contacts import (
     parse_contact_columns,
     read_contacts,
 )
-from granular_cg.io.formats import DumpFormat, OpenRequest
+from granular_cg.io.formats import DumpFormat, OpenRequest, ReaderOption
 from granular_cg.io.lammps_dump import (
     BlockReader,
     Header,
@@ -35,6 +35,7 @@ from granular_cg.io.lammps_dump import (
 )
 from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths
+from granular_cg.io.walls import wall_columns, with_walls
 
 POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
 VELOCITY = ("vx", "vy", "vz")
@@ -52,9 +53,10 @@ class LammpsDumpSource(SnapshotSource):
     format = "lammps"
 
     def __init__(self, refs: list[SnapshotRef], *, layout: ContactLayout | None = None,
-                 **kwargs) -> None:
+                 wall_fixes: tuple[str, ...] = (), **kwargs) -> None:
         super().__init__(refs, **kwargs)
         self.layout = layout
+        self.wall_fixes = tuple(wall_fixes)
         self._diameter = mf.per_type_property(self.manifest, "diameter")
         self._density = mf.per_type_property(self.manifest, "density")
         self._particles = BlockReader()
@@ -63,13 +65,17 @@ class LammpsDumpSource(SnapshotSource):
     def read(self, ref: SnapshotRef) -> Snapshot:
         block = self._particles.read(ref.path, ref.offset, ref.end)
         header = parse_header(block, path=ref.path, index=ref.index)
-        snap = self._snapshot(block, header, ref)
+        snap, walls = self._snapshot(block, header, ref)
         self.check_types(snap)
         if ref.contacts_path is not None:
             snap.contacts = self._read_contacts(ref, snap)
+        if walls:
+            snap = with_walls(snap, walls, path=ref.path,
+                              where=f"snapshot {ref.index} (timestep {header.timestep})")
         return snap
 
-    def _snapshot(self, block: bytes, header: Header, ref: SnapshotRef) -> Snapshot:
+    def _snapshot(self, block: bytes, header: Header, ref: SnapshotRef
+                  ) -> tuple[Snapshot, list[np.ndarray]]:
         where = f"snapshot {ref.index} (timestep {header.timestep})"
         cols = header.columns
         pos = next((s for s in POSITION_SETS if set(s) <= set(cols)), None)
@@ -83,6 +89,8 @@ class LammpsDumpSource(SnapshotSource):
         massc = "mass" if "mass" in cols else "density" if "density" in cols else None
         if massc is None and not self._density:
             missing.append("mass or density (or per-type densities in the manifest)")
+        wall_names = [c for fix in self.wall_fixes for c in wall_columns(fix)]
+        missing += [c for c in wall_names if c not in cols]
         if missing:
             raise InputError(f"missing column(s) {', '.join(missing)} in 'ITEM: ATOMS "
                              f"{' '.join(cols)}'", path=ref.path, where=where)
@@ -91,8 +99,12 @@ class LammpsDumpSource(SnapshotSource):
             names.append(size)
         if massc:
             names.append(massc)
+        first_wall = len(names)
+        names += wall_names
         table = parse_table(block, header, {n: k for k, n in enumerate(names)},
                             path=ref.path, index=ref.index)
+        walls = [table[:, first_wall + 7 * k: first_wall + 7 * (k + 1)]
+                 for k in range(len(self.wall_fixes))]
         ids = _integer_column(table[:, 0], "id", ref.path, where)
         types = _integer_column(table[:, 1], "type", ref.path, where)
         x = table[:, 2:5].copy()
@@ -119,7 +131,7 @@ class LammpsDumpSource(SnapshotSource):
         return Snapshot(timestep=header.timestep, time=_time(header, ref), box_lo=header.box_lo,
                         box_hi=header.box_hi, periodic=header.periodic, ids=ids, types=types,
                         x=x, v=v, radius=radius, mass=mass, contacts=None, source=ref.path,
-                        index=ref.index)
+                        index=ref.index), walls
 
     @staticmethod
     def _per_type(table: dict[int, float], types: np.ndarray, what: str, path: str,
@@ -289,8 +301,11 @@ def can_open(path: str) -> bool:
         return False
 
 
-def open_lammps(request: OpenRequest) -> LammpsDumpSource:
-    """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md)."""
+def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None = None
+                ) -> LammpsDumpSource:
+    """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md); ``wall_fix``
+    names the ``fix wall/gran ... contacts`` whose per-atom columns hold wall contacts
+    (default: the manifest's ``dumps.wall_fixes``)."""
     files, man, man_path = request.files, request.manifest, request.manifest_path
     dt = request.dt if request.dt is not None else mf.manifest_dt(man)
     refs, has_time = _index_particles(files, dt)
@@ -306,10 +321,22 @@ def open_lammps(request: OpenRequest) -> LammpsDumpSource:
                             require=request.require_contacts)
     spec = (request.contact_columns if request.contact_columns is not None
             else mf.manifest_contact_columns(man))
+    fixes = _wall_fixes(wall_fix, man)
     source = LammpsDumpSource(refs, layout=parse_contact_columns(spec), manifest=man,
-                              manifest_path=man_path, inputs=files, contact_inputs=cfiles)
+                              manifest_path=man_path, inputs=files, contact_inputs=cfiles,
+                              wall_fixes=fixes)
     source.time_source = _time_source(has_time, dt)
     return source.with_type_map(_type_map(source, request))
+
+
+def _wall_fixes(given: tuple[str, ...] | str | None, man: dict | None) -> tuple[str, ...]:
+    """Fix IDs of wall contacts: the option (comma-separated or repeated), else the
+    manifest's ``dumps.wall_fixes``, else none; 'none' switches the manifest's off."""
+    if given is None:
+        return tuple((man or {}).get("dumps", {}).get("wall_fixes") or ())
+    names = [given] if isinstance(given, str) else list(given)
+    out = tuple(n.strip() for item in names for n in item.split(",") if n.strip())
+    return () if out == ("none",) else out
 
 
 def _time_source(has_time: bool, dt: float | None) -> str:
@@ -339,5 +366,11 @@ FORMAT = DumpFormat(
     summary="LAMMPS/LIGGGHTS text dumps (plain or .gz) with dump-local contact dumps",
     can_open=can_open,
     open=open_lammps,
+    options=(
+        ReaderOption("wall_fix", "LAMMPS: ID(s) of 'fix wall/gran ... contacts' whose per-atom "
+                     "columns f_ID[1..7] are dumped: wall contacts enter the boundary traction "
+                     "and the stress (default: the manifest's; 'none': ignore them).",
+                     metavar="ID[,ID...]|none"),
+    ),
     priority=10,
 )
