@@ -194,6 +194,8 @@ def test_every_file_of_a_tiny_chain_passes_cfchecker(tmp_path):
         "series": ["coarse-grain", dumps, "--dt", "0.001", "--boundary-types", "none", "-q"],
         "steady": ["coarse-grain", dumps, *CG],
         "wscan": ["coarse-grain", dumps, *CG, "--w", "0.3,0.6"],
+        "si": ["coarse-grain", dumps, *CG, "--units", "si", "--diameter", "0.002",
+               "--particle-density", "2500"],
         "seg": ["solve", "segregation", "--nx", "20", "--nz", "10", "-q"],
         "segt": ["solve", "segregation", "--nx", "12", "--nz", "8", "--unsteady", "--t-end",
                  "0.2", "-q"],
@@ -217,3 +219,31 @@ def test_every_file_of_a_tiny_chain_passes_cfchecker(tmp_path):
     with xr.open_dataset(tmp_path / "steady.nc") as ds:  # labels read back as strings
         assert list(ds.species.values) == ["bulk", "1", "2"]
         assert ds.stress.sel(species="bulk", i="z", j="z").size > 0
+
+
+def test_si_output_scales_every_variable_by_its_reduced_unit(tmp_path):
+    """--units si: d = D, m = RHO (pi/6) D^3, t = sqrt(D/G); density, velocity and stress
+    scale by m d^-3, d t^-1 and m d^-1 t^-2, units become UDUNITS SI strings."""
+    from test_cli_manners import CG, write_run
+
+    run = write_run(tmp_path / "run", 3)
+    dumps = str(run[0].parent / "dump.*")
+    red, si = tmp_path / "red.nc", tmp_path / "si.nc"
+    assert CliRunner().invoke(cli, ["coarse-grain", dumps, *CG, "-o", str(red)]).exit_code == 0
+    res = CliRunner().invoke(cli, ["coarse-grain", dumps, *CG, "-o", str(si), "--units", "si",
+                                   "--diameter", "0.003", "--particle-density", "2500",
+                                   "--g-si", "9.81"])
+    assert res.exit_code == 0, res.output
+    M, L, T = 2500 * math.pi / 6 * 0.003 ** 3, 0.003, math.sqrt(0.003 / 9.81)
+    with xr.open_dataset(red) as a, xr.open_dataset(si) as b:
+        for name, factor, units in (("density", M / L ** 3, "kg m-3"),
+                                    ("velocity", L / T, "m s-1"),
+                                    ("stress", M / (L * T * T), "kg m-1 s-2"),
+                                    ("z", L, "m")):
+            np.testing.assert_allclose(b[name].values, a[name].values * factor, rtol=1e-12)
+            assert b[name].attrs["units"] == units
+        assert b.attrs["units_system"] == "SI" and b.attrs["si_diameter"] == 0.003
+        assert b.volume_fraction.attrs.get("units", "1") == "1"
+    res = CliRunner().invoke(cli, ["coarse-grain", dumps, *CG, "-o", str(tmp_path / "x.nc"),
+                                   "--units", "si", "--diameter", "0.003"])
+    assert res.exit_code == 2 and "--particle-density" in res.output

@@ -367,17 +367,21 @@ def coarse_grain(source: Any, cg: CoarseGrain, *, jobs: int = 1,
 def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike, *,
                            jobs: int = 1, progress: Callable[[int], None] | None = None,
                            attrs: dict[str, Any] | None = None,
-                           mapper: Mapper | None = None) -> dict[str, Any]:
-    """Coarse-grain into a NetCDF file, frame by frame (memory bounded); returns a summary."""
+                           mapper: Mapper | None = None, si: Any = None) -> dict[str, Any]:
+    """Coarse-grain into a NetCDF file, frame by frame (memory bounded); returns a summary.
+    ``si`` (:class:`~granular_cg.io.units.SIScales`) writes SI units instead of reduced."""
     from granular_cg.io.output import FrameWriter
+    from granular_cg.io.units import frame_to_si
 
     p = plan(source, cg)
     with FrameWriter(path) as writer:
         for k, sums in iter_frames(p, source, jobs=jobs, mapper=mapper, progress=progress):
             frame = p.frame(sums).expand("time", float(p.frames[k]))
             if k == 0:
-                writer.start(finish(frame, p, source, attrs), len(p.frames))
-            writer.write(k, frame)
+                first = finish(frame, p, source, attrs)
+                writer.start(frame_to_si(first, si) if si is not None else first,
+                             len(p.frames))
+            writer.write(k, frame_to_si(frame, si) if si is not None else frame)
     return {"n_frames": len(p.frames), "n_snapshots_used": len(p.refs),
             "stattype": p.setup.grid.stattype, "kernel": cg.kernel.name,
             "w": [k.w for k in cg.kernels] if cg.widths else cg.kernel.w,

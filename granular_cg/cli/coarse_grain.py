@@ -85,6 +85,16 @@ def _range(name: str):
               help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
 @click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
               help="Gravity vector for the body force (default: from the manifest).")
+@click.option("--units", "units_system", type=click.Choice(["reduced", "si"]),
+              default="reduced",
+              help="reduced: the run's units (d, m, t = sqrt(d/g)); si: SI with --diameter, "
+              "--particle-density and --g-si.")
+@click.option("--diameter", "si_diameter", type=float, default=None, metavar="METRES",
+              help="--units si: the mean grain diameter in metres.")
+@click.option("--particle-density", "si_density", type=float, default=None,
+              metavar="KG_PER_M3", help="--units si: the mean intrinsic density (kg m-3).")
+@click.option("--g-si", "si_gravity", type=float, default=9.81, show_default=True,
+              help="--units si: gravity in m s-2.")
 @click.option("--dimension", type=click.Choice(["auto", "2", "3"]), default="auto",
               help="2 for a 2D run (discs in the x-y plane: area fractions, fields per unit "
               "area); auto: the manifest, else a LAMMPS input or log beside the dumps "
@@ -100,8 +110,8 @@ def _range(name: str):
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 field_list, gravity, dimension, jobs, dask_address, plot_path, as_json,
-                 quiet, **reader_opts):
+                 field_list, gravity, units_system, si_diameter, si_density, si_gravity,
+                 dimension, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -124,8 +134,17 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     from granular_cg.cg.engine import environment_jobs
     from granular_cg.io.dimension import detect_dimension
     from granular_cg.io.stream import open_source
+    from granular_cg.io.units import SIScales
     from granular_cg.progress import progress_bar
 
+    si = None
+    if units_system == "si":
+        if si_diameter is None or si_density is None:
+            raise GranflowError("--units si needs --diameter (m) and --particle-density "
+                                "(kg m-3)")
+        si = SIScales(si_diameter, si_density, si_gravity)
+    elif si_diameter is not None or si_density is not None:
+        raise GranflowError("--diameter and --particle-density apply to --units si")
     started = _time.perf_counter()
     files = expand_cli_paths(paths)
     source = open_source(files, contacts=None if contacts == "none" else contacts,
@@ -159,7 +178,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
             summary = run(source, cg, output, jobs=jobs, progress=bar.update,
-                          attrs=attrs, mapper=mapper)
+                          attrs=attrs, mapper=mapper, si=si)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     finally:
