@@ -39,10 +39,47 @@ def open_fields(path: str | os.PathLike, *, need: tuple[str, ...] = ()) -> xr.Da
     except NETCDF_ERRORS as exc:
         raise InputError(f"cannot read as NetCDF fields ({netcdf_problem(exc)})",
                          path=path) from None
+    ds = to_flow_frame(ds)
     check_fields(ds, source=path, need=need)
     ds = depth_profile(ds)
     ds.attrs["source"] = path
     return ds
+
+
+def flow_axes(ds: xr.Dataset) -> tuple[str, str]:
+    """(downslope, normal) axes of the fields from their gravity vector (x, z by default)."""
+    from granular_cg.cg.plot import flow_frame
+
+    return flow_frame(ds)
+
+
+def to_flow_frame(ds: xr.Dataset) -> xr.Dataset:
+    """The fields relabelled into granflow's chute frame (x downslope, z normal) when their
+    gravity vector says the run used another (a y-normal 2D chute: y -> z, z -> y):
+    dimensions, coordinates, the component labels i, j and the gravity vector follow."""
+    down, normal = flow_axes(ds)
+    if (down, normal) == ("x", "z"):
+        return ds
+    other = next(a for a in "xyz" if a not in (down, normal))
+    new = {down: "x", other: "y", normal: "z"}
+    tmp = {a: f"_{a}" for a in "xyz" if a in ds.dims or a in ds.coords}
+    out = ds.rename({a: t for a, t in tmp.items()})
+    out = out.rename({t: new[a] for a, t in tmp.items()})
+    for c in ("i", "j"):
+        if c in out.coords:
+            out = out.assign_coords({c: [new[str(v)] for v in out[c].values]})
+    g = out.attrs.get("gravity")
+    if g is not None and not isinstance(g, str) and len(np.asarray(g).ravel()) == 3:
+        g = np.asarray(g, float).ravel()
+        out.attrs["gravity"] = [float(g["xyz".index(a)]) for a in (down, other, normal)]
+    st = str(out.attrs.get("stattype", ""))
+    if st and st.upper() != "O":
+        out.attrs["stattype"] = "".join(sorted((new[c.lower()] for c in st), key="xyz".index)
+                                        ).upper()
+    out.attrs["flow_frame"] = (f"relabelled to the chute frame: {down} -> x (downslope), "
+                               f"{other} -> y, {normal} -> z (normal), from the gravity vector")
+    out.attrs["normal_axis"] = normal
+    return out
 
 
 #: what reading a damaged NetCDF file raises (netCDF4/HDF5 report some damage only when the

@@ -97,10 +97,12 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
 def com_from_dumps(pattern: str, manifest: str | None = "auto",
                    fallback: TypeMap | None = None, z_origin: float = 0.0,
                    progress: Progress | None = None, *, species_types: str | None = None,
-                   boundary_types: str | None = None, dt: float | None = None) -> xr.Dataset:
-    """Centre-of-mass series of the particle dumps matching ``pattern`` (streamed, one
-    snapshot in memory at a time; contacts are not read). ``fallback`` is the type map to
-    use where neither the options nor the dumps' own manifest tell one."""
+                   boundary_types: str | None = None, dt: float | None = None,
+                   axis: int = 2) -> xr.Dataset:
+    """Centre-of-mass series along the normal ``axis`` (2: z) of the particle dumps matching
+    ``pattern`` (streamed, one snapshot in memory at a time; contacts are not read).
+    ``fallback`` is the type map to use where neither the options nor the dumps' own
+    manifest tell one."""
     from granular_cg.closures.segregation_fit import com_series
     from granular_cg.io.stream import open_source
 
@@ -119,7 +121,7 @@ def com_from_dumps(pattern: str, manifest: str | None = "auto",
                 progress(1)
             yield snap
 
-    return com_series(snaps(), tm, z_origin=z_origin)
+    return com_series(snaps(), tm, z_origin=z_origin, axis=axis)
 
 
 @dataclass
@@ -158,9 +160,10 @@ def segregation_from_files(fields: str, *, tmin: float | None = None,
     series = None
     if dumps:
         fallback = mf.resolve_type_map(ds_manifest(ds) or None)
+        axis = "xyz".index(str(ds.attrs.get("normal_axis", "z")))
         series = com_from_dumps(dumps, manifest, fallback, z_base, progress,
                                 species_types=species_types, boundary_types=boundary_types,
-                                dt=dt)
+                                dt=dt, axis=axis)
         report.update(com_report(series, labels, tmin, tmax))
         series.attrs.update({"source": dumps, **provenance()})
     return SegregationResult(report, prof, series)

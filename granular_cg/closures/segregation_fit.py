@@ -109,16 +109,17 @@ def fit_stress_fractions(profile: xr.Dataset, part: str, **kw: float) -> dict[st
             for lab in species_labels(profile)}
 
 
-def centres_of_mass(snap: Snapshot, type_map: TypeMap, z_origin: float = 0.0
-                    ) -> dict[str, float]:
-    """Mass-weighted vertical centre of mass of each species and of the bulk (above z_origin)."""
+def centres_of_mass(snap: Snapshot, type_map: TypeMap, z_origin: float = 0.0,
+                    axis: int = 2) -> dict[str, float]:
+    """Mass-weighted centre of mass along the normal ``axis`` (2: z) of each species and of
+    the bulk (above z_origin)."""
     idx = type_map.species_index(np.asarray(snap.types))
     if np.any(idx == -2):
         bad = sorted(set(np.asarray(snap.types)[idx == -2].tolist()))
         raise InputError(f"atom types {bad} are neither a species nor the boundary of the "
                          f"type map {type_map.species} / boundary {type_map.boundary}",
                          path=snap.source or None, where=snap.where())
-    z = np.asarray(snap.x, float)[:, 2] - z_origin
+    z = np.asarray(snap.x, float)[:, axis] - z_origin
     m = np.asarray(snap.mass, float)
     out: dict[str, float] = {}
     flowing = idx >= 0
@@ -134,7 +135,7 @@ def centres_of_mass(snap: Snapshot, type_map: TypeMap, z_origin: float = 0.0
 
 
 def com_series(snapshots: Iterable[Snapshot], type_map: TypeMap | None = None, *,
-               z_origin: float = 0.0) -> xr.Dataset:
+               z_origin: float = 0.0, axis: int = 2) -> xr.Dataset:
     """Centre-of-mass time series ``com(time, species)`` of every species and the bulk.
 
     ``type_map`` defaults to each snapshot's ``type_map`` attribute (readers attach one).
@@ -146,7 +147,7 @@ def com_series(snapshots: Iterable[Snapshot], type_map: TypeMap | None = None, *
         if tm is None:
             raise InputError("no type map: which atom types are which species is unknown "
                              "(give a manifest)", path=snap.source or None, where=snap.where())
-        com = centres_of_mass(snap, tm, z_origin)
+        com = centres_of_mass(snap, tm, z_origin, axis)
         labels = labels or ["bulk", *tm.labels]
         rows.append([com[k] for k in labels])
         times.append(float(snap.time))
