@@ -24,7 +24,9 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
            tmax: float | None = None, wt: float | Sequence[float] | None = None,
            t_out: float | None = None,
            time_kernel: str = "heaviside", gravity: Sequence[float] | None = None,
-           fields: Sequence[str] | None = None, dimension: int = 3) -> CoarseGrain:
+           fields: Sequence[str] | None = None, dimension: int = 3,
+           phase_period: float | None = None, phase_bins: int = 10,
+           phase_origin: float = 0.0) -> CoarseGrain:
     """The engine's configuration from the options of ``granflow coarse-grain``.
 
     ``w`` is one width or several (a width scan in one pass, Sec. 3.3.2); without ``w`` and
@@ -53,10 +55,17 @@ def config(*, kernel: str = "lucy", w: float | Sequence[float] | None = None,
     kern = Kernel.make(kernel, w=first, cutoff=cutoff)
     if dimension not in (2, 3):
         raise ValueError(f"dimension must be 2 or 3, got {dimension}")
+    if phase_period is not None:
+        if wt is not None or t_out is not None:
+            raise ValueError("phase-resolved averages (--phase-period) and time windows "
+                             "(--wt, --t-out) exclude each other")
+        time = TimeSpec.phase(phase_period, phase_bins, phase_origin, tmin, tmax)
+    else:
+        time = TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel)
     return CoarseGrain(kern, stattype.upper(), n=n, counts=counts, ranges=ranges,
                        dimension=dimension, layout=LAYOUT_2D if dimension == 2 else LAYOUT,
                        values=values, averaging=averaging, gravity=gravity,
-                       time=TimeSpec.from_options(tmin, tmax, wt, t_out, time_kernel),
+                       time=time,
                        widths=widths if len(widths) > 1 else None,
                        fields=list(fields) if fields is not None else None)
 

@@ -117,6 +117,10 @@ class CoarseGrain:
             "tmin": "none" if self.time.tmin is None else self.time.tmin,
             "tmax": "none" if self.time.tmax is None else self.time.tmax,
             "gravity": list(self.gravity) if self.gravity is not None else "unknown",
+            **({"phase_period": self.time.phase_period, "phase_bins": self.time.phase_bins,
+                "phase_origin": self.time.phase_origin,
+                "time_meaning": "time within one period of the drive at the centre of the "
+                                "frame's phase bin"} if self.time.mode == "phase" else {}),
         }
 
 

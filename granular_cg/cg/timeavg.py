@@ -27,7 +27,7 @@ _EPS = 1e-9
 class TimeSpec:
     """How snapshots become frames."""
 
-    mode: str = "each"  # "each" | "window" | "moving"
+    mode: str = "each"  # "each" | "window" | "moving" | "phase"
     tmin: float | None = None
     tmax: float | None = None
     wt: float | None = None
@@ -36,6 +36,25 @@ class TimeSpec:
     #: several half-widths in one pass (the w_t plateau of Fig. 3.6): frames at the times
     #: whose windows are full for the widest, one set of sums per half-width; wt is the widest
     wt_scan: tuple[float, ...] | None = None
+    #: phase-resolved averages of a periodic drive (a vibrated bed, Sec. 6.3.1): the period,
+    #: the number of phase bins and the time of phase zero
+    phase_period: float | None = None
+    phase_bins: int = 10
+    phase_origin: float = 0.0
+
+    @classmethod
+    def phase(cls, period: float, bins: int, origin: float = 0.0, tmin: float | None = None,
+              tmax: float | None = None) -> TimeSpec:
+        """Snapshots binned by the phase ((t - origin)/period mod 1) of a periodic drive;
+        one frame per bin, at the bin's centre time within one period."""
+        if not (math.isfinite(period) and period > 0):
+            raise ValueError(f"--phase-period must be positive, got {period}")
+        if bins < 1:
+            raise ValueError(f"--phase-bins must be at least 1, got {bins}")
+        if not math.isfinite(origin):
+            raise ValueError(f"--phase-origin must be finite, got {origin}")
+        return cls("phase", tmin, tmax, phase_period=float(period), phase_bins=int(bins),
+                   phase_origin=float(origin))
 
     @classmethod
     def from_options(cls, tmin: float | None, tmax: float | None,
@@ -71,6 +90,10 @@ class TimeSpec:
         return cls("each")
 
     def describe(self) -> str:
+        if self.mode == "phase":
+            return (f"phase-resolved: snapshots in {self.tmin} <= t <= {self.tmax} binned by "
+                    f"the phase (t - {self.phase_origin})/{self.phase_period} mod 1 into "
+                    f"{self.phase_bins} bins; frame time = the bin's centre within one period")
         if self.mode == "each":
             return "none: one frame per snapshot"
         if self.mode == "window":
@@ -103,6 +126,10 @@ def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
         return np.empty(0)
     if spec.mode == "each":
         return np.asarray(times, float)
+    if spec.mode == "phase":
+        bins = _phase_bins(spec, times)
+        used = np.unique(bins[bins >= 0])
+        return (used + 0.5) / spec.phase_bins * spec.phase_period
     if spec.mode == "window":
         sel = _in_window(spec, times)
         return np.array([times[sel].mean()]) if sel.any() else np.empty(0)
@@ -114,6 +141,13 @@ def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
     else:
         out = np.arange(lo, hi + _EPS, spec.t_out)
     return np.asarray(out, float)
+
+
+def _phase_bins(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
+    """The phase bin of every snapshot (-1: outside the time window)."""
+    phase = np.mod((np.asarray(times, float) - spec.phase_origin) / spec.phase_period, 1.0)
+    k = np.minimum((phase * spec.phase_bins).astype(np.int64), spec.phase_bins - 1)
+    return np.where(_in_window(spec, times), k, -1)
 
 
 def _in_window(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
@@ -149,6 +183,14 @@ def _one_weight_matrix(spec: TimeSpec, times: np.ndarray,
     n = len(times)
     if spec.mode == "each":
         return sparse.identity(n, format="csc")
+    if spec.mode == "phase":
+        bins = _phase_bins(spec, times)
+        used = np.unique(bins[bins >= 0])
+        row_of = {int(b): r for r, b in enumerate(used)}
+        cols = np.flatnonzero(bins >= 0)
+        rows = np.array([row_of[int(bins[c])] for c in cols], dtype=np.int64)
+        counts = np.bincount(rows, minlength=len(used)).astype(float)
+        return sparse.csc_matrix((1.0 / counts[rows], (rows, cols)), shape=(len(used), n))
     if spec.mode == "window":
         cols = np.flatnonzero(_in_window(spec, times))
         rows = np.zeros(len(cols), dtype=np.int64)

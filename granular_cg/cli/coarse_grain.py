@@ -81,6 +81,14 @@ def _range(name: str):
               help="With --wt: frame spacing (default: every snapshot time).")
 @click.option("--time-kernel", type=click.Choice(["heaviside", "lucy", "gauss"]),
               default="heaviside", help="Temporal kernel for --wt.")
+@click.option("--phase-period", type=float, default=None, metavar="T",
+              help="Phase-resolved averages of a periodic drive (a vibrated bed): snapshots "
+              "binned by the phase (t - origin)/T mod 1, one frame per bin (default T: the "
+              "manifest's drive period).")
+@click.option("--phase-bins", type=int, default=10, show_default=True,
+              help="With --phase-period: the number of phase bins.")
+@click.option("--phase-origin", type=float, default=0.0, show_default=True,
+              help="With --phase-period: the time of phase zero.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
               help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
 @click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
@@ -110,8 +118,8 @@ def _range(name: str):
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 field_list, gravity, units_system, si_diameter, si_density, si_gravity,
-                 dimension, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
+                 phase_period, phase_bins, phase_origin, field_list, gravity, units_system,
+                 si_diameter, si_density, si_gravity, dimension, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -161,7 +169,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                     wt=(_widths(wt, "--wt") or None) if wt is not None else None,
                     t_out=t_out, time_kernel=time_kernel, gravity=gravity,
                     fields=[f.strip() for f in field_list.split(",")] if field_list else None,
-                    dimension=dim)
+                    dimension=dim, phase_period=_phase_period(phase_period, source),
+                    phase_bins=phase_bins, phase_origin=phase_origin)
         jobs = environment_jobs(jobs)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
@@ -195,6 +204,14 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+def _phase_period(given: float | None, source) -> float | None:
+    """--phase-period, else the drive period a manifest records (run-vibrated), else None."""
+    if given is not None:
+        return given
+    drive = (getattr(source, "manifest", None) or {}).get("drive") or {}
+    return None if drive.get("period") is None else float(drive["period"])
 
 
 def _widths(text: str | None, flag: str = "--w") -> list[float]:
