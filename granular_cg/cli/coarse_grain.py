@@ -119,7 +119,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
                  phase_period, phase_bins, phase_origin, field_list, gravity, units_system,
-                 si_diameter, si_density, si_gravity, dimension, jobs, dask_address, plot_path, as_json, quiet, **reader_opts):
+                 si_diameter, si_density, si_gravity, dimension, jobs, dask_address,
+                 plot_path, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
