@@ -182,12 +182,7 @@ def force_warning(snap: Snapshot) -> str | None:
     c = snap.contacts
     if c is None or len(c) < 10:
         return None
-    i, j = index_of(snap, c.id1), index_of(snap, c.id2)
-    box = np.asarray(snap.box_length, dtype=np.float64)
-    _, _, nrm, _, _, bad = contact_geometry(np.ascontiguousarray(snap.x, np.float64),
-                                            np.ascontiguousarray(snap.radius, np.float64),
-                                            i.astype(np.int64), j.astype(np.int64), box,
-                                            np.array(snap.periodic))
+    _, _, _, nrm, bad = contact_frames(snap)
     f = np.asarray(c.force, dtype=np.float64)
     mag = np.linalg.norm(f, axis=1)
     use = mag > 0
@@ -205,6 +200,18 @@ def force_warning(snap: Snapshot) -> str | None:
                 "only): the normal force is missing from the map (--contact-columns "
                 "'...,fn=fx:fy:fz,ft=p1:p2:p3'); the contact stress would be far too small")
     return None
+
+
+def contact_frames(snap: Snapshot) -> tuple[np.ndarray, ...]:
+    """(i, j, xj, n, bad) of every contact of ``snap``: particle positions, the nearest image
+    of j, the unit normal from j to i, and the first coincident pair (-1: none)."""
+    c = snap.contacts
+    i, j = index_of(snap, c.id1).astype(np.int64), index_of(snap, c.id2).astype(np.int64)
+    xj, _, nrm, _, _, bad = contact_geometry(np.ascontiguousarray(snap.x, np.float64),
+                                             np.ascontiguousarray(snap.radius, np.float64),
+                                             i, j, np.asarray(snap.box_length, np.float64),
+                                             np.array(snap.periodic))
+    return i, j, xj, nrm, bad
 
 
 def index_of(snap: Snapshot, ids: np.ndarray) -> np.ndarray:

@@ -226,9 +226,12 @@ def _slot(c: int, k_hi: int, E: int, n: int, per: bool) -> int:
 
 
 @njit(cache=True, inline="always")
-def _point(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, off: int,
-           grid: tuple, tab: tuple, kid: int, R: float, sums: np.ndarray) -> None:
-    """A psi1 source at p: moments of scale * amount, straddling cells directly."""
+def _source(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, off_m: int,
+            off: int, grid: tuple, tab: tuple, kid: int, R: float, sums: np.ndarray,
+            cdf: bool) -> int:
+    """One source at p (psi1, or cdf1 when ``cdf``): the moments of scale * amount into
+    ``M[s, row, :, off_m:]``, straddling cells directly into ``sums[s, :, off:]``; returns
+    the midpoint index below p."""
     lo, h, n, per = grid
     k_lo, k_hi, coef, straddle = tab
     c, delta = _locate(p, lo, h)
@@ -239,15 +242,24 @@ def _point(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, of
         v = scale
         for j in range(coef.shape[1]):
             for r in range(m):
-                M[s, e, j, off + r] += v * amount[r]
+                M[s, e, j, off_m + r] += v * amount[r]
             v *= eps
     for t in range(straddle.shape[0]):
         q = c + straddle[t]
-        w = scale * psi1(lo + (q + 0.5) * h - p, kid, R)
+        u = lo + (q + 0.5) * h - p
+        w = scale * (cdf1(u, kid, R) if cdf else psi1(u, kid, R))
         q = q % n if per else q
         if w != 0.0 and 0 <= q < n:
             for r in range(m):
                 sums[s, q, off + r] += w * amount[r]
+    return c
+
+
+@njit(cache=True, inline="always")
+def _point(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, off: int,
+           grid: tuple, tab: tuple, kid: int, R: float, sums: np.ndarray) -> None:
+    """A psi1 source at p."""
+    _source(M, s, p, amount, scale, off, off, grid, tab, kid, R, sums, False)
 
 
 @njit(cache=True, inline="always")
@@ -298,28 +310,8 @@ def _pair_direct(s: int, p_plus: float, p_minus: float, amount: np.ndarray, scal
 @njit(cache=True, inline="always")
 def _end(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, grid: tuple,
          tab: tuple, ksat: int, kid: int, R: float, sums: np.ndarray, off: int) -> int:
-    """One end point of a cdf1 pair: its moments and straddling cells; returns the first cell
-    of its saturated side."""
-    lo, h, n, per = grid
-    k_lo, k_hi, coef, straddle = tab
-    m = amount.shape[0]
-    c, delta = _locate(p, lo, h)
-    e = _slot(c, k_hi, M.shape[1], n, per)
-    if e >= 0:
-        eps = delta / R
-        v = scale
-        for j in range(coef.shape[1]):
-            for r in range(m):
-                M[s, e, j, r] += v * amount[r]
-            v *= eps
-    for t in range(straddle.shape[0]):
-        q = c + straddle[t]
-        w = scale * cdf1(lo + (q + 0.5) * h - p, kid, R)
-        q = q % n if per else q
-        if w != 0.0 and 0 <= q < n:
-            for r in range(m):
-                sums[s, q, off + r] += w * amount[r]
-    return c + ksat
+    """One end point of a cdf1 pair; returns the first cell of its saturated side."""
+    return _source(M, s, p, amount, scale, 0, off, grid, tab, kid, R, sums, True) + ksat
 
 
 @njit(cache=True)

@@ -148,18 +148,25 @@ def _write(ds, output: str, plot: str | None, plotter: str) -> None:
         getattr(plots, plotter)(ds, plot)
 
 
+def inflow_options(f):
+    """The inflow and channel of a shallow-flow solve (shared by shallow and shallow2d)."""
+    for opt in reversed([
+        click.option("--froude", type=float, required=True, help="Inflow Froude number F0."),
+        click.option("--bc", type=float, required=True, help="Nozzle width ratio Bc = Wc/W0."),
+        click.option("--theta", type=float, default=26.0, show_default=True,
+                     help="Chute inclination in degrees."),
+        click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
+                     help="Friction-law JSON (as `fit-closure friction` writes). [default: "
+                          "inviscid, mu = tan theta]"),
+        click.option("--h0", type=float, default=None,
+                     help="Inflow depth. [default: the friction law's normal depth at F0, or 1 "
+                          "when inviscid]")]):
+        f = opt(f)
+    return geometry_options(f)
+
+
 @solve.command("shallow")
-@click.option("--froude", type=float, required=True, help="Inflow Froude number F0.")
-@click.option("--bc", type=float, required=True, help="Nozzle width ratio Bc = Wc/W0.")
-@click.option("--theta", type=float, default=26.0, show_default=True,
-              help="Chute inclination in degrees.")
-@click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
-              help="Friction-law JSON (as `fit-closure friction` writes). [default: inviscid, "
-                   "mu = tan theta]")
-@click.option("--h0", type=float, default=None,
-              help="Inflow depth. [default: the friction law's normal depth at F0, or 1 "
-                   "when inviscid]")
-@geometry_options
+@inflow_options
 @click.option("--nx", type=int, default=501, show_default=True,
               help="Output points (steady) or cells (--unsteady).")
 @click.option("--steps", type=int, default=4000, show_default=True,
@@ -227,16 +234,7 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
 
 
 @solve.command("shallow2d")
-@click.option("--froude", type=float, required=True, help="Inflow Froude number F0.")
-@click.option("--bc", type=float, required=True, help="Nozzle width ratio Bc = Wc/W0.")
-@click.option("--theta", type=float, default=26.0, show_default=True,
-              help="Chute inclination in degrees.")
-@click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
-              help="Friction-law JSON (fit-closure friction); without it the flow is "
-              "inviscid (no source).")
-@click.option("--h0", type=float, default=None,
-              help="Inflow depth. [default: the normal depth at F0, or 1 when inviscid]")
-@geometry_options
+@inflow_options
 @click.option("--nx", type=int, default=240, show_default=True, help="Cells along x.")
 @click.option("--ny", type=int, default=16, show_default=True, help="Cells across.")
 @click.option("--t-end", type=float, default=None,

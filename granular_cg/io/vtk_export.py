@@ -264,19 +264,13 @@ def particle_polydata(snap: Any, species: np.ndarray) -> Any:
 
 def contact_polydata(snap: Any) -> Any | None:
     """One line per contact, from particle i to the nearest image of j (force on i)."""
-    from granular_cg.cg.accumulate import index_of
-    from granular_cg.cg.deposit import contact_geometry
+    from granular_cg.cg.accumulate import contact_frames
 
     c = snap.contacts
     if c is None or not len(c):
         return None
     vtk, ns = _vtk()
-    i, j = index_of(snap, c.id1), index_of(snap, c.id2)
-    box = np.asarray(snap.box_length, dtype=np.float64)
-    xj, _, nrm, _, _, _ = contact_geometry(np.ascontiguousarray(snap.x, np.float64),
-                                           np.ascontiguousarray(snap.radius, np.float64),
-                                           i.astype(np.int64), j.astype(np.int64), box,
-                                           np.array(snap.periodic))
+    i, j, xj, nrm, _ = contact_frames(snap)
     m = len(i)
     pts = np.empty((2 * m, 3))
     pts[0::2] = snap.x[i]
