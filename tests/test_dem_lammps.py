@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from dem_helpers import read_manifest, steps_of, tiny_run
 
 from granular_cg.cli.main import cli
 from granular_cg.dem import lammps
@@ -25,21 +26,14 @@ TINY = dict(length=8.0, width=5.0, height=4.0, tc=0.05, dump_every=0.5, t_end=4.
 LANDED = dict(t_end=8.0, dump_every=8.0)
 
 
-def steps_of(run: Path, prefix: str) -> list[int]:
-    return sorted(int(f.name.split(".")[1]) for f in run.glob(f"{prefix}.*")
-                  if f.name.split(".")[1].isdigit())
-
-
 @pytest.fixture(scope="module")
 def chute(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("chute") / "run"
-    run_chute(ChuteParams(**TINY), out, quiet=True)
-    return out
+    return tiny_run(tmp_path_factory, "chute", TINY)
 
 
 @pytest.fixture(scope="module")
 def manifest(chute) -> dict:
-    return json.loads((chute / "manifest.json").read_text())
+    return read_manifest(chute)
 
 
 def test_outputs_and_manifest(chute, manifest):

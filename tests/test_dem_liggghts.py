@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from dem_helpers import read_manifest, steps_of, tiny_run
 
 from granular_cg.dem import lammps, liggghts
 from granular_cg.dem.chute import resume_chute, run_chute
@@ -32,21 +33,14 @@ STEADY = dict(length=8.0, width=5.0, height=4.0, tc=0.05, dump_every=1.0, t_end=
 SEEDS = (3, 4, 5)
 
 
-def steps_of(run: Path, prefix: str) -> list[int]:
-    return sorted(int(f.name.split(".")[1]) for f in run.glob(f"{prefix}.*")
-                  if f.name.split(".")[1].isdigit())
-
-
 @pytest.fixture(scope="module")
 def chute(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("liggghts") / "run"
-    run_chute(ChuteParams(**TINY), out, quiet=True)
-    return out
+    return tiny_run(tmp_path_factory, "liggghts", TINY)
 
 
 @pytest.fixture(scope="module")
 def manifest(chute) -> dict:
-    return json.loads((chute / "manifest.json").read_text())
+    return read_manifest(chute)
 
 
 def test_outputs_and_manifest(chute, manifest):

@@ -1,0 +1,26 @@
+"""What the engine tests (test_dem_lammps, test_dem_liggghts) share: a tiny run per module."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from granular_cg.dem.chute import run_chute
+from granular_cg.dem.params import ChuteParams
+
+
+def steps_of(run: Path, prefix: str) -> list[int]:
+    """The timesteps of the ``prefix.<step>`` files of a run, sorted."""
+    return sorted(int(f.name.split(".")[1]) for f in run.glob(f"{prefix}.*")
+                  if f.name.split(".")[1].isdigit())
+
+
+def tiny_run(tmp_path_factory, name: str, params: dict) -> Path:
+    """A run-chute run of ``params`` in a fresh folder (module fixtures call this once)."""
+    out = tmp_path_factory.mktemp(name) / "run"
+    run_chute(ChuteParams(**params), out, quiet=True)
+    return out
+
+
+def read_manifest(run: Path) -> dict:
+    return json.loads((run / "manifest.json").read_text())
