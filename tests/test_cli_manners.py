@@ -225,3 +225,26 @@ def test_list_file_and_stdin_equal_the_glob(small, tmp_path):
         outs[how] = xr.load_dataset(out)
     for how in ("list", "stdin"):
         xr.testing.assert_equal(outs["glob"].drop_attrs(), outs[how].drop_attrs())
+
+
+def test_json_means_the_same_on_every_command():
+    """Wherever --json exists it is a flag that prints to stdout, never a file argument."""
+    import importlib
+
+    import click
+
+    def walk(cmd):
+        yield cmd
+        if isinstance(cmd, click.Group):
+            for sub in cmd.commands.values():
+                yield from walk(sub)
+
+    seen = 0
+    for target in COMMANDS.values():
+        module, attr = target.split(":")
+        for cmd in walk(getattr(importlib.import_module(module), attr)):
+            for p in cmd.params:
+                if "--json" in getattr(p, "opts", []):
+                    assert p.is_flag, f"{cmd.name}: --json takes a value"
+                    seen += 1
+    assert seen >= 4

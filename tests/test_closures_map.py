@@ -62,7 +62,7 @@ def test_cli_segregation_map_from_run_directories(tmp_path) -> None:
                                                 "density_ratio": p.r, "B_total": {}}))
         dirs.append(str(d))
     out, js, fig = tmp_path / "phase.nc", tmp_path / "phase.json", tmp_path / "phase.png"
-    res = CliRunner().invoke(fit_closure, ["segregation-map", *dirs, "-o", str(out), "--json",
+    res = CliRunner().invoke(fit_closure, ["segregation-map", *dirs, "-o", str(out), "--report",
                                            str(js), "--plot", str(fig)])
     assert res.exit_code == 0, res.output
     ds = xr.open_dataset(out)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import click
@@ -181,16 +182,18 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                      short_help="D_com(s, r) map and the exponent a of s^a = r.")
 @click.argument("runs", nargs=-1, required=True, type=click.Path(exists=True))
 @opts.output("The map: NetCDF (.nc) or JSON (.json).")
-@click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
-              help="Also write the fit (a, its uncertainty, the points) as JSON.")
+@click.option("--report", "json_out", type=click.Path(dir_okay=False), default=None,
+              help="Also write the fit (a, its uncertainty, the points) as a JSON file.")
+@click.option("--json", "as_json", is_flag=True,
+              help="Print the fit as JSON to stdout (as every command's --json).")
 @opts.plot("Figure of D_com over (s, r) with the line s^a = r.")
 @click.option("--method", type=click.Choice(["tanh", "linear"]), default="tanh",
               show_default=True, help="Model of D_com(s, r) whose zero set is s^a = r.")
 @opts.time_window
 @opts.z_base("Height of the top of the base (origin of the centres of mass).")
 def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
-                    plot: str | None, method: str, tmin: float | None, tmax: float | None,
-                    z_base: float) -> None:
+                    as_json: bool, plot: str | None, method: str, tmin: float | None,
+                    tmax: float | None, z_base: float) -> None:
     """D_com over (s, r) from many runs and the exponent a of the line s^a = r (Fig. 4.4).
 
     Each RUNS item is a segregation JSON, a fields NetCDF or a run directory holding one
@@ -215,5 +218,10 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
         from granular_cg.closures.plots import plot_map
 
         plot_map(ds, plot)
+    if as_json:
+        from granular_cg.io.output import jsonable
+
+        click.echo(json.dumps(jsonable(report)))
+        return
     click.echo(f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
                f"({report['method']}, {len(report['points'])} runs)")
