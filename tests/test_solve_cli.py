@@ -145,3 +145,37 @@ def test_branch_choice_in_the_multiple_state_region(tmp_path):
     res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "2", "--bc", "0.75",
                                    "--h-init", "2", "-o", str(tmp_path / "y.nc"), "-q"])
     assert res.exit_code == 2 and "--unsteady" in res.output
+
+
+def test_choked_subcritical_inflow_keeps_its_mass_flux_by_default(tmp_path):
+    """The thesis's policy (Sec. 2.2.2): F0 = 0.5, Bc = 0.5 chokes; the mass flux of the
+    inflow is kept and the depth at x = 0 rises; --choke depth keeps h0 and Q drops."""
+    out = {}
+    for policy in ("flux", "depth"):
+        out[policy] = tmp_path / f"{policy}.nc"
+        res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "0.5", "--bc", "0.5",
+                                       "--choke", policy, "-o", str(out[policy]), "-q"])
+        assert res.exit_code == 0, res.output
+    with xr.open_dataset(out["flux"]) as a, xr.open_dataset(out["depth"]) as b:
+        q_in = a.attrs["h0"] * a.attrs["u0"] * a.attrs["W0"]
+        assert a.attrs["mass_flux_Q"] == pytest.approx(q_in, rel=1e-9)
+        assert float(a.h[0]) > a.attrs["h0"]
+        assert float(b.h[0]) == pytest.approx(b.attrs["h0"], rel=1e-6)
+        assert b.attrs["mass_flux_Q"] < 0.7 * q_in
+
+
+def test_inflow_below_h_stop_and_froude_min_are_flagged(tmp_path, friction):
+    res = CliRunner().invoke(cli, ["solve", "shallow", "--froude", "2", "--bc", "0.8",
+                                   "--friction", str(friction), "--h0", "0.5", "-o",
+                                   str(tmp_path / "s.nc"), "-q"])
+    assert res.exit_code == 0, res.output
+    assert "below h_stop" in res.output
+    out = tmp_path / "r.nc"
+    res = CliRunner().invoke(cli, ["solve", "regimes", "--friction", str(friction), "--n-froude",
+                                   "4", "--n-bc", "4", "--steps", "100", "-o", str(out), "-q"])
+    assert res.exit_code == 0, res.output
+    import json as _json
+
+    law = _json.loads(friction.read_text())
+    with xr.open_dataset(out) as ds:
+        assert float(ds.froude.min()) == pytest.approx(max(0.05, law["beta"] - law["gamma"]))

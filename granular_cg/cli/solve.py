@@ -129,6 +129,19 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
     _write(ds, output, plot, "plot_segregation")
 
 
+def _froude_min(given: float | None, model) -> float:
+    """The lowest F0 of a regime map: the given one (with a warning where the normal depth
+    is below h_stop there), else 0.05 raised to beta - gamma for a friction law."""
+    floor = (model.law.beta - model.law.gamma) if model.law is not None else 0.0
+    if given is None:
+        return max(0.05, floor) if model.law is not None else 0.05
+    if given < floor:
+        click.echo(f"granflow: warning: --froude-min {given:g} is below beta - gamma = "
+                   f"{floor:.4g}: there the normal depth h_stop (F + gamma)/beta is under "
+                   "h_stop (no steady flow)", err=True)
+    return given
+
+
 def _finite(**values: float | None) -> None:
     """GranflowError naming the option whose value is NaN or infinite."""
     for name, value in values.items():
@@ -175,6 +188,10 @@ def inflow_options(f):
               show_default=True,
               help="Steady state in the multiple-state region (Fig. 2.7): the smooth "
               "supercritical flow or the one with a steady shock.")
+@click.option("--choke", type=click.Choice(["flux", "depth"]), default="flux",
+              show_default=True,
+              help="A choked subcritical inflow keeps its mass flux (the thesis, Sec. 2.2.2; "
+              "the depth upstream rises) or its depth h0 (the mass flux drops).")
 @click.option("--unsteady", is_flag=True, help="Solve Eq. 2.2 in time instead.")
 @click.option("--h-init", type=float, default=None,
               help="--unsteady: uniform initial depth [default: h0/2].")
@@ -195,8 +212,8 @@ def inflow_options(f):
               default="minmod", show_default=True, help="Slope limiter.")
 @opts.outputs("NetCDF file to write.")
 def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, steps,
-            branch, unsteady, h_init, u_init, t_end, steady_tol, frames, K, cfl, limiter,
-            output, plot, quiet) -> None:
+            branch, choke, unsteady, h_init, u_init, t_end, steady_tol, frames, K, cfl,
+            limiter, output, plot, quiet) -> None:
     """Width-averaged shallow granular flow through a contraction (thesis Ch. 2).
 
     Writes h, u and froude on x (and t with --unsteady), the width W(x), and the regime
@@ -229,7 +246,10 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
                                      steady_tol=steady_tol, quiet=quiet, h_init=h_init,
                                      u_init=u_init)
     else:
-        ds = solve_shallow_steady(p, nx, steps, branch=branch)
+        ds = solve_shallow_steady(p, nx, steps, branch=branch, choke=choke)
+    note = p.below_h_stop()
+    if note is not None:
+        click.echo(f"granflow: warning: {note}", err=True)
     _write(ds, output, plot, "plot_shallow")
 
 
@@ -278,7 +298,9 @@ def shallow2d(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, n
 @click.option("--h0", type=float, default=None,
               help="Inflow depth for the frictional curves. [default: normal depth at F0]")
 @geometry_options
-@click.option("--froude-min", type=float, default=0.05, show_default=True)
+@click.option("--froude-min", type=float, default=None,
+              help="Lowest F0 of the grid. [default: 0.05; with a friction law, beta - gamma "
+              "when larger: below it the normal depth is under h_stop]")
 @click.option("--froude-max", type=float, default=4.0, show_default=True)
 @click.option("--n-froude", type=int, default=80, show_default=True,
               help="Points of the Froude grid.")
@@ -303,6 +325,8 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
     from granular_cg.continuum.regimes import plot_regimes, regime_dataset
     from granular_cg.io.output import write_netcdf
 
+    model = _model(theta, friction)
+    froude_min = _froude_min(froude_min, model)
     if not 0 < froude_min < froude_max:
         raise GranflowError(f"need 0 < --froude-min < --froude-max, got {froude_min}, "
                             f"{froude_max}")
@@ -313,7 +337,6 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
     if not w0 > 0:
         raise GranflowError(f"--w0 (channel width) must be > 0, got {w0}")
     check_outputs([output, plot], [friction])
-    model = _model(theta, friction)
     geometry = {"W0": w0, "x_m": x_entrance * w0, "x_c": x_exit * w0, "R": radius * w0}
     from granular_cg.continuum.channel import Channel
 

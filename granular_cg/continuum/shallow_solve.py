@@ -56,6 +56,19 @@ class ShallowProblem:
                                 "Froude number: give --h0")
         return h
 
+    def below_h_stop(self) -> str | None:
+        """A warning when the inflow is thinner than h_stop(theta): such a layer would not
+        flow (Eq. 2.6); None otherwise or without a friction law."""
+        law = self.model.law
+        if law is None:
+            return None
+        h_stop = float(law.h_stop(self.model.theta_deg))
+        h = self.inflow_depth
+        if h < h_stop:
+            return (f"the inflow depth h0 = {h:.4g} is below h_stop({self.model.theta_deg:g} "
+                    f"deg) = {h_stop:.4g}: a layer this thin would not flow (Eq. 2.6)")
+        return None
+
     @property
     def inflow_velocity(self) -> float:
         return self.froude * float(np.sqrt(self.model.gn * self.inflow_depth))
@@ -85,13 +98,14 @@ def _var(name: str, data, dims=("x",), **extra) -> tuple:
 
 
 def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000,
-                         branch: str = "smooth") -> xr.Dataset:
+                         branch: str = "smooth", choke: str = "flux") -> xr.Dataset:
     """The steady profile (RK4 of Eq. 2.11, nozzle control, steady shocks); ``branch``
-    chooses the state in the multiple-state region (smooth or shock)."""
+    chooses the state in the multiple-state region (smooth or shock), ``choke`` what a
+    choked subcritical inflow keeps (the mass flux, as the thesis, or the depth)."""
     if nx < 2 or steps < 16:
         raise GranflowError(f"need --nx >= 2 and --steps >= 16, got {nx}, {steps}")
     sol = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, n=steps,
-                          branch=branch)
+                          branch=branch, choke=choke)
     eq = "RK4 march of dF/dx (thesis Eq. 2.11, A.25), h = (Q/(W F sqrt(g_n)))^(2/3) (Eq. 2.10)"
     ds = xr.Dataset({"h": _var("h", sol.h, equation=eq), "u": _var("u", sol.u, equation=eq),
                      "froude": _var("froude", sol.F, equation=eq)},

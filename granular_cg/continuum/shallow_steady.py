@@ -406,14 +406,17 @@ def _nozzle_profile(Q: float, ch: Channel, model: ShallowModel, x: np.ndarray, n
 
 
 def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, nx: int = 501,
-                    n: int = 4000, branch: str = "smooth") -> SteadySolution:
+                    n: int = 4000, branch: str = "smooth", choke: str = "flux"
+                    ) -> SteadySolution:
     """The steady flow entering at x = 0 with Froude number F0 and depth h0 (Sec. 2.2.2-2.2.3):
 
     - smooth (supercritical or subcritical) when the downstream RK4 march from the inflow
       never reaches F = 1;
     - subcritical inflow that chokes: the nozzle-controlled flow with F = 1 at the
-      (regularised) critical point, the upstream Froude number found by iteration with the
-      inflow depth h0 held (thesis Sec. 2.2.2);
+      (regularised) critical point. ``choke="flux"`` (the thesis's policy, Sec. 2.2.2)
+      keeps the inflow's mass flux Q and lets the depth at x = 0 rise to what the nozzle
+      admits; ``choke="depth"`` keeps h0 and lets Q drop (the upstream Froude number found
+      by iteration);
     - supercritical inflow that chokes: a steady shock (Eq. 2.17-2.19 with s = 0) where the
       conjugate depth of the supercritical branch meets the nozzle-controlled subcritical
       branch of the same mass flux; without such a point the shock travels upstream (no
@@ -425,6 +428,8 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
     """
     if branch not in ("smooth", "shock"):
         raise GranflowError(f"branch must be smooth or shock, got {branch!r}")
+    if choke not in ("flux", "depth"):
+        raise GranflowError(f"choke must be flux or depth, got {choke!r}")
     if not F0 > 0 or not h0 > 0:
         raise GranflowError(f"inflow Froude number and depth must be > 0, got F0={F0}, h0={h0}")
     if not np.ndim(ch.Bc) == 0:
@@ -444,12 +449,17 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
     if not bool(down.choked) and branch == "smooth":
         F = _sample(down.x.ravel(), down.F.ravel(), x)
         regime = "supercritical smooth (i)" if F0 > 1 else "subcritical smooth (ii)"
-    elif F0 < 1:
+    elif F0 < 1 and choke == "depth":
         F_in = upstream_froude_from_nozzle_at(ch, model, h0, x_match=0.0, F_guess=F0, n=n)
         Q = float(mass_flux(F_in, h0, ch.W0, model.gn))
         F = _nozzle_profile(Q, ch, model, x, n)
         regime = "subcritical, nozzle-controlled (choked)"
-        info["froude_upstream"] = F_in
+        info.update(froude_upstream=F_in, choke="depth h0 held, mass flux dropped")
+    elif F0 < 1:
+        F = _nozzle_profile(Q, ch, model, x, n)
+        regime = "subcritical, nozzle-controlled (choked)"
+        info.update(froude_upstream=float(F[0]), choke="mass flux Q held (thesis)",
+                    depth_upstream=float(depth(F[:1], W[:1], Q, model.gn)[0]))
     else:
         F_sup = _sample(down.x.ravel(), down.F.ravel(), x)
         F_sub = _nozzle_profile(Q, ch, model, x, n)
