@@ -248,3 +248,23 @@ def test_json_means_the_same_on_every_command():
                     assert p.is_flag, f"{cmd.name}: --json takes a value"
                     seen += 1
     assert seen >= 4
+
+
+def test_every_command_takes_quiet():
+    """-q/--quiet on every leaf command (workflows pass it everywhere)."""
+    import importlib
+
+    import click
+
+    def leaves(cmd):
+        if isinstance(cmd, click.Group):
+            for sub in cmd.commands.values():
+                yield from leaves(sub)
+        else:
+            yield cmd
+
+    for target in COMMANDS.values():
+        module, attr = target.split(":")
+        for cmd in leaves(getattr(importlib.import_module(module), attr)):
+            flags = {o for p in cmd.params for o in getattr(p, "opts", [])}
+            assert "-q" in flags or "--quiet" in flags, cmd.name

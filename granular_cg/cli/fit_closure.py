@@ -60,10 +60,11 @@ def fit_closure() -> None:
 @click.option("--d", "grain_d", type=float, default=None,
               help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
                    "coordinate of the first file, else 1].")
+@click.option("-q", "--quiet", is_flag=True, help="No summary line.")
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
              hstop_estimate: str, hstop_csv: str | None, fix: tuple[str, ...],
-             grain_d: float | None) -> None:
+             grain_d: float | None, quiet: bool) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -89,6 +90,8 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
         from granular_cg.closures.plots import plot_friction
 
         plot_friction(law, flow, hstop, plot)
+    if quiet:
+        return
     u = law.uncertainty
     click.echo(" ".join(f"{k}={getattr(law, k):.6g}+-{_fmt(u.get(k))}"
                         for k in ("delta1", "delta2", "A", "beta", "gamma"))
@@ -186,14 +189,15 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
               help="Also write the fit (a, its uncertainty, the points) as a JSON file.")
 @click.option("--json", "as_json", is_flag=True,
               help="Print the fit as JSON to stdout (as every command's --json).")
+@click.option("-q", "--quiet", is_flag=True, help="No summary line.")
 @opts.plot("Figure of D_com over (s, r) with the line s^a = r.")
 @click.option("--method", type=click.Choice(["tanh", "linear"]), default="tanh",
               show_default=True, help="Model of D_com(s, r) whose zero set is s^a = r.")
 @opts.time_window
 @opts.z_base("Height of the top of the base (origin of the centres of mass).")
 def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
-                    as_json: bool, plot: str | None, method: str, tmin: float | None,
-                    tmax: float | None, z_base: float) -> None:
+                    as_json: bool, quiet: bool, plot: str | None, method: str,
+                    tmin: float | None, tmax: float | None, z_base: float) -> None:
     """D_com over (s, r) from many runs and the exponent a of the line s^a = r (Fig. 4.4).
 
     Each RUNS item is a segregation JSON, a fields NetCDF or a run directory holding one
@@ -222,6 +226,8 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
         from granular_cg.io.output import jsonable
 
         click.echo(json.dumps(jsonable(report)))
+        return
+    if quiet:
         return
     click.echo(f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
                f"({report['method']}, {len(report['points'])} runs)")

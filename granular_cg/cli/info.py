@@ -506,7 +506,10 @@ def render(info: dict[str, Any]) -> str:
               "the snapshots of one run, instead of file by file.")
 @click.option("--json", "as_json", is_flag=True,
               help="Print a JSON array (one object per file or set) to stdout.")
-def info(paths: tuple[str, ...], combined: bool, as_json: bool) -> None:
+@click.option("-q", "--quiet", is_flag=True,
+              help="Print nothing: only the exit status says whether every file reads "
+              "(0) or not (2).")
+def info(paths: tuple[str, ...], combined: bool, as_json: bool, quiet: bool) -> None:
     """Print what dumps, contact files, manifests, result JSON and NetCDF files hold.
 
     PATHS are files or quoted glob patterns (expanded here), '@list.txt' for a file
@@ -529,6 +532,8 @@ def info(paths: tuple[str, ...], combined: bool, as_json: bool) -> None:
     """
     files = expand_info_paths(paths)
     results = describe_all(files, combined=combined)
+    if quiet:
+        return
     if as_json:
         click.echo(json.dumps(results, indent=1, default=str))
     else:
