@@ -42,13 +42,18 @@ def plot_segregation(ds: xr.Dataset, path: str) -> None:
 
 
 def plot_shallow(ds: xr.Dataset, path: str) -> None:
-    """h(x) and F(x) (last frame when unsteady), with the steady profile when present."""
+    """h(x) and F(x) (last frame when unsteady), with the steady profile when present; an
+    unsteady solve adds x-t maps of h and F (every frame)."""
     plt = _pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    unsteady = "t" in ds["h"].dims and ds.sizes.get("t", 1) > 1
+    fig, axes = plt.subplots(2, 2 if unsteady else 1, figsize=(11 if unsteady else 7, 5),
+                             squeeze=False)
+    a1, a2 = axes[0, 0], axes[1, 0]
     h = ds["h"].isel(t=-1) if "t" in ds["h"].dims else ds["h"]
     F = ds["froude"].isel(t=-1) if "t" in ds["froude"].dims else ds["froude"]
-    a1.plot(ds["x"], h, "C0-", label="h")
-    a2.plot(ds["x"], F, "C0-", label="F")
+    last = f" at t = {float(ds['t'][-1]):.4g}" if "t" in ds["h"].dims else ""
+    a1.plot(ds["x"], h, "C0-", label="h" + last)
+    a2.plot(ds["x"], F, "C0-", label="F" + last)
     if "h_steady" in ds:
         a1.plot(ds["x"], ds["h_steady"], "k--", lw=1, label="steady ODE")
         a2.plot(ds["x"], ds["froude_steady"], "k--", lw=1, label="steady ODE")
@@ -56,10 +61,19 @@ def plot_shallow(ds: xr.Dataset, path: str) -> None:
     for a in (a1, a2):
         a.axvspan(float(ds.attrs["x_m"]), float(ds.attrs["x_end"]), color="0.92")
         a.legend(fontsize=8)
-    a1.set_ylabel("h")
-    a2.set_ylabel("F")
-    a2.set_xlabel("x")
+    a1.set_ylabel(r"depth $h$ ($d$)")
+    a2.set_ylabel(r"Froude number $F$")
+    a2.set_xlabel(r"$x$ ($d$)")
     a1.set_title(str(ds.attrs.get("regime", ds.attrs.get("steady_regime", ""))), fontsize=9)
+    if unsteady:
+        for ax, name, label in ((axes[0, 1], "h", r"$h$ ($d$)"),
+                                (axes[1, 1], "froude", r"$F$")):
+            mesh = ax.pcolormesh(ds["x"], ds["t"], ds[name].transpose("t", "x"),
+                                 shading="auto", cmap="viridis")
+            fig.colorbar(mesh, ax=ax, label=label)
+            ax.set_ylabel(r"time $t$ ($\sqrt{d/g}$)")
+        axes[1, 1].set_xlabel(r"$x$ ($d$)")
+        axes[0, 1].set_title("x-t: every frame", fontsize=9)
     _save(fig, path)
     plt.close(fig)
 

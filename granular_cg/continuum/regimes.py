@@ -193,27 +193,46 @@ def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel 
 
 
 def plot_regimes(ds: xr.Dataset, path: str) -> None:
-    """Draw the demarcation curves in the (Bc, F0) plane as in thesis Fig. 2.6."""
+    """Draw the regime map and demarcation curves in the (Bc, F0) plane (thesis Fig. 2.6),
+    with a legend naming every regime and curve."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
 
     from granular_cg.io.output import save_figure
 
-    fig, ax = plt.subplots(figsize=(6, 5))
-    ax.pcolormesh(ds["bc"], ds["froude"], ds["regime"], cmap="Pastel1", shading="auto",
-                  vmin=1, vmax=9)
-    styles = {"bc_critical_inviscid": ("k-", 2.5), "bc_shock_inviscid": ("k--", 2.5),
-              "bc_critical_frictional": ("C3-", 1.2), "bc_shock_frictional": ("C3--", 1.2)}
+    colours = {1: "#cfe8ff", 2: "#d9f2d0", 3: "#fde0c5", 4: "#e7d4f5", 5: "#fff3b0"}
+    codes = sorted(REGIME_CODES)
+    cmap = ListedColormap([colours[c] for c in codes])
+    norm = BoundaryNorm([c - 0.5 for c in codes] + [codes[-1] + 0.5], cmap.N)
+    fig, ax = plt.subplots(figsize=(8.5, 5))
+    ax.pcolormesh(ds["bc"], ds["froude"], ds["regime"], cmap=cmap, norm=norm, shading="auto")
+    labels = {"bc_critical_inviscid": "critical (inviscid, Eq. 2.14)",
+              "bc_shock_inviscid": "steady shock at the entrance (inviscid)",
+              "bc_critical_frictional": "critical (with friction)",
+              "bc_shock_frictional": "steady shock (with friction)"}
+    styles = {"bc_critical_inviscid": ("k-", 2.0), "bc_shock_inviscid": ("k--", 2.0),
+              "bc_critical_frictional": ("C3-", 1.4), "bc_shock_frictional": ("C3--", 1.4)}
+    handles = []
     for name, (style, lw) in styles.items():
         if name in ds:
-            ax.plot(ds[name], ds["froude"], style, lw=lw, label=name)
-    ax.set_xlabel("Bc = Wc/W0")
-    ax.set_ylabel("F0")
+            (line,) = ax.plot(ds[name], ds["froude"], style, lw=lw, label=labels[name])
+            handles.append(line)
+    present = {int(v) for v in np.unique(ds["regime"].values)}
+    import textwrap
+
+    handles += [Patch(facecolor=colours[c], edgecolor="0.6",
+                      label=textwrap.fill(REGIME_CODES[c], 34)) for c in codes if c in present]
+    ax.set_xlabel(r"nozzle width ratio $B_c = W_c/W_0$")
+    ax.set_ylabel(r"inflow Froude number $F_0$")
     ax.set_xlim(0, 1)
     ax.set_ylim(float(ds["froude"].min()), float(ds["froude"].max()))
-    ax.legend(loc="upper left", fontsize=8)
-    ax.set_title("regimes: i supercritical, ii subcritical, iii shocks, i/iii/iv multiple",
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7.5,
+              frameon=False, labelspacing=0.9)
+    ax.set_title(f"regimes of the contraction, theta = {ds.attrs.get('theta_deg', '?')} deg",
                  fontsize=9)
-    save_figure(fig, path, dpi=120)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=150)
