@@ -58,6 +58,7 @@ COMMANDS: dict[str, str] = {
     "solve": "granular_cg.cli.solve:solve",
     "info": "granular_cg.cli.info:info",
     "export": "granular_cg.cli.export:export",
+    "steadiness": "granular_cg.cli.steadiness:steadiness",
     "validate": "granular_cg.cli.validate:validate",
 }
 

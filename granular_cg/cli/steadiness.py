@@ -1,0 +1,64 @@
+"""``granflow steadiness``: kinetic energy and centres of mass of a run against time."""
+
+from __future__ import annotations
+
+import os
+
+import click
+
+from granular_cg.cli import options as opts
+from granular_cg.cli.main import Command
+from granular_cg.errors import InputError
+from granular_cg.io.output import check_outputs, provenance, write_netcdf
+
+
+@click.command("steadiness", cls=Command)
+@click.argument("run", type=click.Path(exists=True, file_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Also write the series (ke, com, d_com against time) as NetCDF.")
+@opts.plot("Figure of the series (.png, .pdf or .svg).")
+@click.option("--log", "log_name", default="log.lammps", show_default=True,
+              help="The engine's log inside RUN (thermo with time and ke).")
+@click.option("--dumps", default="dump.*", show_default=True,
+              help="Particle dumps inside RUN for the centres of mass ('none': skip).")
+@click.option("--window", type=(float, float), default=None, metavar="TMIN TMAX",
+              help="Shade a candidate steady window.")
+@click.option("--species-types", default=None, metavar="MAP",
+              help="Atom types of each species, e.g. '1:1,2:2' (default: the manifest).")
+@click.option("--boundary-types", default=None, metavar="TYPES|none",
+              help="Atom types of the boundary, or 'none'.")
+@click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
+@opts.quiet
+def steadiness(run, output, plot, log_name, dumps, window, species_types, boundary_types, dt,
+               quiet):
+    """Is the run steady? The kinetic energy (from the log) and the centres of mass of every
+    species and D_com (from the dumps) against time.
+
+    \b
+    Example:
+      granflow steadiness runs/s1.4 --plot runs/s1.4/steadiness.png --window 800 1500
+    """
+    from granular_cg.closures.pipelines import com_from_dumps
+    from granular_cg.closures.steadiness import plot_steadiness, thermo_series
+
+    if output is None and plot is None:
+        raise InputError("give --plot FIGURE and/or -o SERIES.nc", path=run)
+    check_outputs([output, plot], [])
+    log = os.path.join(run, log_name)
+    thermo = thermo_series(log) if os.path.isfile(log) else None
+    com = None if dumps == "none" else com_from_dumps(
+        os.path.join(run, dumps), species_types=species_types, boundary_types=boundary_types,
+        dt=dt)
+    if thermo is None and com is None:
+        raise InputError(f"no log '{log_name}' and no dumps to read", path=run)
+    if plot:
+        plot_steadiness(thermo, com, plot, window)
+    if output:
+        import xarray as xr
+
+        parts = [p for p in (thermo, None if com is None else com.drop_vars("timestep"))
+                 if p is not None]
+        ds = xr.merge([p.rename({"time": f"time_{k}"}) for k, p in
+                       zip(("log", "dumps"), parts, strict=False)])
+        ds.attrs.update({"title": "approach to steady state", **provenance()})
+        write_netcdf(ds, output)

@@ -1,0 +1,104 @@
+"""Is a run steady? Kinetic energy from the engine's log and centres of mass from the dumps,
+against time (judge a steady window from these, not from a fixed time: Sec. 4.3.2)."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from granular_cg.errors import InputError
+
+_HEADER = re.compile(r"^\s*Step\s+.*\bTime\b.*\bKinEng\b", re.IGNORECASE)
+
+
+def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
+    """(time, ke) of the thermo output of a LAMMPS/LIGGGHTS log with ``thermo_style custom
+    step time ... ke``: the flow phase's blocks, run after run (resumed runs append). A
+    block whose time starts below the previous one (``reset_timestep``: run-chute's settling
+    phases come first) discards what came before."""
+    path = Path(log)
+    try:
+        lines = path.read_text(errors="replace").splitlines()
+    except OSError as exc:
+        raise InputError(f"cannot read the log ({exc})", path=str(path)) from None
+    times, kes = [], []
+    cols: list[str] | None = None
+    for line in lines:
+        if _HEADER.match(line):
+            cols = [c.lower() for c in line.split()]
+            continue
+        if cols is None:
+            continue
+        parts = line.split()
+        if len(parts) != len(cols):
+            cols = None if line.startswith("Loop time") else cols
+            continue
+        try:
+            row = {c: float(v) for c, v in zip(cols, parts, strict=True)}
+        except ValueError:
+            continue
+        t = row["time"] if "time" in row else row["step"] * (dt or math.nan)
+        if times and t < times[-1]:  # the time line was reset: a new phase begins
+            times, kes = [], []
+        times.append(t)
+        kes.append(row["kineng"])
+    if not times:
+        raise InputError("no thermo output with Time and KinEng columns (thermo_style custom "
+                         "step time atoms ke)", path=str(path))
+    t = np.asarray(times)
+    keep = np.r_[True, np.diff(t) > 0]  # a resumed run repeats its first line
+    return xr.Dataset({"ke": ("time", np.asarray(kes)[keep],
+                              {"long_name": "kinetic energy of the system (engine's thermo)",
+                               "units": "m d^2 t^-2"})},
+                      coords={"time": ("time", t[keep], {"long_name": "time", "units": "t"})})
+
+
+def plot_steadiness(thermo: xr.Dataset | None, com: xr.Dataset | None, path: str,
+                    window: tuple[float, float] | None = None) -> Any:
+    """Kinetic energy and centres of mass (and D_com) against time; the figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from granular_cg.io.output import save_figure
+
+    panels = [p for p in ("ke", "com", "dcom") if (p == "ke" and thermo is not None)
+              or (p != "ke" and com is not None)]
+    if not panels:
+        raise InputError("nothing to draw: no log and no dumps")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.4 * len(panels)), sharex=True,
+                             squeeze=False)
+    for ax, panel in zip(axes[:, 0], panels, strict=True):
+        if panel == "ke":
+            ax.plot(thermo.time, thermo.ke, "k-", lw=1)
+            ax.set_ylabel(r"kinetic energy ($m\,d^2 t^{-2}$)")
+        elif panel == "com":
+            for sp in com.species.values:
+                ax.plot(com.time, com.com.sel(species=sp), lw=2 if str(sp) == "bulk" else 1,
+                        label="bulk" if str(sp) == "bulk" else f"species {sp}")
+            ax.set_ylabel(r"centre of mass ($d$)")
+            ax.legend(fontsize=8)
+        else:
+            d = com.d_com
+            for k, sp in enumerate(s for s in d.species.values if str(s) != "bulk"):
+                ax.plot(com.time, d.sel(species=sp), f"C{k + 1}-", lw=1,
+                        label=f"species {sp}: (COM - COM_bulk)/COM_bulk")
+            ax.axhline(0.0, color="0.6", lw=0.8)
+            ax.set_ylabel(r"$D_{com}$")
+            ax.legend(fontsize=8)
+        if window is not None:
+            ax.axvspan(*window, color="0.9", zorder=0)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel(r"time $t$ ($\sqrt{d/g}$)")
+    axes[0, 0].set_title("approach to steady state" + (f" (shaded: t = {window[0]:g} to "
+                                                       f"{window[1]:g})" if window else ""),
+                         fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=150)
+    return fig
