@@ -268,3 +268,22 @@ def test_every_command_takes_quiet():
         for cmd in leaves(getattr(importlib.import_module(module), attr)):
             flags = {o for p in cmd.params for o in getattr(p, "opts", [])}
             assert "-q" in flags or "--quiet" in flags, cmd.name
+
+
+def test_commands_reading_dumps_share_one_type_and_time_option_set():
+    """--species-types, --boundary-types and --dt: one definition, the same help on every
+    command that reads particle dumps."""
+    import importlib
+
+    def params(target, *sub):
+        module, attr = target.split(":")
+        cmd = getattr(importlib.import_module(module), attr)
+        for name in sub:
+            cmd = cmd.commands[name]
+        return {p.name: p for p in cmd.params}
+
+    sets = [params(COMMANDS["coarse-grain"]), params(COMMANDS["export"]),
+            params(COMMANDS["steadiness"]), params(COMMANDS["fit-closure"], "segregation")]
+    for name in ("species_types", "boundary_types", "dt"):
+        helps = {s[name].help for s in sets}
+        assert len(helps) == 1, (name, helps)

@@ -33,18 +33,8 @@ def _range(name: str):
 @click.argument("paths", nargs=-1, required=True)
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="NetCDF file to write (written to a temporary file, then renamed).")
-@click.option("--contacts", default="auto", metavar="PATTERN|auto|none",
-              help="Contact dumps: 'auto' finds contacts.<step> beside dump.<step>.")
-@click.option("--contact-columns", default=None, metavar="MAP",
-              help="Contact column map, e.g. 'id1=c_p[1],id2=c_p[2],f=c_f[1]:c_f[2]:c_f[3]'.")
-@click.option("--manifest", default="auto", metavar="PATH|auto|none",
-              help="Run manifest (species, boundary types, dt, gravity).")
-@click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
-@click.option("--species-types", default=None, metavar="MAP",
-              help="Atom types of each species as LABEL:TYPES, e.g. '1:1,2:2' or "
-              "'small:1+3,large:2' (default: from the manifest).")
-@click.option("--boundary-types", default=None, metavar="TYPES|none",
-              help="Atom types of the boundary (frozen base), or 'none'.")
+@opts.dump_sources
+@opts.dump_types
 @click.option("--format", "fmt", type=click.Choice(["auto", *formats.names()]),
               default="auto", help="Input format (auto: detected from the first file).")
 @reader_option_flags

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import click
 
+from granular_cg.cli import options as opts
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
 from granular_cg.errors import InputError
@@ -23,19 +24,12 @@ from granular_cg.io.output import check_outputs
               help="The time half-width to export from a w_t scan.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
               help="Export only these fields (default all).")
-@click.option("--contacts", default="auto", metavar="PATTERN|auto|none",
-              help="Particle dumps: contact dumps to draw as lines ('none': particles only).")
-@click.option("--manifest", default="auto", metavar="PATH|auto|none",
-              help="Particle dumps: run manifest (species, boundary types, dt).")
-@click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
-@click.option("--species-types", default=None, metavar="MAP",
-              help="Atom types of each species, e.g. '1:1,2:2' (default: the manifest).")
-@click.option("--boundary-types", default=None, metavar="TYPES|none",
-              help="Atom types of the boundary, or 'none'.")
+@opts.dump_sources
+@opts.dump_types
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
-def export(paths, output, w, wt, field_list, contacts, manifest, dt, species_types,
-           boundary_types, as_json, quiet):
+def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest, dt,
+           species_types, boundary_types, as_json, quiet):
     """Write VTK files that ParaView opens.
 
     \b
@@ -73,6 +67,7 @@ def export(paths, output, w, wt, field_list, contacts, manifest, dt, species_typ
         from granular_cg.io.stream import open_source
 
         source = open_source(files, contacts=None if contacts == "none" else contacts,
+                             contact_columns=contact_columns,
                              manifest=None if manifest == "none" else manifest, dt=dt,
                              species_types=species_types, boundary_types=boundary_types)
         out = Path(output)

@@ -122,13 +122,7 @@ def _fmt(v: float | None) -> str:
 @click.option("--theta", type=float, default=None,
               help="Inclination (degrees) [default: from FIELDS: its theta_deg, its "
                    "manifest, or the angle of its gravity vector].")
-@click.option("--species-types", default=None, metavar="MAP",
-              help="With --dumps: atom types of each species, e.g. '1:1,2:2' (default: the "
-                   "manifest).")
-@click.option("--boundary-types", default=None, metavar="TYPES|none",
-              help="With --dumps: atom types of the boundary, or 'none'.")
-@click.option("--dt", type=float, default=None,
-              help="With --dumps: time step, where dumps lack ITEM: TIME and a manifest.")
+@opts.dump_types
 @opts.quiet
 def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                 tmax: float | None, z_base: float, vf_fraction: float, dumps: str | None,

@@ -62,3 +62,27 @@ def z_base(what: str) -> Decorator:
 def outputs(what: str, figure: str = "Figure (.png, .pdf or .svg).") -> Decorator:
     """``-o/--output``, ``--plot`` and ``-q/--quiet`` together."""
     return _apply([output(what), plot(figure), quiet])
+
+
+#: how atom types map to species and the boundary, and the time step: every command that
+#: reads particle dumps takes these, spelled and meant the same (a manifest is a convenience)
+dump_types = _apply([
+    click.option("--species-types", default=None, metavar="MAP",
+                 help="Atom types of each species as LABEL:TYPES, e.g. '1:1,2:2' or "
+                 "'small:1+3,large:2' (default: from the manifest)."),
+    click.option("--boundary-types", default=None, metavar="TYPES|none",
+                 help="Atom types of the boundary (frozen base), or 'none'."),
+    click.option("--dt", type=float, default=None,
+                 help="Time step, where dumps lack ITEM: TIME (default: the manifest's)."),
+])
+
+#: contact dumps and the run manifest, for the commands that read whole runs
+dump_sources = _apply([
+    click.option("--contacts", default="auto", metavar="PATTERN|auto|none",
+                 help="Contact dumps: 'auto' finds contacts.<step> beside dump.<step>."),
+    click.option("--contact-columns", default=None, metavar="MAP",
+                 help="Contact column map or preset, e.g. 'lammps-pair-local' or "
+                 "'id1=c_p[1],id2=c_p[2],f=c_f[1]:c_f[2]:c_f[3]'."),
+    click.option("--manifest", default="auto", metavar="PATH|auto|none",
+                 help="Run manifest (species, boundary types, dt, gravity)."),
+])

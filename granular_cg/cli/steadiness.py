@@ -23,11 +23,7 @@ from granular_cg.io.output import check_outputs, provenance, write_netcdf
               help="Particle dumps inside RUN for the centres of mass ('none': skip).")
 @click.option("--window", type=(float, float), default=None, metavar="TMIN TMAX",
               help="Shade a candidate steady window.")
-@click.option("--species-types", default=None, metavar="MAP",
-              help="Atom types of each species, e.g. '1:1,2:2' (default: the manifest).")
-@click.option("--boundary-types", default=None, metavar="TYPES|none",
-              help="Atom types of the boundary, or 'none'.")
-@click.option("--dt", type=float, default=None, help="Time step, where dumps lack ITEM: TIME.")
+@opts.dump_types
 @opts.quiet
 def steadiness(run, output, plot, log_name, dumps, window, species_types, boundary_types, dt,
                quiet):
