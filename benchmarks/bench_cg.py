@@ -38,7 +38,8 @@ def dataset(n_particles: int, n_snapshots: int) -> Path:
     return out
 
 
-def run_cli(run: Path, args: list[str], limit: int | None = None) -> tuple[float, float]:
+def run_cli(run: Path, args: list[str], limit: int | None = None,
+            env: dict[str, str] | None = None) -> tuple[float, float]:
     """Wall seconds and peak RSS (MB) of one ``granflow coarse-grain`` process."""
     files = sorted(run.glob("dump.*"), key=lambda p: int(p.suffix[1:]))
     if limit is not None:
@@ -49,7 +50,7 @@ def run_cli(run: Path, args: list[str], limit: int | None = None) -> tuple[float
     cmd = [sys.executable, "-m", "granular_cg", "coarse-grain", f"@{listing}", "-o", str(out),
            "-q", *args]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd)
+    proc = subprocess.Popen(cmd, env={**os.environ, **(env or {})})
     _, status, usage = os.wait4(proc.pid, 0)  # this child's own peak RSS
     seconds = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
@@ -178,6 +179,13 @@ def main() -> None:
             print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s whole process "
                   f"({sec:.1f} s, peak {peak:.0f} MB); {steady:12,.0f}/s after the "
                   f"{startup[name]:.1f} s start-up")
+    # the same Z run without the read-ahead thread (the serial engine alone), this run
+    sec, _ = run_cli(run, configs["Z"] + ["--jobs", "1"], env={"GRANFLOW_READ_AHEAD": "0"})
+    rate = opts.particles * opts.snapshots / sec
+    report["Z_jobs1_no_read_ahead"] = {"seconds": round(sec, 2),
+                                       "particle_snapshots_per_s": round(rate)}
+    print(f"Z    jobs=1 without read-ahead: {rate:12,.0f} particle-snapshots/s ({sec:.1f} s); "
+          f"read-ahead gains {sec / report['Z_jobs1']['seconds']:.2f}x")
     # memory against the number of snapshots (fresh processes, serial)
     peaks = {}
     for k in (10, opts.snapshots):

@@ -247,3 +247,33 @@ def test_wt_scan_from_the_command_line(tmp_path, jobs):
     with xr.open_dataset(out) as ds:
         assert ds.sizes["wt"] == 2 and ds.sizes["time"] == 4
         assert list(ds.attrs["wt"]) == [0.01, 0.02]
+
+
+def test_read_ahead_gives_the_same_frames(tmp_path, monkeypatch):
+    """The serial run reads the next snapshot on a second thread; the fields are identical
+    with it off (GRANFLOW_READ_AHEAD=0), and an error in a later snapshot still names it."""
+    import xarray as xr
+    from click.testing import CliRunner
+    from test_cli_manners import CG, write_run
+
+    from granular_cg.cli.main import cli
+
+    run = write_run(tmp_path / "run", 5)
+    outs = []
+    for flag in ("1", "0"):
+        monkeypatch.setenv("GRANFLOW_READ_AHEAD", flag)
+        out = tmp_path / f"f{flag}.nc"
+        res = CliRunner().invoke(cli, ["coarse-grain", str(run[0].parent / "dump.*"),
+                                       "--dt", "0.001", "--boundary-types", "none", "-q",
+                                       "-o", str(out)])
+        assert res.exit_code == 0, res.output
+        outs.append(out)
+    with xr.open_dataset(outs[0]) as a, xr.open_dataset(outs[1]) as b:
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values)
+    monkeypatch.setenv("GRANFLOW_READ_AHEAD", "1")
+    run[3].write_text(run[3].read_text().replace("ITEM: ATOMS", "ITEM: ATOMS broken", 1)
+                      .replace(" 0.5 1 ", " 0.5 oops ", 1))
+    res = CliRunner().invoke(cli, ["coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o",
+                                   str(tmp_path / "bad.nc")])
+    assert res.exit_code == 2 and run[3].name in res.output

@@ -314,18 +314,73 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
             group = []
 
 
+def read_ahead_enabled() -> bool:
+    """Serial runs read the next snapshot on a second thread while the current one is
+    deposited (parsing and deposits release the GIL); GRANFLOW_READ_AHEAD=0 turns it off."""
+    return os.environ.get("GRANFLOW_READ_AHEAD", "1") != "0"
+
+
+class ReadAhead:
+    """A source whose ``read(ref)`` returns the snapshot a worker thread has already read,
+    and starts reading the one after it: at most two snapshots in memory."""
+
+    def __init__(self, source: Any, refs: Sequence[Any], *, skip_first: bool = False) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        self.source = source
+        self.refs = list(refs)
+        self._pos = {id(r): k for k, r in enumerate(self.refs)}
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="granflow-read")
+        self._pending: dict[int, Any] = {}
+        self._ahead(1 if skip_first else 0)
+
+    def _ahead(self, k: int) -> None:
+        if k < len(self.refs) and k not in self._pending:
+            self._pending[k] = self._pool.submit(self.source.read, self.refs[k])
+
+    def read(self, ref: Any) -> Snapshot:
+        k = self._pos.get(id(ref))
+        if k is None:
+            return self.source.read(ref)
+        fut = self._pending.pop(k, None)
+        self._ahead(k + 1)
+        return fut.result() if fut is not None else self.source.read(ref)
+
+    def close(self) -> None:
+        for fut in self._pending.values():
+            fut.cancel()
+        self._pool.shutdown(wait=True)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.source, name)
+
+
 def _iter_rows(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = None,
                progress: Callable[[int], None] | None = None,
                chunk: int = CHUNK) -> Iterator[tuple[int, np.ndarray]]:
     """Yield ``(r, sums)`` for every row of the weights (frame k, member m: r = k M + m)."""
     n = len(p.refs)
-    size = 1 if (jobs <= 1 and mapper is None) else max(1, chunk)
+    serial = jobs <= 1 and mapper is None
+    size = 1 if serial else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
+    if serial and read_ahead_enabled():
+        source = ReadAhead(source, p.refs, skip_first=p.first_snapshot is not None)
     tasks = ((p.setups, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
               else None) for a, b in bounds)
     pending: dict[int, np.ndarray] = {}
+    try:
+        yield from _emit(p, bounds, _map(tasks, jobs, mapper), pending, progress)
+    finally:
+        if isinstance(source, ReadAhead):
+            source.close()
+
+
+def _emit(p: Plan, bounds: list[tuple[int, int]], parts: Iterator[Partial],
+          pending: dict[int, np.ndarray], progress: Callable[[int], None] | None
+          ) -> Iterator[tuple[int, np.ndarray]]:
+    """Add the partial sums of each chunk into its frames; yield every frame once complete."""
     next_frame = 0
-    for (a, b), part in zip(bounds, _map(tasks, jobs, mapper), strict=True):
+    for (a, b), part in zip(bounds, parts, strict=True):
         for j in range(part.sums.shape[0]):
             k = part.first + j
             if k in pending:

@@ -123,7 +123,7 @@ class Line(NamedTuple):
     period: float  # 0 when not periodic
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndarray,
               contacts: tuple, box: np.ndarray, periodic: np.ndarray, line: tuple,
               st: tuple, offsets: tuple, sums: np.ndarray) -> int:
