@@ -63,7 +63,7 @@ def _span(x: float, ext_lo: float, ext_hi: float, lo: float, h: float, n: int, L
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def deposit_1d(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndarray, off: int,
                sums: np.ndarray, axis: int, lo: float, h: float, n: int, L: float,
                periodic: bool, kid: int, R: float, cell_mode: bool) -> None:
@@ -132,7 +132,7 @@ def _span_buffers(resolved: np.ndarray, n: np.ndarray, L: np.ndarray, periodic: 
     return nd, np.zeros((3, cap), np.int64), np.zeros((3, cap), np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def deposit_0d(spec: np.ndarray, vals: np.ndarray, off: int, sums: np.ndarray) -> None:
     """No resolved axis: every source counts fully (the kernel integrates to one)."""
     for p in range(spec.shape[0]):
@@ -180,7 +180,7 @@ def _point_nd(x: np.ndarray, wq: float, s: int, vals_p: np.ndarray, off: int, su
                     sums[s, i0, i1, i2, off + k] += wgt * vals_p[k]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndarray, off: int,
                sums: np.ndarray, resolved: np.ndarray, lo: np.ndarray, h: np.ndarray,
                n: np.ndarray, L: np.ndarray, periodic: np.ndarray, kid: int, R: float,
@@ -207,7 +207,7 @@ def deposit_nd(pos: np.ndarray, seg: np.ndarray, spec: np.ndarray, vals: np.ndar
                       nd, kid, R, bi, bx, cnt)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def contact_geometry(x: np.ndarray, radius: np.ndarray, ii: np.ndarray, jj: np.ndarray,
                      box: np.ndarray, periodic: np.ndarray):
     """Branch geometry of every contact (docs/science.md sec. 2).
@@ -248,7 +248,7 @@ def contact_geometry(x: np.ndarray, radius: np.ndarray, ii: np.ndarray, jj: np.n
     return xj, c, nrm, li, lj, bad
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def contacts_1d(xi: np.ndarray, xj: np.ndarray, c: np.ndarray, nrm: np.ndarray,
                 f: np.ndarray, li: np.ndarray, lj: np.ndarray, si: np.ndarray, sj: np.ndarray,
                 sums: np.ndarray, axis: int, lo: float, h: float, n: int, L: float,
@@ -415,7 +415,7 @@ def _mid(e0: float, e1: float, shift: float, kid: int, R: float, h: float,
     return psi1(0.5 * (e0 + e1) - shift, kid, R)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
                 lj: np.ndarray, si: np.ndarray, sj: np.ndarray, sums: np.ndarray,
                 resolved: np.ndarray, lo: np.ndarray, h: np.ndarray, n: np.ndarray,
