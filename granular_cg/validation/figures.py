@@ -258,7 +258,8 @@ def friction_collapse(c: Campaign, path: Path) -> bool:
                                        for p in pts]]) * 1.05, 50)
     ax.plot(xx, law.beta * xx - law.gamma, "k-", lw=1,
             label=rf"fit $\beta$={law.beta:.3f}, $\gamma$={law.gamma:.3f}")
-    ax.plot(xx, ref.beta * xx - ref.gamma, "k--", lw=1, label="Weinhart et al. 2012")
+    ax.plot(xx, ref.beta * xx - ref.gamma, "k--", lw=1,
+            label="Weinhart et al. 2012 (with its h_stop)")
     ax.set_xlabel(r"$h / h_{stop}(\theta)$")
     ax.set_ylabel(r"$F = \bar u / \sqrt{g h \cos\theta}$")
     ax.set_title("steady flows (Eq. 2.5)")
