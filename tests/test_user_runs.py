@@ -59,3 +59,32 @@ def test_segregation_of_fields_without_manifest_takes_theta(tmp_path):
     report = json.loads((tmp_path / "a.json").read_text())
     assert report["theta_deg"] == 26.0
     assert report["B_kinetic"]["1"] == pytest.approx(0.4, abs=1e-9)
+
+
+def _dump_with_frozen_group(path):
+    rows = ["1 1 0.5 1 1 1 0.5 0 0 0", "2 1 0.5 1 2 1 0.5 0 0 0",   # frozen, type 1 as well
+            "3 1 0.5 1 1 2 2.0 1 0 0", "4 2 0.5 2 2 2 2.5 1 0 0"]
+    path.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n4\nITEM: BOX BOUNDS pp pp fm\n"
+                    "0 4\n0 3\n0 5\nITEM: ATOMS id type radius mass x y z vx vy vz\n"
+                    + "\n".join(rows) + "\n")
+
+
+@pytest.mark.parametrize("spec", ["1-2", "static", "file"])
+def test_boundary_particles_by_id_or_at_rest(tmp_path, spec):
+    """A frozen group that shares a type with the flow: --boundary-ids takes it out of the
+    species (an id list, a file of ids, or the particles at rest)."""
+    dump = tmp_path / "dump.0"
+    _dump_with_frozen_group(dump)
+    if spec == "file":
+        (tmp_path / "ids.txt").write_text("1\n2\n")
+        spec = str(tmp_path / "ids.txt")
+    out = tmp_path / "o.nc"
+    res = invoke("coarse-grain", str(dump), "--stattype", "O", "--boundary-types", "none",
+                 "--dt", "1", "--boundary-ids", spec, "-q", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        mass = float(ds.density.isel(time=0).sel(species="bulk")) * 4 * 3 * 5
+        assert mass == pytest.approx(3.0)  # particles 3 (m 1) and 4 (m 2) only
+    res = invoke("coarse-grain", str(dump), "--stattype", "O", "--boundary-types", "none",
+                 "--dt", "1", "--boundary-ids", "1-x", "-q", "-o", str(tmp_path / "p.nc"))
+    assert res.exit_code == 2 and "--boundary-ids" in res.output

@@ -20,7 +20,7 @@ import numpy as np
 
 from granular_cg.errors import InputError
 from granular_cg.io import manifest as mf
-from granular_cg.io.snapshot import Snapshot, TypeMap
+from granular_cg.io.snapshot import WALL_TYPE, Snapshot, TypeMap
 
 
 @dataclass(frozen=True)
@@ -162,10 +162,11 @@ class SnapshotSource:
             return
         known = {t for ts in self._type_map.species.values() for t in ts}
         known |= set(self._type_map.boundary)
-        if snap.types.min() < 0:
-            raise InputError(f"negative atom type {int(snap.types.min())}", path=snap.source,
+        real = snap.types[snap.types != WALL_TYPE]  # boundary marked by granflow itself
+        if len(real) and real.min() < 0:
+            raise InputError(f"negative atom type {int(real.min())}", path=snap.source,
                              where=snap.where())
-        types = np.flatnonzero(np.bincount(snap.types))
+        types = np.flatnonzero(np.bincount(real)) if len(real) else np.zeros(0, np.int64)
         unknown = [int(t) for t in types if int(t) not in known]
         if unknown:
             raise InputError(f"atom type(s) {unknown} are neither species "

@@ -13,6 +13,7 @@ import math
 import os
 import warnings
 import zlib
+from dataclasses import replace
 
 import numpy as np
 
@@ -33,7 +34,7 @@ from granular_cg.io.lammps_dump import (
     parse_table,
     scan_snapshots,
 )
-from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
+from granular_cg.io.snapshot import WALL_TYPE, Contacts, Snapshot, TypeMap
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths
 from granular_cg.io.walls import wall_columns, with_walls
 
@@ -53,10 +54,13 @@ class LammpsDumpSource(SnapshotSource):
     format = "lammps"
 
     def __init__(self, refs: list[SnapshotRef], *, layout: ContactLayout | None = None,
-                 wall_fixes: tuple[str, ...] = (), **kwargs) -> None:
+                 wall_fixes: tuple[str, ...] = (), boundary_ids: str | None = None,
+                 **kwargs) -> None:
         super().__init__(refs, **kwargs)
         self.layout = layout
         self.wall_fixes = tuple(wall_fixes)
+        self.boundary_ids = boundary_ids
+        self._boundary_set: np.ndarray | None = None
         self._diameter = mf.per_type_property(self.manifest, "diameter")
         self._density = mf.per_type_property(self.manifest, "density")
         self._particles = BlockReader()
@@ -66,6 +70,8 @@ class LammpsDumpSource(SnapshotSource):
         block = self._particles.read(ref.path, ref.offset, ref.end)
         header = parse_header(block, path=ref.path, index=ref.index)
         snap, walls = self._snapshot(block, header, ref)
+        if self.boundary_ids is not None:
+            snap = self._mark_boundary(snap, ref)
         self.check_types(snap)
         if ref.contacts_path is not None:
             snap.contacts = self._read_contacts(ref, snap)
@@ -73,6 +79,19 @@ class LammpsDumpSource(SnapshotSource):
             snap = with_walls(snap, walls, path=ref.path,
                               where=f"snapshot {ref.index} (timestep {header.timestep})")
         return snap
+
+    def _mark_boundary(self, snap: Snapshot, ref: SnapshotRef) -> Snapshot:
+        """Particles named by ``boundary_ids`` become boundary (a frozen group that is not a
+        type of its own): an id list, a file of ids, or 'static' (the particles at rest,
+        v = 0 exactly, in the first snapshot read)."""
+        if self._boundary_set is None:
+            self._boundary_set = boundary_id_set(self.boundary_ids, snap, ref.path)
+        hit = np.isin(snap.ids, self._boundary_set)
+        if not hit.any():
+            return snap
+        types = snap.types.copy()
+        types[hit] = WALL_TYPE
+        return replace(snap, types=types)
 
     def _snapshot(self, block: bytes, header: Header, ref: SnapshotRef
                   ) -> tuple[Snapshot, list[np.ndarray]]:
@@ -301,8 +320,8 @@ def can_open(path: str) -> bool:
         return False
 
 
-def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None = None
-                ) -> LammpsDumpSource:
+def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None = None,
+                boundary_ids: str | None = None) -> LammpsDumpSource:
     """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md); ``wall_fix``
     names the ``fix wall/gran ... contacts`` whose per-atom columns hold wall contacts
     (default: the manifest's ``dumps.wall_fixes``)."""
@@ -324,9 +343,35 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
     fixes = _wall_fixes(wall_fix, man)
     source = LammpsDumpSource(refs, layout=parse_contact_columns(spec), manifest=man,
                               manifest_path=man_path, inputs=files, contact_inputs=cfiles,
-                              wall_fixes=fixes)
+                              wall_fixes=fixes, boundary_ids=boundary_ids)
     source.time_source = _time_source(has_time, dt)
     return source.with_type_map(_type_map(source, request))
+
+
+def boundary_id_set(spec: str, snap: Snapshot, path: str) -> np.ndarray:
+    """The ids of ``--boundary-ids``: 'static', a file of ids (whitespace-separated), or a
+    list such as '1-400,512'."""
+    if spec == "static":
+        ids = snap.ids[np.all(snap.v == 0.0, axis=1)]
+        if not len(ids):
+            raise InputError("--boundary-ids static: no particle is at rest in the first "
+                             "snapshot", path=path)
+        return ids
+    if os.path.isfile(spec):
+        try:
+            return np.loadtxt(spec, dtype=np.int64, ndmin=1)
+        except ValueError as exc:
+            raise InputError(f"expected whitespace-separated atom ids ({exc})",
+                             path=spec) from None
+    out: list[int] = []
+    for part in spec.split(","):
+        lo, _, hi = part.strip().partition("-")
+        try:
+            out.extend(range(int(lo), int(hi or lo) + 1))
+        except ValueError:
+            raise InputError(f"--boundary-ids: expected 'static', a file of ids or a list "
+                             f"like '1-400,512', got {spec!r}") from None
+    return np.asarray(out, dtype=np.int64)
 
 
 def _wall_fixes(given: tuple[str, ...] | str | None, man: dict | None) -> tuple[str, ...]:
@@ -371,6 +416,9 @@ FORMAT = DumpFormat(
                      "columns f_ID[1..7] are dumped: wall contacts enter the boundary traction "
                      "and the stress (default: the manifest's; 'none': ignore them).",
                      metavar="ID[,ID...]|none"),
+        ReaderOption("boundary_ids", "LAMMPS: particles that are boundary by id, not by type "
+                     "(a frozen group): a list '1-400,512', a file of ids, or 'static' (at "
+                     "rest in the first snapshot).", metavar="LIST|FILE|static"),
     ),
     priority=10,
 )
