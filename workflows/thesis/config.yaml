@@ -32,7 +32,7 @@ runs:
     steady: [800, 1500]
     snapshots: [800, 1500]
     transient: [10, 790, 10]
-    minutes: null
+    minutes: 41.6
   box10x5_s1.4_r1_seed1:
     purpose: the 10 x 5 box against the 20 x 10 reference
     size_ratio: 1.4
@@ -41,7 +41,7 @@ runs:
     width: 5.0
     seed: 1
     steady: [800, 1500]
-    minutes: null
+    minutes: 12.1
   tc0.05_s1.4_r1:
     purpose: tc_convergence
     size_ratio: 1.4
@@ -50,7 +50,7 @@ runs:
     t_end: 1200.0
     seed: 1
     steady: [700, 1200]
-    minutes: null
+    minutes: 6.6
   tc0.02_s1.4_r1:
     purpose: tc_convergence
     size_ratio: 1.4
@@ -59,7 +59,7 @@ runs:
     t_end: 1200.0
     seed: 1
     steady: [700, 1200]
-    minutes: null
+    minutes: 16.7
   tc0.01_s1.4_r1:
     purpose: tc_convergence
     size_ratio: 1.4
@@ -68,7 +68,7 @@ runs:
     t_end: 1200.0
     seed: 1
     steady: [700, 1200]
-    minutes: null
+    minutes: 18.1
   box10x5_s1_r1.4_seed1:
     purpose: Table 5.1 row 2
     size_ratio: 1.0
@@ -77,7 +77,7 @@ runs:
     width: 5.0
     seed: 1
     steady: [800, 1500]
-    minutes: null
+    minutes: 9.2
   box10x5_s0.5_r0.6_seed1:
     purpose: Table 5.1 row 3
     size_ratio: 0.5
@@ -86,7 +86,7 @@ runs:
     width: 5.0
     seed: 1
     steady: [800, 1500]
-    minutes: null
+    minutes: 21.7
   box10x5_s1.4_r1_seed2:
     purpose: seed spread of the 10 x 5 box, Table 5.1 row 1
     size_ratio: 1.4
@@ -95,7 +95,7 @@ runs:
     width: 5.0
     seed: 2
     steady: [800, 1500]
-    minutes: null
+    minutes: 9.0
 
   box10x5_s1_r1.4_seed2:
     purpose: seed spread, Table 5.1 row 2
@@ -105,7 +105,7 @@ runs:
     width: 5.0
     seed: 2
     steady: [800, 1500]
-    minutes: null
+    minutes: 11.7
   box10x5_s0.5_r0.6_seed2:
     purpose: seed spread, Table 5.1 row 3
     size_ratio: 0.5
@@ -143,7 +143,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 11.3
   map_s1.2_r1.5:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.2
@@ -153,7 +153,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 7.4
   map_s1.2_r2:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.2
@@ -163,7 +163,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 5.4
   map_s1.2_r3:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.2
@@ -183,7 +183,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 7.8
   map_s1.4_r3:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.4
@@ -193,7 +193,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 7.6
   map_s1.3_r1.5:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.3
@@ -203,7 +203,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 9.6
   map_s1.3_r3:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.3
@@ -213,7 +213,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 7.5
   map_s1.6_r2:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.6
@@ -257,7 +257,7 @@ runs:
     seed: 1
     steady: [200, 300]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 2.8
   mono_t22_H14:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 22, H = 14
     friction: true
@@ -285,7 +285,7 @@ runs:
     seed: 1
     steady: [200, 300]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 2.2
   mono_t24_H8:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 24, H = 8
     friction: true
@@ -299,7 +299,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 3.9
   mono_t24_H12:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 24, H = 12
     friction: true
@@ -313,7 +313,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 18"
-    minutes: null
+    minutes: 6.7
   mono_t26_H2:
     purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 26, H = 2
     friction: true
@@ -327,7 +327,7 @@ runs:
     seed: 1
     steady: [200, 300]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 1.4
   mono_t26_H6:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 6
     friction: true
@@ -341,7 +341,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 2.5
   mono_t26_H10:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 10
     friction: true
@@ -355,7 +355,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 16"
-    minutes: null
+    minutes: 4.5
   mono_t26_H16:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 16
     friction: true
@@ -383,7 +383,7 @@ runs:
     seed: 1
     steady: [200, 300]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 1.5
   mono_t28_H4:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 4
     friction: true
@@ -397,7 +397,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 2.4
   mono_t28_H8:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 8
     friction: true
@@ -411,7 +411,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 4.2
 
 coarse_grain:                    # the steady depth profile of each run
   stattype: Z
