@@ -73,10 +73,10 @@ def _range(name: str):
               default="heaviside", help="Temporal kernel for --wt.")
 @click.option("--phase-period", type=float, default=None, metavar="T",
               help="Phase-resolved averages of a periodic drive (a vibrated bed): snapshots "
-              "binned by the phase (t - origin)/T mod 1, one frame per bin (default T: the "
-              "manifest's drive period).")
-@click.option("--phase-bins", type=int, default=10, show_default=True,
-              help="With --phase-period: the number of phase bins.")
+              "binned by the phase (t - origin)/T mod 1, one frame per bin.")
+@click.option("--phase-bins", type=int, default=None,
+              help="Phase bins of a phase-resolved average [default 10]; alone, it takes the "
+              "period from the manifest's drive (run-vibrated).")
 @click.option("--phase-origin", type=float, default=0.0, show_default=True,
               help="With --phase-period: the time of phase zero.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
@@ -160,8 +160,9 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                     wt=(_widths(wt, "--wt") or None) if wt is not None else None,
                     t_out=t_out, time_kernel=time_kernel, gravity=gravity,
                     fields=[f.strip() for f in field_list.split(",")] if field_list else None,
-                    dimension=dim, phase_period=_phase_period(phase_period, source),
-                    phase_bins=phase_bins, phase_origin=phase_origin)
+                    dimension=dim, phase_period=_phase_period(phase_period, phase_bins,
+                                                              source),
+                    phase_bins=phase_bins or 10, phase_origin=phase_origin)
         jobs = environment_jobs(jobs)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
@@ -197,12 +198,16 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         click.echo(json.dumps(summary))
 
 
-def _phase_period(given: float | None, source) -> float | None:
-    """--phase-period, else the drive period a manifest records (run-vibrated), else None."""
-    if given is not None:
+def _phase_period(given: float | None, bins: int | None, source) -> float | None:
+    """--phase-period; with --phase-bins alone the drive period a manifest records
+    (run-vibrated); else None (no phase-resolved average)."""
+    if given is not None or bins is None:
         return given
     drive = (getattr(source, "manifest", None) or {}).get("drive") or {}
-    return None if drive.get("period") is None else float(drive["period"])
+    if drive.get("period") is None:
+        raise GranflowError("--phase-bins needs --phase-period, or a manifest with the drive "
+                            "of a vibrated run")
+    return float(drive["period"])
 
 
 def _widths(text: str | None, flag: str = "--w") -> list[float]:

@@ -53,6 +53,7 @@ Group.group_class = Group
 #: command name -> "module:attribute" of its click command
 COMMANDS: dict[str, str] = {
     "run-chute": "granular_cg.cli.run_chute:run_chute",
+    "run-vibrated": "granular_cg.cli.run_vibrated:run_vibrated",
     "coarse-grain": "granular_cg.cli.coarse_grain:coarse_grain",
     "fit-closure": "granular_cg.cli.fit_closure:fit_closure",
     "solve": "granular_cg.cli.solve:solve",

@@ -23,7 +23,7 @@ def _refuse_contradictions(out: str, given: list[str], values: dict) -> None:
     for name in given:
         value = values[name]
         if name == "species":
-            value = [list(s) for s in _parse_species(value)] if value else []
+            value = [list(s) for s in parse_species(value)] if value else []
         have = params.get(name)
         same = (have == value or (isinstance(have, float | int) and isinstance(value, float | int)
                                   and abs(float(have) - float(value)) <= 1e-12 * max(1, abs(have))))
@@ -35,7 +35,7 @@ def _refuse_contradictions(out: str, given: list[str], values: dict) -> None:
                             "(another --out) to change them", path=out)
 
 
-def _parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
+def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
     out = []
     for k, text in enumerate(values, start=1):
         parts = text.replace(":", ",").split(",")
@@ -116,7 +116,7 @@ def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...
         manifest = resume_chute(out, t_end=t_end, np=np, omp=omp, quiet=quiet,
                                 command_line=command_line)
     else:
-        params = ChuteParams(engine=engine, species=_parse_species(species), np=nprocs,
+        params = ChuteParams(engine=engine, species=parse_species(species), np=nprocs,
                              **options)
         manifest = run(params, out, dry_run=dry_run, quiet=quiet, command_line=command_line)
     if not quiet:

@@ -62,6 +62,10 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
     # no ITEM: TIME in either engine's dumps (times are step x dt): MDAnalysis and OVITO
     # read them as they are
     manifest["dumps"]["time_item"] = False
+    if p.drive is not None:
+        if p.engine != "lammps":
+            raise InputError("a vibrated base needs --engine lammps (fix move wiggle)")
+        manifest["drive"] = p.drive
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"

@@ -59,4 +59,8 @@ def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -
     ctx.update(layout.to_dict())
     ctx.update(cadence(p))
     ctx["seeds"] = seeds
+    drive = p.drive
+    ctx["base_motion"] = ("fix             frozen base freeze" if drive is None else
+                          f"fix             drive base move wiggle 0.0 0.0 "
+                          f"{drive['amplitude']:.12g} {drive['period']:.12g} units box")
     return ctx

@@ -174,6 +174,22 @@ class ChuteParams:
     seed: int = 1
     np: int = 1
     omp: int = 1
+    #: a vibrated bed (thesis Sec. 6.3.1): the base oscillates as A sin(2 pi f t) along z
+    #: (0: the frozen base of the chute)
+    drive_amplitude: float = 0.0
+    drive_frequency: float = 0.0
+
+    @property
+    def drive(self) -> dict | None:
+        """Amplitude, frequency, period, Gamma = A (2 pi f)^2 / g and the shaking strength
+        S = (A 2 pi f)^2 / (g d) of the drive (g = d = 1), or None for a still base."""
+        if self.drive_amplitude <= 0:
+            return None
+        w = 2.0 * math.pi * self.drive_frequency
+        return {"amplitude": self.drive_amplitude, "frequency": self.drive_frequency,
+                "period": 1.0 / self.drive_frequency, "gamma": self.drive_amplitude * w * w,
+                "shaking_strength": (self.drive_amplitude * w) ** 2,
+                "motion": "base z(t) = z0 + A sin(2 pi f t) (LAMMPS fix move wiggle)"}
 
     def validate(self) -> None:
         """Raise :class:`GranflowError` naming the offending option."""
@@ -193,6 +209,9 @@ class ChuteParams:
             (self.np >= 1 and self.omp >= 1, "--np/--omp", "at least 1"),
             (self.kt_ratio >= 0 and self.gammat_ratio >= 0, "--kt-ratio/--gammat-ratio",
              "non-negative ratios"),
+            (self.drive_amplitude >= 0 and (self.drive_amplitude == 0
+                                            or self.drive_frequency > 0),
+             "--amplitude/--frequency", "a non-negative amplitude and a positive frequency"),
         ]
         for ok, where, expected in checks:
             if not ok:

@@ -1,0 +1,85 @@
+"""``granflow run-vibrated``: a vertically vibrated bed of a mixture (thesis Sec. 6.3.1)."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import click
+
+from granular_cg.cli.main import Command
+from granular_cg.cli.run_chute import parse_species
+from granular_cg.dem.params import ChuteParams
+from granular_cg.errors import GranflowError
+
+
+def drive_from(gamma: float | None, frequency: float | None,
+               amplitude: float | None) -> tuple[float, float]:
+    """(amplitude, frequency) from any two of Gamma = A (2 pi f)^2 / g, f and A (g = 1)."""
+    given = [v is not None for v in (gamma, frequency, amplitude)]
+    if sum(given) != 2:
+        raise GranflowError("give exactly two of --gamma, --frequency and --amplitude")
+    for name, v in (("--gamma", gamma), ("--frequency", frequency), ("--amplitude", amplitude)):
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise GranflowError(f"{name} must be a positive number, got {v}")
+    if amplitude is None:
+        amplitude = gamma / (2 * math.pi * frequency) ** 2
+    elif frequency is None:
+        frequency = math.sqrt(gamma / amplitude) / (2 * math.pi)
+    return float(amplitude), float(frequency)
+
+
+@click.command("run-vibrated", cls=Command, context_settings={"show_default": True})
+@click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False),
+              help="Run directory (deck, manifest, dumps, restarts, log).")
+@click.option("--gamma", type=float, default=None,
+              help="Dimensionless acceleration Gamma = A (2 pi f)^2 / g.")
+@click.option("--frequency", type=float, default=None, help="Drive frequency f (1/t).")
+@click.option("--amplitude", type=float, default=None, help="Drive amplitude A (d).")
+@click.option("--size-ratio", type=float, default=1.4, help="s = d2/d1.")
+@click.option("--density-ratio", type=float, default=1.0, help="r = rho2/rho1.")
+@click.option("--phi", type=float, default=0.5, help="Volume fraction of species 1.")
+@click.option("--species", multiple=True, metavar="D,RHO,PHI",
+              help="A species as diameter,density,volume fraction (repeat; overrides the "
+              "ratios).")
+@click.option("--length", type=float, default=10.0, help="Box length in x (periodic).")
+@click.option("--width", type=float, default=10.0, help="Box width in y (periodic).")
+@click.option("--height", type=float, default=10.0, help="Bed height H (particle volume).")
+@click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g)).")
+@click.option("--restitution", type=float, default=0.88, help="Normal restitution e.")
+@click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c.")
+@click.option("--t-end", type=float, default=200.0, help="End time of the shaking.")
+@click.option("--dump-every", type=float, default=None,
+              help="Snapshot interval [default: a tenth of the drive period].")
+@click.option("--seed", type=int, default=1, help="Random seed (insertion).")
+@click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
+@click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+def run_vibrated(out, gamma, frequency, amplitude, species, nprocs, dry_run, quiet,
+                 dump_every, **options):
+    """A bed of a (bi)disperse mixture on a rough base of frozen particles that oscillates
+    vertically, z_base(t) = A sin(2 pi f t) (thesis Sec. 6.3.1), in a box periodic in x, y.
+
+    The deck is run-chute's with the inclination 0 and the base moved by LAMMPS's fix move
+    wiggle instead of frozen; the manifest records the drive (amplitude, frequency, period,
+    Gamma, S), which `coarse-grain --phase-bins N` uses for phase-resolved fields.
+
+    \b
+    Example:
+      granflow run-vibrated -o runs/vib --gamma 3 --frequency 0.3 --t-end 100
+    """
+    from granular_cg.dem.chute import run_chute
+
+    A, f = drive_from(gamma, frequency, amplitude)
+    period = 1.0 / f
+    params = ChuteParams(theta=0.0, species=parse_species(species), np=nprocs,
+                         drive_amplitude=A, drive_frequency=f,
+                         dump_every=dump_every if dump_every is not None else period / 10,
+                         **options)
+    command_line = ["granflow", *sys.argv[1:]] if sys.argv else []
+    manifest = run_chute(params, out, dry_run=dry_run, quiet=quiet, command_line=command_line)
+    if not quiet:
+        d = manifest["drive"]
+        click.echo(f"{out}: {manifest.get('status', '')}; A = {d['amplitude']:.4g}, "
+                   f"f = {d['frequency']:.4g}, Gamma = {d['gamma']:.4g}, "
+                   f"S = {d['shaking_strength']:.4g}", err=True)

@@ -1,0 +1,51 @@
+"""granflow run-vibrated: a vibrated bed whose base follows the drive (thesis Sec. 6.3.1)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from test_cli_manners import invoke
+
+from granular_cg.cli.run_vibrated import drive_from
+
+pytestmark = pytest.mark.lammps
+
+
+def test_any_two_of_gamma_frequency_amplitude_fix_the_third():
+    A, f = drive_from(3.0, 0.5, None)
+    assert A * (2 * math.pi * f) ** 2 == pytest.approx(3.0)
+    assert drive_from(3.0, None, A) == pytest.approx((A, 0.5))
+    assert drive_from(None, 0.5, A) == pytest.approx((A, 0.5))
+
+
+def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tmp_path):
+    out = tmp_path / "vib"
+    res = invoke("run-vibrated", "-o", str(out), "--gamma", "2", "--frequency", "0.5",
+                 "--length", "5", "--width", "5", "--height", "3", "--tc", "0.05",
+                 "--t-end", "4", "--dump-every", "0.5", "-q")
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    drive = manifest["drive"]
+    assert drive["period"] == pytest.approx(2.0) and drive["gamma"] == pytest.approx(2.0)
+    base = manifest["boundary"]["types"][0]
+
+    def base_z(step):
+        d = np.loadtxt(out / f"dump.{step}", skiprows=9)
+        return d[d[:, 1] == base, 6].mean()
+
+    steps = sorted(int(p.suffix[1:]) for p in out.glob("dump.*"))
+    dt = manifest["dt"]
+    z = {round(s * dt, 6): base_z(s) for s in steps}
+    # z(t) - z(0) = A sin(2 pi f t): +A at t = 0.5, -A at t = 1.5
+    assert z[0.5] - z[0.0] == pytest.approx(drive["amplitude"], rel=1e-6)
+    assert z[1.5] - z[0.0] == pytest.approx(-drive["amplitude"], rel=1e-6)
+    fields = tmp_path / "phase.nc"
+    res = invoke("coarse-grain", str(out / "dump.*"), "--phase-bins", "4", "--stattype", "Z",
+                 "--n", "40", "-q", "-o", str(fields))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(fields) as ds:
+        assert ds.attrs["phase_period"] == pytest.approx(2.0) and ds.sizes["time"] == 4
