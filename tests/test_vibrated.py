@@ -49,3 +49,40 @@ def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tmp_path):
     assert res.exit_code == 0, res.output
     with xr.open_dataset(fields) as ds:
         assert ds.attrs["phase_period"] == pytest.approx(2.0) and ds.sizes["time"] == 4
+
+
+def _profile(phi1, phi2):
+    z = np.arange(len(phi1)) + 0.5
+    vf = np.stack([np.add(phi1, phi2), phi1, phi2])
+    return xr.Dataset({"volume_fraction": (("species", "z"), vf)},
+                      coords={"species": ["bulk", "1", "2"], "z": z})
+
+
+def test_segregation_intensity_is_zero_mixed_and_half_separated():
+    from granular_cg.closures.vibrated import segregation_intensity
+
+    assert segregation_intensity(_profile([0.3] * 6, [0.3] * 6)) == pytest.approx(0.0)
+    assert segregation_intensity(_profile([0.6] * 3 + [0] * 3, [0] * 3 + [0.6] * 3)) == \
+        pytest.approx(0.5)
+    # a 1:3 bed fully separated: sqrt(c (1 - c)) with c = 1/4
+    assert segregation_intensity(_profile([0.6] + [0] * 3, [0] + [0.6] * 3)) == \
+        pytest.approx(math.sqrt(0.25 * 0.75))
+
+
+def test_analyze_vibrated_on_a_tiny_bed(tmp_path):
+    out = tmp_path / "vib"
+    res = invoke("run-vibrated", "-o", str(out), "--gamma", "2", "--frequency", "0.5",
+                 "--length", "5", "--width", "5", "--height", "3", "--tc", "0.05",
+                 "--t-end", "4", "--dump-every", "0.5", "-q")
+    assert res.exit_code == 0, res.output
+    fields = tmp_path / "phase.nc"
+    assert invoke("coarse-grain", str(out / "dump.*"), "--phase-bins", "4", "--stattype", "Z",
+                  "--n", "40", "-q", "-o", str(fields)).exit_code == 0
+    report = tmp_path / "r.json"
+    res = invoke("analyze", "vibrated", str(fields), "--dumps", str(out / "dump.*"), "-o",
+                 str(report), "--plot", str(tmp_path / "r.png"), "-q")
+    assert res.exit_code == 0, res.output
+    data = json.loads(report.read_text())
+    assert len(data["segregation_intensity"]) == 4
+    assert all(0 <= v <= 0.5 for v in data["segregation_intensity"])
+    assert data["phase_resolved"] and set(data["com_rise"]) == {"bulk", "1", "2"}

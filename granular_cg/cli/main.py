@@ -58,6 +58,7 @@ COMMANDS: dict[str, str] = {
     "fit-closure": "granular_cg.cli.fit_closure:fit_closure",
     "solve": "granular_cg.cli.solve:solve",
     "info": "granular_cg.cli.info:info",
+    "analyze": "granular_cg.cli.analyze:analyze",
     "export": "granular_cg.cli.export:export",
     "steadiness": "granular_cg.cli.steadiness:steadiness",
     "validate": "granular_cg.cli.validate:validate",
