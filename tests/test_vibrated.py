@@ -85,4 +85,4 @@ def test_analyze_vibrated_on_a_tiny_bed(tmp_path):
     data = json.loads(report.read_text())
     assert len(data["segregation_intensity"]) == 4
     assert all(0 <= v <= 0.5 for v in data["segregation_intensity"])
-    assert data["phase_resolved"] and set(data["com_rise"]) == {"bulk", "1", "2"}
+    assert data["phase_resolved"] and set(data["com_above_first"]) == {"bulk", "1", "2"}

@@ -190,3 +190,13 @@ def test_thesis_workflow_reduces_every_run_and_validate_reads_it(thesis):
     changed = subprocess.run(["granflow", "validate", str(thesis), "--check"],
                              capture_output=True, text=True)
     assert changed.returncode == 1 and "dcom_s1.4_r1.value" in changed.stderr
+
+
+def test_vibrated_workflow_sweeps_frequency_and_density_ratio(tmp_path):
+    """workflows/vibrated on its tiny config: every grid point analysed, I_s in [0, 0.5]."""
+    out = run_workflow("vibrated", tmp_path)
+    grid = tiny("vibrated")["grid"]
+    rows = json.loads((out / "segregation_intensity.json").read_text())
+    assert len(rows) == len(grid["frequency"]) * len(grid["density_ratio"])
+    assert all(0.0 <= r["I_s"] <= 0.5 for r in rows)
+    assert (out / "segregation_intensity.png").read_bytes().startswith(b"\x89PNG")

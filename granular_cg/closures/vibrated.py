@@ -36,15 +36,18 @@ def segregation_intensity(profile: xr.Dataset, species: str = "1") -> float:
 
 
 def com_rise(series: xr.Dataset) -> xr.DataArray:
-    """Centre of mass of each species and the bulk above its value in the first snapshot
-    (the bed at rest before the drive starts)."""
+    """Centre of mass of each species and the bulk above its value in the first snapshot.
+    The thesis measures the rise above the bed at rest; run-vibrated's first snapshot is the
+    bed as inserted (it settles while the drive starts), so give dumps whose first snapshot
+    is at rest for that reading."""
     com = series["com"]
     return com - com.isel(time=0)
 
 
 def vibrated_report(fields: xr.Dataset, series: xr.Dataset | None = None) -> dict[str, Any]:
     """I_s per frame (phase bin or time), the bed's mean packing density, and with the
-    centre-of-mass series the rise of every species (mean over the series' second half)."""
+    centre-of-mass series the change of every species' centre of mass since the first
+    snapshot (mean over the series' second half)."""
     if "z" not in fields.dims:
         raise InputError("expected a depth profile (stattype Z)", path=fields.attrs.get("source"))
     frames = fields.sizes.get("time", 1)
@@ -61,7 +64,7 @@ def vibrated_report(fields: xr.Dataset, series: xr.Dataset | None = None) -> dic
     if series is not None:
         rise = com_rise(series)
         half = rise.isel(time=slice(rise.sizes["time"] // 2, None)).mean("time")
-        out["com_rise"] = {str(s): float(half.sel(species=s)) for s in rise.species.values}
+        out["com_above_first"] = {str(s): float(half.sel(species=s)) for s in rise.species.values}
     return out
 
 
