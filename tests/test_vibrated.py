@@ -86,3 +86,21 @@ def test_analyze_vibrated_on_a_tiny_bed(tmp_path):
     assert len(data["segregation_intensity"]) == 4
     assert all(0 <= v <= 0.5 for v in data["segregation_intensity"])
     assert data["phase_resolved"] and set(data["com_above_first"]) == {"bulk", "1", "2"}
+
+
+def test_the_bed_rises_when_gamma_exceeds_one(tmp_path):
+    """Below Gamma = 1 the base never pulls away from the bed; above it the bed is thrown
+    up every period: its mean centre of mass over the second half lies higher."""
+    from granular_cg.closures.pipelines import com_from_dumps
+
+    com = {}
+    for gamma in ("0.5", "3"):
+        out = tmp_path / f"g{gamma}"
+        res = invoke("run-vibrated", "-o", str(out), "--gamma", gamma, "--frequency", "0.4",
+                     "--length", "5", "--width", "5", "--height", "3", "--tc", "0.05",
+                     "--t-end", "10", "--dump-every", "0.25", "-q")
+        assert res.exit_code == 0, res.output
+        series = com_from_dumps(str(out / "dump.*"))
+        bulk = series.com.sel(species="bulk")
+        com[gamma] = float(bulk.isel(time=slice(bulk.sizes["time"] // 2, None)).mean())
+    assert com["3"] > com["0.5"] + 0.05
