@@ -78,6 +78,11 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 @click.option("--dump-every", type=float, default=1.0, help="Snapshot interval (time).")
 @click.option("--restart-every", type=float, default=None,
               help="Restart-file interval (time); default a tenth of --t-end.")
+@click.option("--side-walls", type=click.Choice(["none", "flat"]), default="none",
+              help="Laboratory chute (Sec. 6.3.2): frictional flat walls at y = 0 and "
+              "y = width (LAMMPS; their forces are dumped and coarse-grained).")
+@click.option("--wall-friction", type=float, default=None,
+              help="Side-wall friction coefficient [default: --friction].")
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
 @click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
 @click.option("--omp", type=int, default=1, help="OpenMP threads per rank.")

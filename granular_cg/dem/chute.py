@@ -62,6 +62,13 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
     # no ITEM: TIME in either engine's dumps (times are step x dt): MDAnalysis and OVITO
     # read them as they are
     manifest["dumps"]["time_item"] = False
+    if p.side_walls != "none":
+        if p.engine != "lammps":
+            raise InputError("side walls need --engine lammps (fix wall/gran ... contacts)")
+        manifest["dumps"]["wall_fixes"] = ["side"]
+        manifest["side_walls"] = {"kind": p.side_walls, "y": [0.0, float(p.width)],
+                                  "friction": p.friction if p.wall_friction is None
+                                  else p.wall_friction}
     if p.drive is not None:
         if p.engine != "lammps":
             raise InputError("a vibrated base needs --engine lammps (fix move wiggle)")

@@ -178,6 +178,10 @@ class ChuteParams:
     #: (0: the frozen base of the chute)
     drive_amplitude: float = 0.0
     drive_frequency: float = 0.0
+    #: laboratory chutes (thesis Sec. 6.3.2): frictional flat walls at y = 0 and y = width
+    #: ("none": periodic in y); their friction coefficient (default: the particles')
+    side_walls: str = "none"
+    wall_friction: float | None = None
 
     @property
     def drive(self) -> dict | None:
@@ -209,6 +213,10 @@ class ChuteParams:
             (self.np >= 1 and self.omp >= 1, "--np/--omp", "at least 1"),
             (self.kt_ratio >= 0 and self.gammat_ratio >= 0, "--kt-ratio/--gammat-ratio",
              "non-negative ratios"),
+            (self.side_walls in ("none", "flat"), "--side-walls", "none or flat"),
+            (self.wall_friction is None or (math.isfinite(self.wall_friction)
+                                            and self.wall_friction >= 0),
+             "--wall-friction", "a non-negative friction coefficient"),
             (self.drive_amplitude >= 0 and (self.drive_amplitude == 0
                                             or self.drive_frequency > 0),
              "--amplitude/--frequency", "a non-negative amplitude and a positive frequency"),
