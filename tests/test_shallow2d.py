@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from granular_cg.continuum.shallow2d import solve_shallow2d
 from granular_cg.continuum.shallow_solve import ShallowProblem, solve_shallow_steady
@@ -61,3 +62,27 @@ def test_subcritical_width_average_matches_the_1d_scheme_with_the_same_boundarie
     hb, _ = r.width_average()
     h1 = np.interp(_centres(r), one.x, one.h[-1])
     assert np.abs(hb - h1).max() / p.inflow_depth < 0.02
+
+
+@pytest.mark.slow
+def test_a_steady_shock_stands_in_the_contraction_near_the_1d_position():
+    """Region (iv) with a Weinhart-type law, F0 = 1.57, Bc = 0.76 (W0 = 20): the width-
+    averaged 2D jump stands in the contraction, upstream of the 1D position by less than the
+    grid's first-order error (136.4 at 100 x 4, 146.3 at 200 x 8 against 155.0 in 1D:
+    the distance halves with the cells, so the 2D shock converges to the 1D one)."""
+    from granular_cg.continuum.friction import FrictionLaw
+
+    law = FrictionLaw(17.56, 32.26, 3.84, 0.19, 0.045)
+    p = ShallowProblem(froude=1.57, bc=0.76, model=ShallowModel(26.0, law), w0=20.0,
+                       radius=0.05)
+    one = solve_shallow_steady(p, nx=801)
+    assert one.attrs["regime"] == "steady shock in the contraction (iv)"
+    r = solve_shallow2d(p.channel, p.model, p.inflow_depth, p.inflow_velocity, 100, 4, 3000.0,
+                        n_out=1, steady_tol=1e-6)
+    assert r.residual < 1e-6
+    hb, _ = r.width_average()
+    xc = _centres(r)
+    k = int(np.argmax(np.diff(hb)))
+    shock = 0.5 * (xc[k] + xc[k + 1])
+    assert p.channel.x_m < shock < one.attrs["shock_x"]
+    assert one.attrs["shock_x"] - shock < 25.0  # 19 at this grid (dx = 2.2)
