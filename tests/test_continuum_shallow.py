@@ -166,3 +166,31 @@ def test_bad_geometry_and_parameters_are_rejected():
         ShallowModel(40.0, LAW)
     with pytest.raises(GranflowError, match="inflow"):
         solve_shallow_unsteady(channel(0.5), INVISCID, -1.0, 1.0, 10, 1.0)
+
+
+def test_the_bore_of_region_iii_moves_as_rankine_hugoniot_says():
+    """Inviscid F0 = 2, Bc = 0.4 (region iii): the jump formed at the contraction runs
+    upstream; the unsteady scheme's bore keeps the speed and the depth behind it that Eq.
+    2.27 with S != 0 gives for a subcritical nozzle-controlled state behind it."""
+    from granular_cg.continuum.shallow_solve import ShallowProblem
+    from granular_cg.continuum.shallow_steady import upstream_bore
+    from granular_cg.continuum.shallow_unsteady import solve_shallow_unsteady
+
+    p = ShallowProblem(froude=2.0, bc=0.4, model=ShallowModel(26.0), w0=20.0)
+    b = upstream_bore(p.inflow_depth, p.inflow_velocity, 0.4, p.model.gn)
+    assert b.speed < 0 and b.froude < 1 and b.h > p.inflow_depth
+    r = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, 440,
+                               400.0, n_out=40, h_init=p.inflow_depth,
+                               u_init=p.inflow_velocity)
+    up = r.x < p.channel.x_m
+    track = []
+    for k in range(len(r.t)):
+        j = int(np.argmax(np.diff(r.h[k][up])))
+        x = 0.5 * (r.x[up][j] + r.x[up][j + 1])
+        if 20 < x < 100:
+            behind = r.h[k][(r.x > x + 5) & (r.x < x + 15)].mean()
+            track.append((r.t[k], x, behind))
+    t, x, behind = map(np.array, zip(*track, strict=True))
+    assert len(t) >= 5
+    assert np.polyfit(t, x, 1)[0] == pytest.approx(b.speed, rel=0.05)
+    assert np.median(behind) == pytest.approx(b.h, rel=0.01)
