@@ -89,7 +89,9 @@ def split_arrested(points: list[FlowPoint], arrest_froude: float, estimate: str 
 
     ``estimate="arrested"``: h_stop is the thickest arrested run at that angle (a flow of
     that height stops: a lower bound). ``"bracket"``: the geometric mean of that and the
-    thinnest flowing run at the same angle, when there is one (the arrest lies between).
+    thinnest flowing run at the same angle (the arrest lies between); an angle with arrested
+    runs only gives no bracket, only a lower bound, and no h_stop point (see
+    :func:`hstop_lower_bounds`).
     """
     if estimate not in ("arrested", "bracket"):
         raise InputError(f"unknown h_stop estimate '{estimate}'; expected arrested or bracket")
@@ -103,9 +105,20 @@ def split_arrested(points: list[FlowPoint], arrest_froude: float, estimate: str 
         above = [q.h for q in flowing if q.theta_deg == t and q.h > p.h]
         if estimate == "bracket" and above:
             hstop.append(HStopPoint(t, math.sqrt(p.h * min(above)), p.source))
-        else:
+        elif estimate == "arrested":
             hstop.append(HStopPoint(t, p.h, p.source))
     return flowing, hstop
+
+
+def hstop_lower_bounds(points: list[FlowPoint], arrest_froude: float) -> list[HStopPoint]:
+    """The thickest arrested run of every angle without a flowing one: h_stop is above it."""
+    flowing = {p.theta_deg for p in points if p.F >= arrest_froude}
+    best: dict[float, FlowPoint] = {}
+    for p in points:
+        if p.F < arrest_froude and p.theta_deg not in flowing and (
+                p.theta_deg not in best or p.h > best[p.theta_deg].h):
+            best[p.theta_deg] = p
+    return [HStopPoint(t, p.h, p.source) for t, p in sorted(best.items())]
 
 
 def fit_friction_law(flow: list[FlowPoint], hstop: list[HStopPoint] = (), *, d: float = 1.0,

@@ -66,6 +66,7 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
         FlowPoint,
         fit_friction_law,
         friction_report,
+        hstop_lower_bounds,
         split_arrested,
     )
     from granular_cg.closures.profiles import depth_averages
@@ -82,11 +83,14 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
     flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
+    bounds = hstop_lower_bounds(points, arrest_froude) if hstop_estimate == "bracket" else []
     if hstop_csv:
         hstop = hstop + read_hstop_table(hstop_csv)
     fit = fit_friction_law(flow, hstop, d=d, fixed=fixed or {})
     law = friction_report(fit, flow, hstop, list(fields), fixed or {})
     law.extra.update({**provenance(), "h_stop_estimate": hstop_estimate,
+                      "h_stop_lower_bounds": [{"theta_deg": b.theta_deg, "h_stop_above": b.h_stop,
+                                               "source": b.source} for b in bounds],
                       "arrest_froude": arrest_froude,
                       "definitions": {"h": "mass hold-up / mass-weighted mean density",
                                       "F": "u / sqrt(g cos(theta) h)",

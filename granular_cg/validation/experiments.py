@@ -343,6 +343,13 @@ def friction_law(c: Campaign) -> dict[str, Entry]:
     points = law.get("points", [])
     flowing = [p for p in points if p.get("kind") == "flowing"]
     hstop = [p for p in points if p.get("kind") == "h_stop"]
+    from granular_cg.continuum.friction import FrictionLaw
+
+    fitted = FrictionLaw.from_dict(law, source=str(law_path))
+    bounds = "; ".join(
+        f"at {b['theta_deg']:g} deg a layer of h = {b['h_stop_above']:.3g} arrested (only a lower "
+        f"bound: no flowing run there), where the fitted law puts h_stop = "
+        f"{float(fitted.h_stop(b['theta_deg'])):.3g}" for b in law.get("h_stop_lower_bounds", []))
     out = {}
     for key, ref in WEINHART_2012.items():
         value, unc = law[key], (law.get("uncertainty") or {}).get(key)
@@ -353,7 +360,8 @@ def friction_law(c: Campaign) -> dict[str, Entry]:
             f"{len(flowing)} steady flows and {len(hstop)} h_stop brackets of the "
             f"monodisperse sweep (validation/data/friction/law.json; {law.get('method', '')}); "
             f"the published value {ref:g} lies {'within' if near else 'outside'} two "
-            "uncertainties", f"{ref:g}: Weinhart et al. 2012, Granular Matter 14:531 "
+            f"uncertainties{'; ' + bounds if bounds else ''}",
+            f"{ref:g}: Weinhart et al. 2012, Granular Matter 14:531 "
             "(lambda = 1 base; arXiv:1108.5033)")
     return out
 

@@ -273,6 +273,10 @@ def friction_collapse(c: Campaign, path: Path) -> bool:
                  label=r"$h_{stop}$ brackets (arrested/flowing)")
     ax2.plot([p["theta_deg"] for p in pts], [p["h"] for p in pts], "k.", ms=4,
              label="flowing runs")
+    lower = data.get("h_stop_lower_bounds") or []
+    if lower:
+        ax2.plot([b["theta_deg"] for b in lower], [b["h_stop_above"] for b in lower], "C0^",
+                 ms=6, label=r"arrested only: $h_{stop}$ above")
     ax2.set_yscale("log")
     ax2.set_xlabel(r"$\theta$ (degrees)")
     ax2.set_ylabel(r"$h_{stop}$ ($d$)")
