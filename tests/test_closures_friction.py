@@ -103,7 +103,11 @@ def test_split_arrested_takes_thickest_stopped_run() -> None:
     assert [p.h for p in flow] == [9.0]
     assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, 7.0), (24.0, 4.0)]
     _, hs = split_arrested(pts, 0.02, "bracket")
-    assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, math.sqrt(63.0)), (24.0, 4.0)]
+    # an angle with arrested runs only has no bracket: a lower bound, not an h_stop point
+    assert [(p.theta_deg, p.h_stop) for p in hs] == [(22.0, math.sqrt(63.0))]
+    from granular_cg.closures.friction_fit import hstop_lower_bounds
+
+    assert [(p.theta_deg, p.h_stop) for p in hstop_lower_bounds(pts, 0.02)] == [(24.0, 4.0)]
 
 
 def test_json_round_trip_through_load_friction_law(tmp_path) -> None:
