@@ -84,7 +84,7 @@ def test_width_is_continuous_with_a_tangent_fillet():
 
 def test_bisection_and_nozzle_iteration_reproduce_eq_2_14():
     F0 = np.array([0.3, 0.7, 1.6, 3.0])
-    bc = critical_bc(F0, np.ones(4), 0.0, INVISCID, 1.0, 6.0, 11.0, 0.02, n=300,
+    bc = critical_bc(F0, np.ones(4), 0.0, INVISCID, Channel(1.0, 6.0, 11.0, 1.0, 0.02), n=300,
                      iterations=30)
     assert np.allclose(bc, nozzle_relation(F0), atol=2e-4)
     for b, branch in ((0.6, "sub"), (0.6, "super")):

@@ -30,6 +30,8 @@ Frictional (mu of Eq. 2.7), numerically with the RK4 march of Eq. 2.11:
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import xarray as xr
 
@@ -62,11 +64,12 @@ def bc_shock_inviscid(F0: np.ndarray) -> np.ndarray:
     return np.where(F0 > 1.0, nozzle_relation(F1), np.nan)
 
 
-def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float, x_c: float,
-                      R: float, h0: float | None = None, *, n: int = 1200,
+def frictional_curves(F0: np.ndarray, model: ShallowModel, geometry: Channel,
+                      h0: float | None = None, *, n: int = 1200,
                       iterations: int = 36, quiet: bool = True
                       ) -> tuple[np.ndarray, np.ndarray]:
-    """(bc_critical_frictional, bc_shock_frictional) on the Froude grid F0."""
+    """(bc_critical_frictional, bc_shock_frictional) on the Froude grid F0 for the channel
+    `geometry` (W0, x_m, x_c, R; its Bc is the unknown and ignored)."""
     if model.law is None:
         raise GranflowError("frictional regime curves need a friction law (--friction)")
     F0 = np.asarray(F0, dtype=float)
@@ -78,23 +81,27 @@ def frictional_curves(F0: np.ndarray, model: ShallowModel, W0: float, x_m: float
     bar = progress_bar(total=iterations * (1 + int(np.any(sup))), quiet=quiet,
                        desc="regime curves", unit="bisection")
     with bar:
-        crit = critical_bc(F0, h_in, 0.0, model, W0, x_m, x_c, R, n=n, iterations=iterations,
+        crit = critical_bc(F0, h_in, 0.0, model, geometry, n=n, iterations=iterations,
                            progress=bar)
-        shock = _shock_curve(F0, h_in, sup, model, W0, x_m, x_c, R, n, iterations, bar)
+        shock = _shock_curve(F0, h_in, sup, model, geometry, n, iterations, bar)
     return crit, shock
 
 
-def _shock_curve(F0, h_in, sup, model, W0, x_m, x_c, R, n, iterations, bar) -> np.ndarray:
+def _shock_curve(F0: np.ndarray, h_in: np.ndarray, sup: np.ndarray, model: ShallowModel,
+                 geometry: Channel, n: int, iterations: int, bar) -> np.ndarray:
+    """Bc of a steady shock at the contraction entrance for the supercritical inflows `sup`:
+    march the inflow to x_m, take the conjugate state (Eq. 2.28, s = 0), find the Bc whose
+    subcritical nozzle branch arrives there with it."""
     shock = np.full(F0.shape, np.nan)
     if np.any(sup):
         Fs, hs = F0[sup], h_in[sup]
-        ch = Channel(W0, x_m, x_c, np.ones(Fs.shape), R)
-        Q = mass_flux(Fs, hs, W0, model.gn)
-        up = march(Fs, np.zeros(Fs.shape), np.full(Fs.shape, float(x_m)), Q, ch, model,
+        ch = replace(geometry, Bc=np.ones(Fs.shape))
+        Q = mass_flux(Fs, hs, ch.W0, model.gn)
+        up = march(Fs, np.zeros(Fs.shape), np.full(Fs.shape, float(ch.x_m)), Q, ch, model,
                    n=max(50, n // 4))
         Fm = up.F[-1]  # nan where the inflow already chokes upstream of the contraction
         F1 = Fm / conjugate_ratio(Fm) ** 1.5
-        shock[sup] = bc_for_entrance_state(F1, Q, model, W0, x_m, x_c, R, "sub", n=n,
+        shock[sup] = bc_for_entrance_state(F1, Q, model, geometry, "sub", n=n,
                                            iterations=iterations, progress=bar)
     return shock
 
@@ -148,8 +155,8 @@ def regime_dataset(froude: np.ndarray, bc_grid: np.ndarray, model: ShallowModel 
     }
     crit, shock, label = crit_i, shock_i, "inviscid"
     if model is not None and model.law is not None:
-        crit_f, shock_f = frictional_curves(froude, model, geometry["W0"], geometry["x_m"],
-                                            geometry["x_c"], geometry["R"], h0, n=n,
+        channel = Channel(geometry["W0"], geometry["x_m"], geometry["x_c"], 1.0, geometry["R"])
+        crit_f, shock_f = frictional_curves(froude, model, channel, h0, n=n,
                                             iterations=iterations, quiet=quiet)
         data["bc_critical_frictional"] = (("froude",), crit_f, {
             **common, "long_name": "critical nozzle width ratio Bc with basal friction",

@@ -18,7 +18,7 @@ number F_u to the conjugate depth h_d/h_u = (-1 + sqrt(1 + 8 F_u^2))/2 (Eq. 2.17
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import brentq
@@ -356,11 +356,12 @@ def upstream_froude_from_nozzle(ch: Channel, model: ShallowModel, branch: str,
 
 
 def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowModel,
-                          W0: float, x_m: float, x_c: float, R: float, branch: str, *,
+                          geometry: Channel, branch: str, *,
                           n: int = 1200, iterations: int = 40, progress=None) -> np.ndarray:
-    """Bc for which the critical-nozzle branch, marched upstream to the contraction entrance,
-    arrives there with F = F_target (vectorised bisection; the nozzle flow is then joined
-    smoothly, or through a steady shock, to the given upstream state). nan where no Bc in
+    """Bc of `geometry` (its own Bc is replaced) for which the critical-nozzle branch, marched
+    upstream to the contraction entrance, arrives there with F = F_target (vectorised
+    bisection; the nozzle flow is then joined smoothly, or through a steady shock, to the
+    given upstream state). nan where no Bc in
     [BC_MIN, 1] does it."""
     F_target = np.asarray(F_target, dtype=float)
     Q = np.broadcast_to(np.asarray(Q, dtype=float), F_target.shape)
@@ -368,8 +369,8 @@ def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowMod
     hi = np.ones(F_target.shape)
 
     def too_high(bc: np.ndarray) -> np.ndarray:
-        ch = Channel(W0, x_m, x_c, bc, R)
-        Fm = nozzle_branch(Q, ch, model, branch, x_m, n=n).F[-1]
+        ch = replace(geometry, Bc=bc)
+        Fm = nozzle_branch(Q, ch, model, branch, ch.x_m, n=n).F[-1]
         if branch == "sub":  # F_m grows with Bc on the subcritical branch
             return ~(Fm < F_target)
         return Fm < F_target  # and falls with Bc on the supercritical one
@@ -380,26 +381,29 @@ def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowMod
 
 
 def critical_bc(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model: ShallowModel,
-                W0: float, x_m: float, x_c: float, R: float, *, n: int = 1200,
+                geometry: Channel, *, n: int = 1200,
                 iterations: int = 40, progress=None) -> np.ndarray:
-    """Bc at which a flow entering at x_start with (F_start, h_start) just passes the critical
-    point smoothly: bisection between choking (Bc too small) and smooth passage, vectorised
-    over the inflow states. nan where even Bc = 1 chokes."""
+    """Bc of `geometry` (its own Bc is replaced) at which a flow entering at x_start with
+    (F_start, h_start) just passes the critical point smoothly: bisection between choking
+    (Bc too small) and smooth passage, vectorised over the inflow states.
+    nan where even Bc = 1 chokes."""
     F_start = np.asarray(F_start, dtype=float)
     h_start = np.asarray(h_start, dtype=float)
     lo = np.full(F_start.shape, BC_MIN)
     hi = np.ones(F_start.shape)
-    top = _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, hi, n)
-    bc = bisect(lambda b: _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, b, n),
+    top = _chokes(F_start, h_start, x_start, model, replace(geometry, Bc=hi), n)
+    bc = bisect(lambda b: _chokes(F_start, h_start, x_start, model, replace(geometry, Bc=b), n),
                 lo, hi, iterations=iterations, progress=progress)
     return np.where(top, np.nan, bc)
 
 
-def _chokes(F_start, h_start, x_start, model, W0, x_m, x_c, R, bc, n) -> np.ndarray:
-    ch = Channel(W0, x_m, x_c, bc, R)
-    W_start = ch.width(np.full(np.shape(bc), float(x_start)))[0]
+def _chokes(F_start: np.ndarray, h_start: np.ndarray, x_start: float, model: ShallowModel,
+            ch: Channel, n: int) -> np.ndarray:
+    """Whether the flow entering `ch` at x_start chokes before the nozzle's end (per Bc)."""
+    x0 = np.full(np.shape(ch.Bc), float(x_start))
+    W_start = ch.width(x0)[0]
     Q = mass_flux(F_start, h_start, W_start, model.gn)
-    m = march(F_start, np.full(np.shape(bc), float(x_start)), ch.x_end, Q, ch, model, n=n)
+    m = march(F_start, x0, ch.x_end, Q, ch, model, n=n)
     return m.choked
 
 
