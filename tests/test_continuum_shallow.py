@@ -88,7 +88,7 @@ def test_bisection_and_nozzle_iteration_reproduce_eq_2_14():
                      iterations=30)
     assert np.allclose(bc, nozzle_relation(F0), atol=2e-4)
     for b, branch in ((0.6, "sub"), (0.6, "super")):
-        F = upstream_froude_from_nozzle(channel(b, R=0.02), INVISCID, branch, lambda F: 1.0,
+        F = upstream_froude_from_nozzle(channel(b, R=0.02), INVISCID, 1.0, branch=branch,
                                         n=600)
         assert F == pytest.approx(critical_froude_inviscid(b, branch), rel=2e-4)
 

@@ -336,23 +336,27 @@ def nozzle_downstream(Q: float, ch: Channel, model: ShallowModel, n: int = 400,
     return m.x.reshape(len(m.x), -1)[:, 0], m.F.reshape(len(m.F), -1)[:, 0]
 
 
-def upstream_froude_from_nozzle(ch: Channel, model: ShallowModel, branch: str,
-                                h_of_F, *, F_guess: float | None = None, tol: float = 1e-10,
+def upstream_froude_from_nozzle(ch: Channel, model: ShallowModel, h0: float, *,
+                                branch: str = "sub", x_match: float | None = None,
+                                F_guess: float | None = None, tol: float = 1e-10,
                                 max_iter: int = 100, n: int = 2000) -> float:
-    """Iterate on the upstream Froude number F_m at the contraction entrance (thesis
-    Sec. 2.2.2): guess F_m, set Q from F_m and the depth h_of_F(F_m), march from the critical
-    nozzle up to x_m, take the new F_m = F(x_m); repeat to convergence (secant steps)."""
+    """The Froude number at x_match (default: the contraction entrance x_m) of the
+    nozzle-controlled flow whose depth there is h0 (thesis Sec. 2.2.2): guess F, set
+    Q = F sqrt(g_n) h0^(3/2) W0, march the critical nozzle's branch up to x_match, take the
+    new F = F(x_match); secant steps to convergence, kept on the branch's side of F = 1."""
     bc = float(np.asarray(ch.Bc))
+    x_match = float(ch.x_m) if x_match is None else float(x_match)
     F = F_guess if F_guess is not None else critical_froude_inviscid(bc, branch)
+    clip = (1e-9, 0.999999) if branch == "sub" else (1.000001, np.inf)
 
     def residual(Fm: float) -> float:
-        Q = float(mass_flux(Fm, h_of_F(Fm), ch.W0, model.gn))
-        m = nozzle_branch(np.float64(Q), ch, model, branch, float(ch.x_m), n=n)
+        Q = float(mass_flux(Fm, h0, ch.W0, model.gn))
+        m = nozzle_branch(np.float64(Q), ch, model, branch, x_match, n=n)
         return float(m.F[-1]) - Fm
 
-    return secant(residual, F, tol=tol, max_iter=max_iter,
-                  what=f"iteration on the upstream Froude number for Bc = {bc} "
-                       f"({branch}critical branch)")
+    return secant(residual, F, tol=tol, max_iter=max_iter, clip=clip,
+                  what=f"iteration on the upstream Froude number (h0 = {h0}, Bc = {bc}, "
+                       f"{branch}critical branch)")
 
 
 def bc_for_entrance_state(F_target: np.ndarray, Q: np.ndarray, model: ShallowModel,
@@ -489,7 +493,8 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
         F = _sample(down.x.ravel(), down.F.ravel(), x)
         regime = "supercritical smooth (i)" if F0 > 1 else "subcritical smooth (ii)"
     elif F0 < 1 and choke == "depth":
-        F_in = upstream_froude_from_nozzle_at(ch, model, h0, x_match=0.0, F_guess=F0, n=n)
+        F_in = upstream_froude_from_nozzle(ch, model, h0, x_match=0.0, F_guess=F0, n=n,
+                                           max_iter=60)
         Q = float(mass_flux(F_in, h0, ch.W0, model.gn))
         F = _nozzle_profile(Q, ch, model, x, n)
         regime = "subcritical, nozzle-controlled (choked)"
@@ -532,19 +537,3 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
     u = F * np.sqrt(model.gn * h)
     return SteadySolution(x=x, W=W, h=h, u=u, F=F, Q=Q, regime=regime, shock_x=shock_x,
                           info=info)
-
-
-def upstream_froude_from_nozzle_at(ch: Channel, model: ShallowModel, h0: float, *,
-                                   x_match: float, F_guess: float, tol: float = 1e-10,
-                                   max_iter: int = 60, n: int = 2000) -> float:
-    """The Froude number at x_match of the nozzle-controlled flow whose depth there is h0:
-    iterate F_l -> F(x_match) of the nozzle branch with Q = F_l sqrt(g_n) h0^(3/2) W0."""
-
-    def residual(F: float) -> float:
-        Q = float(mass_flux(F, h0, ch.W0, model.gn))
-        m = nozzle_branch(np.float64(Q), ch, model, "sub", x_match, n=n)
-        return float(m.F[-1]) - F
-
-    return secant(residual, F_guess, tol=tol, max_iter=max_iter, clip=(1e-9, 0.999999),
-                  what=f"iteration on the upstream Froude number (h0 = {h0}, "
-                       f"Bc = {float(np.asarray(ch.Bc))})")
