@@ -37,6 +37,7 @@ from granular_cg.closures.fields import (
     gravity_magnitude,
     theta_deg,
 )
+from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.errors import InputError
 
 
@@ -121,13 +122,7 @@ def bagnold_fit(zeta: np.ndarray, u: np.ndarray) -> tuple[float, float, float, f
     res = least_squares(lambda p: model(p) - u, p0,
                         bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]),
                         x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14)
-    dof = max(zeta.size - 3, 1)
-    s2 = 2 * res.cost / dof
-    try:
-        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
-        err = float(math.sqrt(max(cov[2, 2], 0.0)))
-    except np.linalg.LinAlgError:
-        err = math.nan
+    err = float(sigmas(covariance(res.jac, res.fun))[2])
     return float(res.x[2]), err, float(res.x[0]), float(res.x[1])
 
 
