@@ -10,6 +10,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 cores="${CORES:-2}"
+command -v snakemake >/dev/null || {
+    echo "batch.sh: snakemake is not on PATH: activate the environment granflow is installed in" >&2
+    exit 2
+}
 # one campaign at a time: wait for a batch already running here
 while pgrep -f "snakemake -s workflows/thesis/Snakefile" >/dev/null; do sleep 30; done
 for run in "$@"; do

@@ -173,7 +173,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 7.9
   map_s1.4_r2:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.4
@@ -223,7 +223,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 8.4
   map_s1.6_r3:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.6
@@ -233,7 +233,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 8.4
   map_s2_r3:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 2.0
@@ -271,7 +271,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 20"
-    minutes: null
+    minutes: 6.9
   mono_t24_H4:
     purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 24, H = 4
     friction: true
@@ -369,7 +369,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 22"
-    minutes: null
+    minutes: 7.4
   mono_t28_H1:
     purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 28, H = 1
     friction: true
