@@ -190,9 +190,12 @@ def segregation_map(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
     lim = max(0.05, float(np.nanmax(np.abs(d))))
     sc = ax.scatter(s, r, c=d, cmap="RdBu_r", norm=mcolors.TwoSlopeNorm(0.0, -lim, lim),
                     s=60, edgecolors="k", linewidths=0.5, zorder=3)
+    ranks = {v: i for i, v in enumerate(np.unique(s))}  # neighbours in s: below, above, ...
     for si, ri, di in zip(s, r, d, strict=True):
-        ax.annotate(f"{di:+.2f}", (si, ri), textcoords="offset points", xytext=(5, 5),
-                    fontsize=6)
+        up = ranks[si] % 2 == 1
+        ax.annotate(f"{di:+.2f}", (si, ri), textcoords="offset points",
+                    xytext=(0, 8 if up else -8), ha="center", va="bottom" if up else "top",
+                    fontsize=6.5)
     grid = np.linspace(1.0, max(2.05, float(s.max()) + 0.05), 100)
     ax.plot(grid, grid ** 3, "k--", lw=1, label="thesis $r = s^3$")
     fit = entries.get("a_exponent")
