@@ -22,5 +22,16 @@ def tiny_run(tmp_path_factory, name: str, params: dict) -> Path:
     return out
 
 
+def cli_run(tmp_path_factory, name: str, command: str, *args: str) -> Path:
+    """A tiny DEM run made by a granflow command (run-chute, run-vibrated) into a fresh
+    folder, with the arguments given and -q; module fixtures call this once."""
+    from test_cli_manners import invoke
+
+    out = tmp_path_factory.mktemp(name) / "run"
+    res = invoke(command, "-o", str(out), *args, "-q")
+    assert res.exit_code == 0, res.output
+    return out
+
+
 def read_manifest(run: Path) -> dict:
     return json.loads((run / "manifest.json").read_text())

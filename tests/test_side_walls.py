@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from dem_helpers import cli_run
 from test_cli_manners import invoke
 
 pytestmark = pytest.mark.lammps
@@ -14,12 +15,9 @@ pytestmark = pytest.mark.lammps
 
 @pytest.fixture(scope="module")
 def walled(tmp_path_factory):
-    out = tmp_path_factory.mktemp("walled") / "run"
-    res = invoke("run-chute", "-o", str(out), "--side-walls", "flat", "--length", "6",
-                 "--width", "5", "--height", "4", "--tc", "0.05", "--t-end", "30",
-                 "--dump-every", "1", "-q")
-    assert res.exit_code == 0, res.output
-    return out
+    return cli_run(tmp_path_factory, "walled", "run-chute", "--side-walls", "flat",
+                   "--length", "6", "--width", "5", "--height", "4", "--tc", "0.05",
+                   "--t-end", "30", "--dump-every", "1")
 
 
 def _downslope(walled, tmp_path, *extra):

@@ -8,11 +8,20 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from dem_helpers import cli_run
 from test_cli_manners import invoke
 
 from granular_cg.cli.run_vibrated import drive_from
 
 pytestmark = pytest.mark.lammps
+
+
+@pytest.fixture(scope="module")
+def tiny_bed(tmp_path_factory):
+    """A 5 x 5 bed of height 3 shaken at Gamma = 2, f = 0.5 for two periods (read only)."""
+    return cli_run(tmp_path_factory, "vibrated", "run-vibrated", "--gamma", "2",
+                   "--frequency", "0.5", "--length", "5", "--width", "5", "--height", "3",
+                   "--tc", "0.05", "--t-end", "4", "--dump-every", "0.5")
 
 
 def test_any_two_of_gamma_frequency_amplitude_fix_the_third():
@@ -22,12 +31,8 @@ def test_any_two_of_gamma_frequency_amplitude_fix_the_third():
     assert drive_from(None, 0.5, A) == pytest.approx((A, 0.5))
 
 
-def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tmp_path):
-    out = tmp_path / "vib"
-    res = invoke("run-vibrated", "-o", str(out), "--gamma", "2", "--frequency", "0.5",
-                 "--length", "5", "--width", "5", "--height", "3", "--tc", "0.05",
-                 "--t-end", "4", "--dump-every", "0.5", "-q")
-    assert res.exit_code == 0, res.output
+def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tiny_bed, tmp_path):
+    out = tiny_bed
     manifest = json.loads((out / "manifest.json").read_text())
     drive = manifest["drive"]
     assert drive["period"] == pytest.approx(2.0) and drive["gamma"] == pytest.approx(2.0)
@@ -69,12 +74,8 @@ def test_segregation_intensity_is_zero_mixed_and_half_separated():
         pytest.approx(math.sqrt(0.25 * 0.75))
 
 
-def test_analyze_vibrated_on_a_tiny_bed(tmp_path):
-    out = tmp_path / "vib"
-    res = invoke("run-vibrated", "-o", str(out), "--gamma", "2", "--frequency", "0.5",
-                 "--length", "5", "--width", "5", "--height", "3", "--tc", "0.05",
-                 "--t-end", "4", "--dump-every", "0.5", "-q")
-    assert res.exit_code == 0, res.output
+def test_analyze_vibrated_on_a_tiny_bed(tiny_bed, tmp_path):
+    out = tiny_bed
     fields = tmp_path / "phase.nc"
     assert invoke("coarse-grain", str(out / "dump.*"), "--phase-bins", "4", "--stattype", "Z",
                   "--n", "40", "-q", "-o", str(fields)).exit_code == 0

@@ -86,3 +86,10 @@ dump_sources = _apply([
     click.option("--manifest", default="auto", metavar="PATH|auto|none",
                  help="Run manifest (species, boundary types, dt, gravity)."),
 ])
+
+#: the linear spring-dashpot contact of the thesis (Sec. 2.3), shared by the deck writers
+contact_model = _apply([
+    click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g))."),
+    click.option("--restitution", type=float, default=0.88, help="Normal restitution e."),
+    click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c."),
+])

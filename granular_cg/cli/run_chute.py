@@ -6,6 +6,7 @@ import sys
 
 import click
 
+from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
 from granular_cg.dem.params import ChuteParams
 from granular_cg.errors import GranflowError
@@ -68,9 +69,7 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 @click.option("--width", type=float, default=10.0, help="Box width in y (mean diameters).")
 @click.option("--height", type=float, default=10.0,
               help="Flow height H (mean diameters): total particle volume (pi/6) L W H.")
-@click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g)).")
-@click.option("--restitution", type=float, default=0.88, help="Normal restitution e.")
-@click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c.")
+@opts.contact_model
 @click.option("--kt-ratio", type=float, default=2.0 / 7.0, help="k_t / k_n.")
 @click.option("--gammat-ratio", type=float, default=1.0, help="gamma_t / gamma_n.")
 @click.option("--dt-factor", type=float, default=50.0, help="dt = tc / dt-factor.")

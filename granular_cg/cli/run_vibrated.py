@@ -7,6 +7,7 @@ import sys
 
 import click
 
+from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
 from granular_cg.cli.run_chute import parse_species
 from granular_cg.dem.params import ChuteParams
@@ -45,9 +46,7 @@ def drive_from(gamma: float | None, frequency: float | None,
 @click.option("--length", type=float, default=10.0, help="Box length in x (periodic).")
 @click.option("--width", type=float, default=10.0, help="Box width in y (periodic).")
 @click.option("--height", type=float, default=10.0, help="Bed height H (particle volume).")
-@click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g)).")
-@click.option("--restitution", type=float, default=0.88, help="Normal restitution e.")
-@click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c.")
+@opts.contact_model
 @click.option("--t-end", type=float, default=200.0, help="End time of the shaking.")
 @click.option("--dump-every", type=float, default=None,
               help="Snapshot interval [default: a tenth of the drive period].")
