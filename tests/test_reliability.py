@@ -135,12 +135,18 @@ def test_engine_killed_by_a_signal_is_named():
 
 
 def _signalled_while_waiting(tmp_path: Path, sig: int) -> tuple[int, str]:
-    """The console script, sent ``sig`` while it waits (reading paths from stdin)."""
+    """The console script, sent ``sig`` while it waits (reading paths from stdin). The child
+    starts with the default dispositions a terminal gives it: a job started in the background
+    by a non-interactive shell inherits SIGINT ignored, and Python then keeps it ignored."""
     import time
+
+    def default_signals() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
     proc = subprocess.Popen([sys.executable, "-m", "granular_cg", "coarse-grain", "-", "-o",
                              str(tmp_path / "o.nc")], stdin=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=default_signals)
     time.sleep(3)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=30)
