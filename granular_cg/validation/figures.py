@@ -262,11 +262,11 @@ def friction_collapse(c: Campaign, path: Path) -> bool:
     ax.plot(xx, law.beta * xx - law.gamma, "k-", lw=1,
             label=rf"fit $\beta$={law.beta:.3f}, $\gamma$={law.gamma:.3f}")
     ax.plot(xx, ref.beta * xx - ref.gamma, "k--", lw=1,
-            label="Weinhart et al. 2012 (with its h_stop)")
+            label=r"Weinhart et al. 2012 (with its $h_{stop}$)")
     ax.set_xlabel(r"$h / h_{stop}(\theta)$")
     ax.set_ylabel(r"$F = \bar u / \sqrt{g h \cos\theta}$")
     ax.set_title("steady flows (Eq. 2.5)")
-    ax.legend(fontsize=6)
+    ax.legend(fontsize=6, loc="upper left")  # the data rise to the right: keep them clear
     tt = np.linspace(law.delta1 + 0.3, min(law.delta2 - 0.3, 31.0), 100)
     ax2.plot(tt, law.h_stop(tt), "k-", lw=1, label="fit")
     tr = np.linspace(ref.delta1 + 0.3, min(ref.delta2 - 0.3, 31.0), 100)
