@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import shutil
+import subprocess
 from pathlib import Path
 
 from granular_cg.dem.chute import run_chute
@@ -31,6 +33,23 @@ def cli_run(tmp_path_factory, name: str, command: str, *args: str) -> Path:
     res = invoke(command, "-o", str(out), *args, "-q")
     assert res.exit_code == 0, res.output
     return out
+
+
+DECKS = Path(__file__).parent / "decks"
+
+
+def run_deck(tmp_path_factory, deck: str, engine: str = "lammps") -> Path:
+    """A deck of tests/decks (written as LAMMPS or LIGGGHTS users write them, not by
+    run-chute) run on one rank in a fresh folder; module fixtures call this once."""
+    from granular_cg.dem import lammps, liggghts
+
+    module = {"lammps": lammps, "liggghts": liggghts}[engine]
+    run = tmp_path_factory.mktemp(Path(deck).stem)
+    shutil.copy(DECKS / deck, run / deck)
+    done = subprocess.run(module.command(deck), cwd=run, env=module.environment(),
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    return run
 
 
 def read_manifest(run: Path) -> dict:

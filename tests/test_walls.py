@@ -3,29 +3,20 @@ column at rest is carried by the boundary traction of the wall."""
 
 from __future__ import annotations
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+from dem_helpers import run_deck
 from test_cli_manners import invoke
 
 pytestmark = pytest.mark.lammps
-DECK = Path(__file__).parent / "decks" / "wall_column.in"
 
 
 @pytest.fixture(scope="module")
 def column(tmp_path_factory):
-    from granular_cg.dem import lammps
-
-    run = tmp_path_factory.mktemp("wall_column")
-    shutil.copy(DECK, run / "in.column")
-    done = subprocess.run(lammps.command("in.column"), cwd=run, env=lammps.environment(),
-                          capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    return run
+    return run_deck(tmp_path_factory, "wall_column.in")
 
 
 COMMON = ["--contact-columns", "lammps-pair-local", "--species-types", "1:1,2:2",
