@@ -40,14 +40,15 @@ class Deck:
     options: tuple[str, ...]
     base_type: int | None = None  # None: the base is the particles at rest
     engine: str = "lammps"
+    frame: tuple[str, ...] = ()  # instead of --gravity, e.g. --theta 24 --normal-axis z
 
     @property
     def normal(self) -> int:
         return int(np.argmax(np.abs(self.gravity)))
 
     def args(self) -> list[str]:
-        g = [f"{c:.7f}" for c in self.gravity]
-        return ["--species-types", "1:1,2:2", "--gravity", *g, *self.options, "-q"]
+        frame = self.frame or ("--gravity", *(f"{c:.7f}" for c in self.gravity))
+        return ["--species-types", "1:1,2:2", *frame, *self.options, "-q"]
 
 
 CHUTE_2D = Deck("chute2d.in", _tilted(20, 1, 0),
@@ -56,7 +57,8 @@ CHUTE_2D = Deck("chute2d.in", _tilted(20, 1, 0),
 DECKS_3D = {
     "wall": Deck("wall_chute.in", _tilted(24, 2, 0),
                  ("--boundary-types", "none", "--wall-fix", "floor",
-                  "--contact-columns", "lammps-pair-local", "--dt", "0.001")),
+                  "--contact-columns", "lammps-pair-local", "--dt", "0.001"),
+                 frame=("--theta", "24")),  # fix gravity ... chute 24 means the same
     "x_normal": Deck("x_chute.in", _tilted(24, 0, 1),
                      ("--boundary-types", "none", "--boundary-ids", "static",
                       "--contact-columns", "lammps-pair-local", "--dt", "0.001")),

@@ -88,3 +88,20 @@ def test_boundary_particles_by_id_or_at_rest(tmp_path, spec):
     res = invoke("coarse-grain", str(dump), "--stattype", "O", "--boundary-types", "none",
                  "--dt", "1", "--boundary-ids", "1-x", "-q", "-o", str(tmp_path / "p.nc"))
     assert res.exit_code == 2 and "--boundary-ids" in res.output
+
+
+@pytest.mark.parametrize(("axis", "expected"), [("z", (0.5, 0.0, -0.8660254)),
+                                                ("y", (0.5, -0.8660254, 0.0)),
+                                                ("x", (-0.8660254, 0.5, 0.0))])
+def test_coarse_grain_takes_theta_with_a_normal_axis(tmp_path, axis, expected):
+    run = write_run(tmp_path / "run", 1)
+    out = tmp_path / f"{axis}.nc"
+    res = invoke("coarse-grain", str(run[0]), "--boundary-types", "none", "--stattype", "O",
+                 "--theta", "30", "--normal-axis", axis, "-q", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["gravity"] == pytest.approx(expected, abs=1e-7)
+    res = invoke("coarse-grain", str(run[0]), "--boundary-types", "none", "--theta", "30",
+                 "--gravity", "0", "0", "-1", "-o", str(tmp_path / "both.nc"))
+    assert res.exit_code == 2 and "--gravity or --theta" in res.output
+    assert not (tmp_path / "both.nc").exists()

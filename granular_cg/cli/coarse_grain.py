@@ -81,8 +81,7 @@ def _range(name: str):
               help="With --phase-period: the time of phase zero.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
               help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
-@click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
-              help="Gravity vector for the body force (default: from the manifest).")
+@opts.gravity_frame
 @click.option("--units", "units_system", type=click.Choice(["reduced", "si"]),
               default="reduced",
               help="reduced: the run's units (d, m, t = sqrt(d/g)); si: SI with --diameter, "
@@ -108,7 +107,8 @@ def _range(name: str):
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
-                 phase_period, phase_bins, phase_origin, field_list, gravity, units_system,
+                 phase_period, phase_bins, phase_origin, field_list, gravity, theta,
+                 normal_axis, units_system,
                  si_diameter, si_density, si_gravity, dimension, jobs, dask_address,
                  plot_path, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
@@ -145,6 +145,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     elif si_diameter is not None or si_density is not None:
         raise GranflowError("--diameter and --particle-density apply to --units si")
     started = _time.perf_counter()
+    gravity = opts.gravity_vector(gravity, theta, normal_axis)
     files = expand_cli_paths(paths)
     source = open_source(files, contacts=None if contacts == "none" else contacts,
                          contact_columns=contact_columns,

@@ -76,6 +76,38 @@ dump_types = _apply([
                  help="Time step, where dumps lack ITEM: TIME (default: the manifest's)."),
 ])
 
+#: the gravity vector of a run without a manifest: given, or an inclination and a normal axis
+gravity_frame = _apply([
+    click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
+                 help="Gravity vector for the body force and the flow's frame (default: from "
+                 "the manifest)."),
+    click.option("--theta", type=float, default=None, metavar="DEG",
+                 help="Instead of --gravity: unit gravity tilted by DEG degrees from "
+                 "-NORMAL towards the downslope axis (x; y when the normal is x)."),
+    click.option("--normal-axis", type=click.Choice(["x", "y", "z"]), default="z",
+                 show_default=True, help="With --theta: the axis normal to the base."),
+])
+
+
+def gravity_vector(gravity: tuple[float, float, float] | None, theta: float | None,
+                   normal_axis: str = "z") -> tuple[float, float, float] | None:
+    """The gravity of ``--gravity``, or of ``--theta`` with ``--normal-axis``, or None."""
+    import math
+
+    from granular_cg.errors import InputError
+
+    if theta is None:
+        return gravity
+    if gravity is not None:
+        raise InputError("give --gravity or --theta (with --normal-axis), not both")
+    normal = "xyz".index(normal_axis)
+    down = 1 if normal == 0 else 0
+    g = [0.0, 0.0, 0.0]
+    g[normal] = -math.cos(math.radians(theta))
+    g[down] = math.sin(math.radians(theta))
+    return g[0], g[1], g[2]
+
+
 #: contact dumps and the run manifest, for the commands that read whole runs
 dump_sources = _apply([
     click.option("--contacts", default="auto", metavar="PATTERN|auto|none",
