@@ -58,6 +58,16 @@ def test_outputs_and_manifest(chute, manifest):
     assert entries.split()[2:] == "id1 id2 fnx fny fnz ftx fty ftz".split()
 
 
+def test_the_floor_walls_contacts_are_dumped(chute, manifest):
+    """The floor wall below the base (a safety net) writes its contacts like any wall
+    (issue: boundary traction complete); none touch it while the flow rests on the base."""
+    assert manifest["dumps"]["wall_fixes"] == ["floor"]
+    t = read_table(chute / f"dump.{steps_of(chute, 'dump')[-1]}")
+    assert all(f"f_floor[{k}]" in t.columns for k in range(1, 8))
+    assert not np.any(t["f_floor[1]"] > 0.5)
+    assert "zplane -2.25 NULL contacts" in (chute / "in.chute").read_text()
+
+
 def test_counts_diameters_and_masses_match_eq_d7(chute, manifest):
     t = read_table(chute / "dump.0")
     L, W, H = TINY["length"], TINY["width"], TINY["height"]

@@ -102,6 +102,26 @@ def test_base_does_not_move(chute, manifest):
         assert not t.vector("vx", "vy", "vz", "omegax", "omegay", "omegaz")[sel].any()
 
 
+def test_a_vibrated_bed_settles_then_its_base_follows_the_drive(tmp_path_factory):
+    """run-vibrated on LIGGGHTS (thesis Sec. 6.3.1): the bed settles at rest, then fix move
+    wiggle moves the rough base as A sin(2 pi f t) from the first snapshot on."""
+    amplitude, period = 0.05, 2.0
+    run = tiny_run(tmp_path_factory, "liggghts_vibrated", dict(
+        TINY, length=5.0, theta=0.0, height=3.0, drive_amplitude=amplitude,
+        drive_frequency=1 / period, t_end=2.0))
+    manifest = read_manifest(run)
+    assert manifest["bed_settle"]["steps"] > 0 and manifest["drive"]["base"] == "rough"
+    base = manifest["boundary"]["types"][0]
+    first = read_table(run / "dump.0")
+    z0 = first["z"][first["type"] == base]
+    assert np.abs(first["vz"][first["type"] != base]).max() < 0.01
+    for step in steps_of(run, "dump"):
+        t = read_table(run / f"dump.{step}")
+        dz = t["z"][t["type"] == base] - z0
+        want = amplitude * math.sin(2 * math.pi * step * manifest["dt"] / period)
+        assert np.allclose(dz, want, atol=1e-9)
+
+
 @pytest.fixture(scope="module")
 def landed(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("landed") / "run"

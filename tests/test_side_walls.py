@@ -1,4 +1,5 @@
-"""run-chute --side-walls flat (thesis Sec. 6.3.2): wall forces dumped and coarse-grained."""
+"""run-chute --side-walls flat|rough (thesis Sec. 6.3.2): wall forces dumped and
+coarse-grained; the walls hold part of the flow's weight and slow it down near them."""
 
 from __future__ import annotations
 
@@ -10,17 +11,22 @@ import xarray as xr
 from dem_helpers import cli_run
 from test_cli_manners import invoke
 
+from granular_cg.dem.chute import prepare
+from granular_cg.dem.params import ChuteParams
+
 pytestmark = pytest.mark.lammps
+WIDTH = 5.0
 
 
-@pytest.fixture(scope="module")
-def walled(tmp_path_factory):
-    return cli_run(tmp_path_factory, "walled", "run-chute", "--side-walls", "flat",
-                   "--length", "6", "--width", "5", "--height", "4", "--tc", "0.05",
-                   "--t-end", "30", "--dump-every", "1")
+@pytest.fixture(scope="module", params=["flat", "rough"])
+def walled(request, tmp_path_factory):
+    return cli_run(tmp_path_factory, f"walled_{request.param}", "run-chute", "--side-walls",
+                   request.param, "--length", "6", "--width", f"{WIDTH:g}", "--height", "4",
+                   "--tc", "0.05", "--t-end", "30", "--dump-every", "1")
 
 
 def _downslope(walled, tmp_path, *extra):
+    """Weight of the flow and the boundary traction (base, walls, wall fixes) on it."""
     out = tmp_path / f"o{len(extra)}.nc"
     res = invoke("coarse-grain", str(walled / "dump.*"), "--stattype", "O", "--tmin", "20",
                  "--tmax", "30", "-q", "-o", str(out), *extra)
@@ -32,25 +38,64 @@ def _downslope(walled, tmp_path, *extra):
         return weight, f.boundary_traction.sel(species="bulk").values * V
 
 
-def test_walls_take_part_of_the_downslope_weight(walled, tmp_path):
+def test_base_and_walls_carry_the_weight(walled, tmp_path):
+    """Base and walls together hold the nearly steady flow up and back (within 15 %)."""
     manifest = json.loads((walled / "manifest.json").read_text())
-    assert manifest["dumps"]["wall_fixes"] == ["side"]
-    assert manifest["side_walls"]["kind"] == "flat"
+    assert manifest["dumps"]["wall_fixes"] == ["floor", "side"]
+    assert manifest["box"]["periodic"] == [True, False, False]
     weight, with_walls = _downslope(walled, tmp_path)
-    _, base_only = _downslope(walled, tmp_path, "--wall-fix", "none")
-    # base and walls together hold the flow up and back (a nearly steady flow)
     assert with_walls[0] == pytest.approx(-weight[0], rel=0.15)
     assert with_walls[2] == pytest.approx(-weight[2], rel=0.15)
-    assert abs(with_walls[0] + weight[0]) < abs(base_only[0] + weight[0])
+    if manifest["side_walls"]["kind"] == "flat":  # the flat walls' share is their contacts'
+        _, base_only = _downslope(walled, tmp_path, "--wall-fix", "none")
+        assert abs(with_walls[0] + weight[0]) < abs(base_only[0] + weight[0])
 
 
 def test_velocity_falls_towards_the_walls(walled, tmp_path):
     out = tmp_path / "yz.nc"
     res = invoke("coarse-grain", str(walled / "dump.*"), "--stattype", "YZ", "--ny", "5",
-                 "--nz", "6", "--z", "0", "6", "--tmin", "10", "--tmax", "30", "-q", "-o",
-                 str(out))
+                 "--nz", "6", "--y", "0", f"{WIDTH:g}", "--z", "0", "6", "--tmin", "10",
+                 "--tmax", "30", "-q", "-o", str(out))
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out) as ds:
         u = ds.velocity.isel(time=0).sel(species="bulk", i="x").sel(z=[1.5, 2.5, 3.5]).mean("z")
         u = u.values
         assert 0.5 * (u[0] + u[-1]) < u[2]
+
+
+def test_rough_walls_are_the_base_turned_upright(walled):
+    """Frozen particles at y in [-1.7, 0] and [W, W + 1.7] from z = 0 up, counted in the
+    manifest; the flowing particles stay in the channel between them (small ones nest in
+    the walls' hollows, less than a diameter deep)."""
+    manifest = json.loads((walled / "manifest.json").read_text())
+    if manifest["side_walls"]["kind"] != "rough":
+        pytest.skip("flat walls")
+    last = sorted(walled.glob("dump.*"), key=lambda p: int(p.suffix[1:]))[-1]
+    d = np.loadtxt(last, skiprows=9)
+    frozen = d[d[:, 1] == manifest["boundary"]["types"][0]]
+    walls = frozen[frozen[:, 6] > 0]  # the base lies below z = 0
+    y = walls[:, 5]
+    assert len(walls) == manifest["side_walls"]["count"] > 0
+    assert np.all((y > -1.75) & (y < 0.01) | (y > WIDTH - 0.01) & (y < WIDTH + 1.75))
+    assert walls[:, 6].max() > manifest["derived"]["layout"]["flow_insert_hi"]
+    flow = d[d[:, 1] != manifest["boundary"]["types"][0]]
+    assert np.all((flow[:, 5] > -1.0) & (flow[:, 5] < WIDTH + 1.0))
+
+
+def test_liggghts_refuses_side_walls(tmp_path):
+    for kind in ("flat", "rough"):
+        res = invoke("run-chute", "-o", str(tmp_path / kind), "--engine", "liggghts",
+                     "--side-walls", kind, "--dry-run", "-q")
+        assert res.exit_code == 2
+        assert f"--side-walls {kind} needs --engine lammps" in res.output
+        assert "LIGGGHTS-PUBLIC 3.8" in res.output
+        assert not (tmp_path / kind / "in.chute").exists()
+
+
+def test_rough_walls_deck_copies_the_base(tmp_path):
+    _, manifest = prepare(ChuteParams(side_walls="rough", length=6, width=5, height=4),
+                          tmp_path / "d", [])
+    deck = (tmp_path / "d" / "in.chute").read_text()
+    assert deck.count("read_data       base.data add append") % 2 == 0
+    assert "change_box      all boundary p f fm" in deck
+    assert manifest["side_walls"]["friction"] == 0.5

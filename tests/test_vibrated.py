@@ -56,6 +56,79 @@ def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tiny_bed, tm
         assert ds.attrs["phase_period"] == pytest.approx(2.0) and ds.sizes["time"] == 4
 
 
+@pytest.fixture(scope="module")
+def flat_bed(tmp_path_factory):
+    """The tiny bed on a flat base at Gamma = 0.5 (it never leaves the base), f = 0.5."""
+    return cli_run(tmp_path_factory, "vibrated_flat", "run-vibrated", "--base", "flat",
+                   "--gamma", "0.5", "--frequency", "0.5", "--length", "5", "--width", "5",
+                   "--height", "3", "--tc", "0.05", "--t-end", "4", "--dump-every", "0.25")
+
+
+def _snapshots(run):
+    """(time, particle table) of every dump of ``run``, in time order."""
+    dt = json.loads((run / "manifest.json").read_text())["dt"]
+    steps = sorted(int(p.suffix[1:]) for p in run.glob("dump.*"))
+    return [(s * dt, np.loadtxt(run / f"dump.{s}", skiprows=9)) for s in steps]
+
+
+def test_the_bed_settles_at_rest_before_the_drive(tiny_bed, flat_bed):
+    for run in (tiny_bed, flat_bed):
+        manifest = json.loads((run / "manifest.json").read_text())
+        settle = manifest["bed_settle"]
+        assert 0 < settle["steps"] <= settle["max_steps"]
+        first = np.loadtxt(run / "dump.0", skiprows=9)
+        flow = first[:, 1] != manifest["boundary"]["types"][0]
+        assert np.abs(first[flow, 7:10]).max() < 0.01  # at rest when the drive starts
+
+
+def test_a_flat_base_moves_the_bed_with_the_drive(flat_bed):
+    """Below Gamma = 1 the bed rides on the wall: its centre of mass follows
+    z(t) = A (1 - cos(2 pi f t)) (period 2, amplitude A = 0.0507) to 5 % of A; the wall's
+    contact points (f_floor[5..7]) are at that height."""
+    manifest = json.loads((flat_bed / "manifest.json").read_text())
+    d = manifest["drive"]
+    assert manifest["dumps"]["wall_fixes"] == ["floor"] and manifest["boundary"]["count"] == 0
+    assert d["base"] == "flat" and d["period"] == pytest.approx(2.0)
+    com0 = None
+    for t, p in _snapshots(flat_bed):
+        wall = d["amplitude"] * (1 - math.cos(2 * math.pi * t / d["period"]))
+        com = float((p[:, 3] * p[:, 6]).sum() / p[:, 3].sum())
+        com0 = com if com0 is None else com0
+        assert com - com0 == pytest.approx(wall, abs=0.05 * d["amplitude"])
+        touching = p[:, 16] > 0.5
+        assert touching.sum() > 5 and np.allclose(p[touching, 22], wall, atol=1e-9)
+
+
+def test_the_flat_base_carries_the_weight_over_a_period(flat_bed, tmp_path):
+    """The boundary traction of the wall contacts, averaged over two whole periods, is the
+    bed's weight (its centre of mass returns): within 3 %."""
+    out = tmp_path / "o.nc"
+    res = invoke("coarse-grain", str(flat_bed / "dump.*"), "--stattype", "O", "--tmin", "0",
+                 "--tmax", "3.9", "-q", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        f = ds.isel(time=0)
+        V = np.prod(np.array(ds.attrs["range_hi"]) - np.array(ds.attrs["range_lo"]))
+        weight = float(f.density.sel(species="bulk")) * V
+        traction = float(f.boundary_traction.sel(species="bulk", i="z")) * V
+    assert traction == pytest.approx(weight, rel=0.03)
+
+
+def test_liggghts_refuses_a_flat_base(tmp_path):
+    res = invoke("run-vibrated", "-o", str(tmp_path / "v"), "--engine", "liggghts", "--base",
+                 "flat", "--gamma", "2", "--frequency", "0.5", "--dry-run", "-q")
+    assert res.exit_code == 2 and "--base flat needs --engine lammps" in res.output
+
+
+def test_a_flat_base_is_not_resumed(flat_bed, tmp_path):
+    import shutil
+
+    run = tmp_path / "copy"
+    shutil.copytree(flat_bed, run)
+    res = invoke("run-chute", "-o", str(run), "--resume", "--t-end", "6", "-q")
+    assert res.exit_code == 2 and "cannot be resumed" in res.output
+
+
 def _profile(phi1, phi2):
     z = np.arange(len(phi1)) + 0.5
     vf = np.stack([np.add(phi1, phi2), phi1, phi2])

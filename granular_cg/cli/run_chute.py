@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 
 import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
-from granular_cg.dem.params import ChuteParams
+from granular_cg.dem.params import SIDE_WALLS, ChuteParams
 from granular_cg.errors import GranflowError
 
 
@@ -34,6 +35,18 @@ def _refuse_contradictions(out: str, given: list[str], values: dict) -> None:
         raise GranflowError("--resume continues the run with the physics of its manifest; "
                             f"these options contradict it: {'; '.join(clash)}. Start a new run "
                             "(another --out) to change them", path=out)
+
+
+def side_walls(command: Callable) -> Callable:
+    """``--side-walls none|flat|rough`` and ``--wall-friction MU`` (thesis Sec. 6.3.2)."""
+    command = click.option(
+        "--wall-friction", type=float, default=None,
+        help="Friction coefficient of flat side walls [default: --friction].")(command)
+    return click.option(
+        "--side-walls", type=click.Choice(list(SIDE_WALLS)), default="none",
+        help="Laboratory chute (Sec. 6.3.2): frictional flat walls at y = 0 and y = width, "
+        "or rough walls of frozen particles there (LAMMPS; their forces are dumped and "
+        "coarse-grained); none: periodic in y.")(command)
 
 
 def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
@@ -77,11 +90,7 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 @click.option("--dump-every", type=float, default=1.0, help="Snapshot interval (time).")
 @click.option("--restart-every", type=float, default=None,
               help="Restart-file interval (time); default a tenth of --t-end.")
-@click.option("--side-walls", type=click.Choice(["none", "flat"]), default="none",
-              help="Laboratory chute (Sec. 6.3.2): frictional flat walls at y = 0 and "
-              "y = width (LAMMPS; their forces are dumped and coarse-grained).")
-@click.option("--wall-friction", type=float, default=None,
-              help="Side-wall friction coefficient [default: --friction].")
+@side_walls
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
 @click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
 @click.option("--omp", type=int, default=1, help="OpenMP threads per rank.")

@@ -9,7 +9,7 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
-from granular_cg.cli.run_chute import parse_species
+from granular_cg.cli.run_chute import parse_species, side_walls
 from granular_cg.dem.params import ChuteParams
 from granular_cg.errors import GranflowError
 
@@ -33,6 +33,11 @@ def drive_from(gamma: float | None, frequency: float | None,
 @click.command("run-vibrated", cls=Command, context_settings={"show_default": True})
 @click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False),
               help="Run directory (deck, manifest, dumps, restarts, log).")
+@click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
+              help="DEM engine (LIGGGHTS: a rough base only).")
+@click.option("--base", type=click.Choice(["rough", "flat"]), default="rough",
+              help="rough: frozen particles moved by fix move wiggle; flat: a frictional "
+              "plane at z = 0 moved by fix wall/gran wiggle (LAMMPS), its forces dumped.")
 @click.option("--gamma", type=float, default=None,
               help="Dimensionless acceleration Gamma = A (2 pi f)^2 / g.")
 @click.option("--frequency", type=float, default=None, help="Drive frequency f (1/t).")
@@ -44,8 +49,10 @@ def drive_from(gamma: float | None, frequency: float | None,
               help="A species as diameter,density,volume fraction (repeat; overrides the "
               "ratios).")
 @click.option("--length", type=float, default=10.0, help="Box length in x (periodic).")
-@click.option("--width", type=float, default=10.0, help="Box width in y (periodic).")
+@click.option("--width", type=float, default=10.0,
+              help="Box width in y (periodic unless --side-walls).")
 @click.option("--height", type=float, default=10.0, help="Bed height H (particle volume).")
+@side_walls
 @opts.contact_model
 @click.option("--t-end", type=float, default=200.0, help="End time of the shaking.")
 @click.option("--dump-every", type=float, default=None,
@@ -56,12 +63,17 @@ def drive_from(gamma: float | None, frequency: float | None,
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def run_vibrated(out, gamma, frequency, amplitude, species, nprocs, dry_run, quiet,
                  dump_every, **options):
-    """A bed of a (bi)disperse mixture on a rough base of frozen particles that oscillates
-    vertically, z_base(t) = A sin(2 pi f t) (thesis Sec. 6.3.1), in a box periodic in x, y.
+    """A bed of a (bi)disperse mixture on a base that oscillates vertically (thesis Sec.
+    6.3.1), in a box periodic in x and y (or with --side-walls).
 
-    The deck is run-chute's with the inclination 0 and the base moved by LAMMPS's fix move
-    wiggle instead of frozen; the manifest records the drive (amplitude, frequency, period,
-    Gamma, S), which `coarse-grain --phase-bins N` uses for phase-resolved fields.
+    \b
+    The deck is run-chute's with the inclination 0. The bed first settles at rest on the
+    still base (the first snapshot is the bed at rest); then the drive starts at time 0:
+      --base rough: frozen particles, z_base(t) = A sin(2 pi f t) (fix move wiggle);
+      --base flat:  a frictional plane at z = 0, z_base(t) = A (1 - cos(2 pi f t))
+                    (fix wall/gran wiggle; its contacts are dumped as f_floor[1..7]).
+    The manifest records the drive (amplitude, frequency, period, Gamma, S), which
+    `coarse-grain --phase-bins N` uses for phase-resolved fields, and the settling.
 
     \b
     Example:

@@ -22,9 +22,10 @@ from granular_cg.dem.engines import Engine, get_engine
 from granular_cg.dem.layout import chute_layout
 from granular_cg.dem.manifest import (
     MANIFEST,
-    base_count_from_log,
+    add_boundary_entries,
     build_manifest,
     read_manifest,
+    record_log_counts,
     write_manifest,
 )
 from granular_cg.dem.params import ChuteParams
@@ -62,17 +63,7 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
     # no ITEM: TIME in either engine's dumps (times are step x dt): MDAnalysis and OVITO
     # read them as they are
     manifest["dumps"]["time_item"] = False
-    if p.side_walls != "none":
-        if p.engine != "lammps":
-            raise InputError("side walls need --engine lammps (fix wall/gran ... contacts)")
-        manifest["dumps"]["wall_fixes"] = ["side"]
-        manifest["side_walls"] = {"kind": p.side_walls, "y": [0.0, float(p.width)],
-                                  "friction": p.friction if p.wall_friction is None
-                                  else p.wall_friction}
-    if p.drive is not None:
-        if p.engine != "lammps":
-            raise InputError("a vibrated base needs --engine lammps (fix move wiggle)")
-        manifest["drive"] = p.drive
+    add_boundary_entries(manifest, p, layout, engine.wall_fixes(p))
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"
@@ -102,9 +93,7 @@ def _execute(engine: Engine, p: ChuteParams, out: Path, manifest: dict, deck: st
     manifest["runs"].append(record)
     manifest["status"] = "complete"
     log_text = (out / log).read_text(errors="replace") if (out / log).exists() else ""
-    count = base_count_from_log(log_text)
-    if count is not None:
-        manifest["boundary"]["count"] = count
+    record_log_counts(manifest, log_text)
     write_manifest(out, manifest)
     return manifest
 
@@ -147,6 +136,9 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     if omp is not None:
         p.omp = omp
     p.validate()
+    if p.drive is not None and p.base == "flat":
+        raise InputError("a vibrated bed on a flat base cannot be resumed: fix wall/gran "
+                         "wiggle restarts its phase when it is defined again", path=str(out))
     restarts = restarts_newest_first(out)
     if not restarts:
         raise InputError("no restart.<timestep> file to resume from; run without --resume",

@@ -39,7 +39,9 @@ def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -
     seeds = derived_seeds(p.seed, len(species) + 2)
     btype = base_type(species)
     summary = ", ".join(f"{s.label} = species {s.label} (d = {s.diameter:.6g})"
-                        for s in species) + f", {btype} = frozen base (d = 1)"
+                        for s in species) + f", {btype} = " + (
+        "the base's type (a flat base: no particles)" if p.base == "flat"
+        else "frozen base (d = 1)" + (" and rough walls" if p.side_walls == "rough" else ""))
     ctx: dict[str, object] = {
         "granflow_version": __version__, "length": float(p.length), "width": float(p.width),
         "theta": float(p.theta), "gx": gx, "gy": gy, "gz": gz, "dt": p.dt,
@@ -59,25 +61,4 @@ def common_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -
     ctx.update(layout.to_dict())
     ctx.update(cadence(p))
     ctx["seeds"] = seeds
-    walls = p.side_walls == "flat"
-    mu_w = p.friction if p.wall_friction is None else p.wall_friction
-    ctx["y_boundary"] = "f" if walls else "p"
-    ctx["side_walls"] = (
-        f"fix             side flow wall/gran hooke/history {c.k_n} {c.k_t} "
-        f"{c.gamma_n_per_mass} {c.gamma_t_per_mass} {mu_w} 1 yplane 0.0 {float(p.width)} "
-        "contacts" if walls else "# periodic in y: no side walls")
-    ctx["wall_columns"] = " ".join(f"f_side[{k}]" for k in range(1, 8)) if walls else ""
-    ctx["settle_side"] = (
-        f"fix             settle_side base wall/gran hooke/history {c.k_n} {c.k_t} "
-        f"{ctx['settle_gamma_n_per_mass']} 0.0 0.0 1 yplane 0.0 {float(p.width)}"
-        if walls else "# periodic in y")
-    ctx["unsettle_side"] = "unfix           settle_side" if walls else "# periodic in y"
-    margin = 0.5 * max(s.diameter for s in species) + 0.01 if walls else 0.0
-    ctx["insert_ylo"], ctx["insert_yhi"] = margin, float(p.width) - margin
-    base_margin = 0.51 if walls else 0.0  # base particles have diameter 1
-    ctx["base_ylo"], ctx["base_yhi"] = base_margin, float(p.width) - base_margin
-    drive = p.drive
-    ctx["base_motion"] = ("fix             frozen base freeze" if drive is None else
-                          f"fix             drive base move wiggle 0.0 0.0 "
-                          f"{drive['amplitude']:.12g} {drive['period']:.12g} units box")
     return ctx

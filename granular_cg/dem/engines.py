@@ -19,6 +19,7 @@ class Engine:
     log_name: str
     chute_deck: Callable  # (params, layout, species) -> str
     resume_deck: Callable  # (params, layout, species, restart_file, restart_step) -> str
+    wall_fixes: Callable  # (params) -> list[str]: wall fixes whose contacts are dumped
     command: Callable  # (deck, *, np, omp, log) -> list[str]
     environment: Callable  # (omp) -> dict[str, str]
     version: Callable  # () -> str
@@ -38,6 +39,7 @@ def _from_modules(name: str, log_name: str) -> Engine:
     return Engine(name=name, pair_style=run.PAIR_STYLE, contact_columns=run.CONTACT_COLUMNS,
                   contact_other_columns=run.CONTACT_OTHER_COLUMNS, log_name=log_name,
                   chute_deck=deck.chute_deck, resume_deck=deck.resume_deck,
+                  wall_fixes=deck.wall_fixes,
                   command=run.command, environment=run.environment, version=run.version,
                   executable=run.executable)
 

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from granular_cg.dem.context import common_context
+from granular_cg.dem.context import base_type, common_context
 from granular_cg.dem.deck import format_value, render
+from granular_cg.dem.drive import drive_context
 from granular_cg.dem.layout import Layout
 from granular_cg.dem.params import ChuteParams, SpeciesSpec
+from granular_cg.dem.walls import wall_context, wall_fixes
 
 ENGINE = "lammps"
+__all__ = ["chute_deck", "resume_deck", "wall_fixes"]
 
 
 def species_block(species: list[SpeciesSpec], seeds: list[int], overlap: float) -> str:
@@ -39,9 +42,18 @@ def outputs_block(ctx: dict) -> str:
     return render(ENGINE, "outputs.tmpl", ctx)
 
 
+def lammps_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> dict:
+    """The engine-neutral values, the walls' and the base's blocks."""
+    ctx = common_context(p, layout, species)
+    ctx.update(wall_context(p, layout, base_type(species),
+                            float(ctx["settle_gamma_n_per_mass"])))
+    ctx.update(drive_context(p, layout, ctx))
+    return ctx
+
+
 def chute_deck(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> str:
     """The full deck: base, insertion, chute run (``in.chute``)."""
-    ctx = common_context(p, layout, species)
+    ctx = lammps_context(p, layout, species)
     ctx["create_species"] = species_block(species, ctx["seeds"][1:], layout.overlap)
     ctx["outputs"] = outputs_block(ctx)
     return render(ENGINE, "in.chute.tmpl", ctx)
@@ -50,7 +62,7 @@ def chute_deck(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> st
 def resume_deck(p: ChuteParams, layout: Layout, species: list[SpeciesSpec],
                 restart_file: str, restart_step: int) -> str:
     """A deck continuing from ``restart_file`` (written at ``restart_step``) up to t_end."""
-    ctx = common_context(p, layout, species)
+    ctx = lammps_context(p, layout, species)
     ctx.update(restart_file=restart_file, first_new_step=restart_step + 1)
     ctx["outputs"] = outputs_block(ctx)
     return render(ENGINE, "in.resume.tmpl", ctx)

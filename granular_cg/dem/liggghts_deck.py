@@ -5,14 +5,23 @@ Same geometry, constants and cadence as the LAMMPS deck (:mod:`granular_cg.dem.c
 what differs is engine syntax: material constants as ``fix property/global`` matrices
 (``model hooke/stiffness``), insertion by ``fix insert/pack`` with overlap checks, a
 ``label``/``jump`` loop instead of ``fix halt``, and seeds that are primes above 10000.
+
+A vibrated bed on a rough base (thesis Sec. 6.3.1) is the same deck: the bed settles at rest,
+then ``fix move wiggle`` moves the base (LIGGGHTS has LAMMPS's fix move). What LIGGGHTS 3.8
+lacks is refused (:func:`refuse_missing_features`): its ``fix wall/gran`` writes no per-atom
+wall contacts (LAMMPS's ``contacts`` keyword, the columns coarse-grain takes into the
+boundary traction) and its primitive walls cannot wiggle; its ``read_data`` has no ``add``
+to copy the base into rough walls. Its floor wall's forces are therefore not dumped.
 """
 
 from __future__ import annotations
 
 from granular_cg.dem.context import common_context
 from granular_cg.dem.deck import format_value, render
+from granular_cg.dem.drive import FREEZE, wiggle_particles
 from granular_cg.dem.layout import Layout
 from granular_cg.dem.params import ChuteParams, SpeciesSpec, derived_seeds
+from granular_cg.errors import GranflowError
 
 ENGINE = "liggghts"
 PARTICLE_COLUMNS = "id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz".split()
@@ -66,7 +75,44 @@ def formats(ntypes: int) -> dict[str, str]:
     return {"particle_format": particle, "contact_format": contact}
 
 
+#: what LIGGGHTS-PUBLIC 3.8 lacks, by option
+MISSING = {
+    "--side-walls flat": "its fix wall/gran writes no per-atom wall contacts (LAMMPS's "
+                         "'contacts' keyword: flag, force and contact point), so the walls' "
+                         "forces could not enter the boundary traction",
+    "--side-walls rough": "its read_data has no 'add' keyword, with which the LAMMPS deck "
+                          "copies the frozen base into the walls",
+    "--base flat": "its primitive fix wall/gran has no 'wiggle' keyword, and it writes no "
+                   "per-atom wall contacts for the boundary traction",
+}
+
+
+def wall_fixes(p: ChuteParams) -> list[str]:
+    """No wall contacts are dumped: LIGGGHTS 3.8 has no per-atom wall-contact output."""
+    return []
+
+
+def refuse_missing_features(p: ChuteParams) -> None:
+    """Exit 2, naming the option and what LIGGGHTS 3.8 lacks for it."""
+    for option, given in (("--side-walls flat", p.side_walls == "flat"),
+                          ("--side-walls rough", p.side_walls == "rough"),
+                          ("--base flat", p.base == "flat")):
+        if given:
+            raise GranflowError(f"{option} needs --engine lammps: LIGGGHTS-PUBLIC 3.8 "
+                                f"cannot do it ({MISSING[option]})", where=option.split()[0])
+
+
+def drive_blocks(p: ChuteParams, ctx: dict) -> dict[str, str]:
+    """The bed's settling and the drive of a vibrated bed, or a chute's still base."""
+    if p.drive is None:
+        return {"bed_settle": "# a chute: the flow starts at once", "resume_base": FREEZE}
+    drive = wiggle_particles(p)
+    settle = render(ENGINE, "bed_settle.tmpl", {**ctx, "drive": drive})
+    return {"bed_settle": settle, "resume_base": drive}
+
+
 def liggghts_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec]) -> dict:
+    refuse_missing_features(p)
     ctx = common_context(p, layout, species)
     n = int(ctx["ntypes"])
     seeds = derived_seeds(p.seed, 3 + 3 * len(species))
@@ -78,9 +124,11 @@ def liggghts_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec])
                settle_gn_matrix=matrix(ctx["settle_gamma_n_per_mass"], n),
                settle_gt_matrix=matrix(ctx["settle_gamma_t_per_mass"], n),
                settle_chunk_steps=SETTLE_CHUNK_STEPS,
-               settle_chunks=max(1, layout.settle_steps // SETTLE_CHUNK_STEPS))
+               settle_chunks=max(1, layout.settle_steps // SETTLE_CHUNK_STEPS),
+               bed_settle_chunks=max(1, layout.bed_settle_steps // SETTLE_CHUNK_STEPS))
     ctx.update(formats(n))
     ctx["seeds"] = seeds
+    ctx.update(drive_blocks(p, ctx))
     return ctx
 
 

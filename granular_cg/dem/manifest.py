@@ -19,8 +19,21 @@ MANIFEST = "manifest.json"
 FORCE_NOTE = (
     "Contact forces in contacts.* are recomputed by the engine at dump time from the "
     "positions and velocities of that step; the damping part differs from the force "
-    "integrated during the step by O(dt) (about 0.3% in a two-particle test). Walls are "
-    "not listed: only particle-particle contacts, including contacts with base particles.")
+    "integrated during the step by O(dt) (about 0.3% in a two-particle test). Only "
+    "particle-particle contacts are listed there, including contacts with base and "
+    "rough-wall particles; the flat walls' contacts are the per-atom columns "
+    "f_ID[1..7] of the particle dumps, for each fix ID in dumps.wall_fixes.")
+
+FLAT_BASE = (
+    "Flat base: no base particles; the floor wall (fix wall/gran, ID 'floor', friction of "
+    "the particles) at z = 0 is the base, moved by the drive; its contacts are dumped.")
+
+SIDE_WALLS = {
+    "flat": "frictional flat walls (fix wall/gran, ID 'side') at y = 0 and y = W",
+    "rough": "walls of frozen particles of the base's type at y in [-1.7, 0] and "
+             "[W, W + 1.7]: copies of the frozen base turned upright about the x axis, "
+             "from z = 0 to the top of the box; a flat wall (ID 'side') behind each",
+}
 
 BASE_DESCRIPTION = (
     "Frozen rough base (settle-slice-freeze, docs/science.md sec. 1): diameter-1 particles "
@@ -95,6 +108,51 @@ def build_manifest(p: ChuteParams, layout: Layout, species: list[SpeciesSpec], *
     }
 
 
+def add_boundary_entries(manifest: dict, p: ChuteParams, layout: Layout,
+                         wall_fixes: list[str]) -> None:
+    """The walls (dumped wall fixes, side walls, box across the slope) and the drive."""
+    if wall_fixes:
+        manifest["dumps"]["wall_fixes"] = list(wall_fixes)
+    if p.side_walls != "none":
+        mu = p.friction if p.wall_friction is None or p.side_walls == "rough" \
+            else p.wall_friction
+        manifest["side_walls"] = {"kind": p.side_walls, "y": [0.0, float(p.width)],
+                                  "friction": mu, "description": SIDE_WALLS[p.side_walls]}
+        manifest["box"]["lo"][1], manifest["box"]["hi"][1] = layout.box_ylo, layout.box_yhi
+        manifest["box"]["periodic"][1] = False
+    if p.drive is not None:
+        manifest["drive"] = p.drive
+        manifest["bed_settle"] = {
+            "max_steps": layout.bed_settle_steps, "max_time": layout.bed_settle_steps * p.dt,
+            "halt_ke_per_particle": layout.halt_ke, "steps": None,
+            "description": "before the drive the bed settles at rest on the still base until "
+                           "its kinetic energy per particle is below halt_ke_per_particle "
+                           "(at most max_steps); the drive starts at time 0 of the dumps, so "
+                           "the first snapshot is the bed at rest"}
+    if p.base == "flat":
+        manifest["boundary"].update(count=0, description=FLAT_BASE, floor_wall_z=0.0)
+
+
+def _last_number(pattern: str, text: str) -> int | None:
+    found = re.findall(pattern, text, flags=re.M)
+    return int(found[-1]) if found else None
+
+
+def record_log_counts(manifest: dict, log_text: str) -> None:
+    """What the deck prints into the log: the base particles, the rough walls' particles
+    (both boundary) and the steps the bed's settling took (a vibrated bed)."""
+    base = base_count_from_log(log_text)
+    if base is not None:
+        manifest["boundary"]["count"] = base
+    walls = _last_number(r"^granflow: wall particles (\d+)", log_text)
+    if walls is not None and "side_walls" in manifest:
+        manifest["side_walls"]["count"] = walls
+        manifest["boundary"]["count"] = (base or 0) + walls
+    steps = _last_number(r"^granflow: bed settled after (\d+) steps", log_text)
+    if steps is not None and "bed_settle" in manifest:
+        manifest["bed_settle"].update(steps=steps, time=steps * manifest["dt"])
+
+
 def write_manifest(directory: Path, manifest: dict) -> Path:
     """Write ``manifest.json`` atomically."""
     target = Path(directory) / MANIFEST
@@ -116,5 +174,4 @@ def read_manifest(directory: Path) -> dict:
 
 def base_count_from_log(text: str) -> int | None:
     """Number of base particles printed by the deck (``granflow: base particles N``)."""
-    found = re.findall(r"^granflow: base particles (\d+)", text, flags=re.M)
-    return int(found[-1]) if found else None
+    return _last_number(r"^granflow: base particles (\d+)", text)

@@ -18,6 +18,17 @@ from granular_cg.errors import GranflowError
 RHO_MEAN = 6.0 / math.pi
 
 
+#: side walls of a laboratory chute (thesis Sec. 6.3.2)
+SIDE_WALLS = ("none", "flat", "rough")
+#: how each kind of base follows the drive (the engines' own motions, measured from the
+#: start of the drive; the bed settles at rest before it): fix move wiggle starts at the
+#: rest position going up, fix wall/gran wiggle at its lowest point at rest
+DRIVE_MOTION = {
+    "rough": "base particles z(t) = z0 + A sin(2 pi f t) (fix move wiggle)",
+    "flat": "flat base z(t) = A (1 - cos(2 pi f t)) (fix wall/gran ... wiggle)",
+}
+
+
 @dataclass(frozen=True)
 class SpeciesSpec:
     """One flowing species after normalisation (Eq. D.5-D.7)."""
@@ -178,8 +189,12 @@ class ChuteParams:
     #: (0: the frozen base of the chute)
     drive_amplitude: float = 0.0
     drive_frequency: float = 0.0
-    #: laboratory chutes (thesis Sec. 6.3.2): frictional flat walls at y = 0 and y = width
-    #: ("none": periodic in y); their friction coefficient (default: the particles')
+    #: the vibrated bed's base (thesis Sec. 6.3.1): "rough" (frozen particles moved by the
+    #: drive) or "flat" (a frictional plane at z = 0 moved by the drive)
+    base: str = "rough"
+    #: laboratory chutes (thesis Sec. 6.3.2): frictional flat walls at y = 0 and y = width,
+    #: or rough walls of frozen particles there ("none": periodic in y); the flat walls'
+    #: friction coefficient (default: the particles')
     side_walls: str = "none"
     wall_friction: float | None = None
 
@@ -192,8 +207,8 @@ class ChuteParams:
         w = 2.0 * math.pi * self.drive_frequency
         return {"amplitude": self.drive_amplitude, "frequency": self.drive_frequency,
                 "period": 1.0 / self.drive_frequency, "gamma": self.drive_amplitude * w * w,
-                "shaking_strength": (self.drive_amplitude * w) ** 2,
-                "motion": "base z(t) = z0 + A sin(2 pi f t) (LAMMPS fix move wiggle)"}
+                "shaking_strength": (self.drive_amplitude * w) ** 2, "base": self.base,
+                "motion": DRIVE_MOTION[self.base]}
 
     def validate(self) -> None:
         """Raise :class:`GranflowError` naming the offending option."""
@@ -213,7 +228,10 @@ class ChuteParams:
             (self.np >= 1 and self.omp >= 1, "--np/--omp", "at least 1"),
             (self.kt_ratio >= 0 and self.gammat_ratio >= 0, "--kt-ratio/--gammat-ratio",
              "non-negative ratios"),
-            (self.side_walls in ("none", "flat"), "--side-walls", "none or flat"),
+            (self.side_walls in SIDE_WALLS, "--side-walls", " or ".join(SIDE_WALLS)),
+            (self.base in DRIVE_MOTION, "--base", " or ".join(DRIVE_MOTION)),
+            (self.base == "rough" or self.drive_amplitude > 0, "--base",
+             "a rough base unless the base is driven (a flat base is run-vibrated's)"),
             (self.wall_friction is None or (math.isfinite(self.wall_friction)
                                             and self.wall_friction >= 0),
              "--wall-friction", "a non-negative friction coefficient"),
