@@ -250,8 +250,9 @@ def test_wt_scan_from_the_command_line(tmp_path, jobs):
 
 
 def test_read_ahead_gives_the_same_frames(tmp_path, monkeypatch):
-    """The serial run reads the next snapshot on a second thread; the fields are identical
-    with it off (GRANFLOW_READ_AHEAD=0), and an error in a later snapshot still names it."""
+    """The serial run reads the next snapshot on a second thread and sums on a third; the
+    fields are identical with both off (GRANFLOW_READ_AHEAD=0), and an error in a later
+    snapshot still names it."""
     import xarray as xr
     from click.testing import CliRunner
     from test_cli_manners import CG, write_run

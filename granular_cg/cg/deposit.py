@@ -35,11 +35,14 @@ _TINY = 1e-7
 
 @njit(cache=True)
 def _span(x: float, ext_lo: float, ext_hi: float, lo: float, h: float, n: int, L: float,
-          periodic: bool, buf_idx: np.ndarray, buf_x: np.ndarray) -> int:
+          periodic: bool, buf_idx: np.ndarray, buf_x: np.ndarray,
+          midpoints: bool = False) -> int:
     """Cells (index, unwrapped source coordinate) of all images of [x+ext_lo, x+ext_hi].
 
     Fills ``buf_idx[m]`` with cell indices and ``buf_x[m]`` with the source coordinate of the
-    image that reaches that cell; returns the count.
+    image that reaches that cell; returns the count. Every cell the interval touches, or with
+    ``midpoints`` (point values) only those whose midpoint it holds (a margin of 1e-9 cells
+    keeps the end points, where the kernel vanishes anyway).
     """
     hi = lo + n * h
     kmin, kmax = 0, 0
@@ -53,8 +56,12 @@ def _span(x: float, ext_lo: float, ext_hi: float, lo: float, h: float, n: int, L
         b = xs + ext_hi
         if b < lo or a > hi:
             continue
-        i0 = max(0, int(math.floor((a - lo) / h)))
-        i1 = min(n - 1, int(math.floor((b - lo) / h)))
+        if midpoints:
+            i0 = max(0, int(math.ceil((a - lo) / h - 0.5 - 1e-9)))
+            i1 = min(n - 1, int(math.floor((b - lo) / h - 0.5 + 1e-9)))
+        else:
+            i0 = max(0, int(math.floor((a - lo) / h)))
+            i1 = min(n - 1, int(math.floor((b - lo) / h)))
         for i in range(i0, i1 + 1):
             if m < buf_idx.shape[0]:
                 buf_idx[m] = i
@@ -151,7 +158,8 @@ def _point_nd(x: np.ndarray, wq: float, s: int, vals_p: np.ndarray, off: int, su
     """Deposit one point with weight factor ``wq`` on a grid with two or three resolved axes."""
     for a in range(3):
         if resolved[a]:
-            cnt[a] = _span(x[a], -R, R, lo[a], h[a], n[a], L[a], periodic[a], bi[a], bx[a])
+            cnt[a] = _span(x[a], -R, R, lo[a], h[a], n[a], L[a], periodic[a], bi[a], bx[a],
+                           True)
         else:
             cnt[a] = 1
             bi[a, 0] = 0
@@ -438,6 +446,8 @@ def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
     oj = np.zeros((NQ, 3))
     fn = np.empty(9)
     R2 = R * R
+    kern = (resolved, nd, kid, R, kid == LUCY and nd == 3,
+            105.0 / (16.0 * math.pi * R ** 3))  # the 3D Lucy factor of kernels.psi3
     for k in range(c.shape[0]):
         s_i, s_j = si[k], sj[k]
         if s_i < 0 and s_j < 0:
@@ -456,7 +466,7 @@ def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
                 ext_lo = min(0.0, li[k] * nrm[k, a], -lj[k] * nrm[k, a]) - R
                 ext_hi = max(0.0, li[k] * nrm[k, a], -lj[k] * nrm[k, a]) + R
                 cnt[a] = _span(c[k, a], ext_lo, ext_hi, lo[a], h[a], n[a], L[a],
-                               periodic[a], bi_[a], bx_[a])
+                               periodic[a], bi_[a], bx_[a], True)
             else:
                 cnt[a] = 1
                 bi_[a, 0] = 0
@@ -468,17 +478,8 @@ def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
                 for q2 in range(cnt[2]):
                     d2 = ((lo[2] + (bi_[2, q2] + 0.5) * h[2] - bx_[2, q2]) if resolved[2]
                           else 0.0)
-                    wi = 0.0
-                    wj = 0.0
-                    for q in range(NQ):
-                        if s_i >= 0:
-                            r2 = _dist2(d0, d1, d2, oi[q], resolved)
-                            if r2 < R2:
-                                wi += weights[q] * _radial(r2, nd, kid, R)
-                        if s_j >= 0:
-                            r2 = _dist2(d0, d1, d2, oj[q], resolved)
-                            if r2 < R2:
-                                wj += weights[q] * _radial(r2, nd, kid, R)
+                    wi = _branch(d0, d1, d2, oi, weights, kern) if s_i >= 0 else 0.0
+                    wj = _branch(d0, d1, d2, oj, weights, kern) if s_j >= 0 else 0.0
                     wi *= li[k]
                     wj *= lj[k]
                     i0, i1, i2 = bi_[0, q0], bi_[1, q1], bi_[2, q2]
@@ -505,6 +506,31 @@ def contacts_nd(c: np.ndarray, nrm: np.ndarray, f: np.ndarray, li: np.ndarray,
                                 sums[s_i, i0, i1, i2, off_trac + a] += fa
                             else:
                                 sums[s_j, i0, i1, i2, off_trac + a] -= fa
+
+
+@njit(cache=True, inline="always")
+def _branch(d0: float, d1: float, d2: float, o: np.ndarray, weights: np.ndarray,
+            kern: tuple) -> float:
+    """Gauss-Legendre sum of the kernel along one branch (nodes at offsets ``o`` from the
+    contact point) at the cell midpoint ``d`` from it: chi of Eq. 3.37 over l.
+    ``kern`` = (resolved, nd, kid, R, lucy3, norm3); with all three axes resolved and the
+    Lucy kernel (``lucy3``) psi3 of Eq. 3.16 is inlined, without the kernel and axis
+    dispatch in the innermost loop (the same arithmetic)."""
+    resolved, nd, kid, R, lucy3, norm3 = kern
+    w = 0.0
+    R2 = R * R
+    for q in range(weights.shape[0]):
+        if lucy3:
+            e0, e1, e2 = d0 - o[q, 0], d1 - o[q, 1], d2 - o[q, 2]
+            r2 = e0 * e0 + e1 * e1 + e2 * e2
+            if r2 < R2:
+                a = math.sqrt(r2) / R
+                w += weights[q] * (norm3 * (((-3.0 * a + 8.0) * a - 6.0) * a * a + 1.0))
+            continue
+        r2 = _dist2(d0, d1, d2, o[q], resolved)
+        if r2 < R2:
+            w += weights[q] * _radial(r2, nd, kid, R)
+    return w
 
 
 @njit(cache=True, inline="always")

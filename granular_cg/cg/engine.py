@@ -18,8 +18,9 @@ from __future__ import annotations
 import json
 import os
 import warnings
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
@@ -31,7 +32,7 @@ from granular_cg.cg.frame import Frame, Var, stack
 from granular_cg.cg.grid import Grid
 from granular_cg.cg.kernels import Kernel
 from granular_cg.cg.layout import LAYOUT, SumsLayout
-from granular_cg.cg.timeavg import TimeSpec, frame_times, members, weight_matrix
+from granular_cg.cg.timeavg import TimeSpec, Weights, frame_times, members, weight_matrix
 from granular_cg.errors import InputError
 from granular_cg.io.output import provenance
 from granular_cg.io.snapshot import Snapshot, TypeMap
@@ -132,7 +133,7 @@ class Plan:
     setups: list[Setup]  # one per kernel width
     refs: list[Any]  # used snapshot refs, in time order
     frames: np.ndarray  # frame times
-    weights: Any  # sparse csc (frames x used snapshots)
+    weights: Weights  # frames x used snapshots
     last: np.ndarray  # position of the last snapshot of each frame
     first_snapshot: Snapshot | None = None
 
@@ -196,11 +197,10 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
     frames = frame_times(cg.time, ts)
     if len(frames) == 0:
         raise InputError(_no_frames_message(cg.time, ts))
-    W = weight_matrix(cg.time, ts, frames).tocsc()
+    W = weight_matrix(cg.time, ts, frames)
     used = np.flatnonzero(np.diff(W.indptr) > 0)
-    W = W[:, used].tocsr()
-    last = np.array([W.indices[W.indptr[k]:W.indptr[k + 1]].max(initial=-1)
-                     for k in range(W.shape[0])])
+    W = W[:, used]
+    last = W.last_column()
     refs = [source.refs[int(order[u])] for u in used]
     first = source.read(refs[0])
     note = force_warning(first)
@@ -212,14 +212,14 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
     _check_fields(cg)
     _check_memory(setups, W)
-    return Plan(cg, setups, refs, frames, W.tocsc(), last, first)
+    return Plan(cg, setups, refs, frames, W, last, first)
 
 
-def _check_memory(setups: list[Setup], weights: Any) -> None:
+def _check_memory(setups: list[Setup], weights: Weights) -> None:
     """ValueError with the estimate when the sums of the frames open at once would not fit
     in the memory available (GRANFLOW_MAX_MEMORY, in bytes, sets another limit)."""
     per_frame = len(setups) * setups[0].empty().nbytes
-    open_frames = max(1, int(np.max(np.diff(weights.tocsc().indptr), initial=1)))
+    open_frames = max(1, int(np.max(np.diff(weights.indptr), initial=1)))
     need = 3 * per_frame * open_frames  # pending frames, a chunk's partial sums, one frame
     limit = os.environ.get("GRANFLOW_MAX_MEMORY")
     if limit is not None:
@@ -268,14 +268,14 @@ def check_periodic_box(snap: Snapshot, grid: Grid) -> None:
                                  "is not supported", path=snap.source, where=snap.where())
 
 
-def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights: Any,
+def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights: Weights,
               first_snapshot: Snapshot | None = None) -> Partial:
     """Sums of ``refs`` (consecutive used snapshots) into the frames they feed.
 
     ``weights`` is the (frames x len(refs)) sparse slice of the plan's weights; every
     snapshot is read once and summed for each setup (kernel width).
     """
-    W = weights.tocsc()
+    W = weights
     rows = W.indices
     first = int(rows.min()) if len(rows) else 0
     nloc = int(rows.max()) - first + 1 if len(rows) else 0
@@ -315,8 +315,9 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
 
 
 def read_ahead_enabled() -> bool:
-    """Serial runs read the next snapshot on a second thread while the current one is
-    deposited (parsing and deposits release the GIL); GRANFLOW_READ_AHEAD=0 turns it off."""
+    """Serial runs read the next snapshot on a second thread and sum the current one on a
+    third while the caller writes the frame before it (parsing and deposits release the
+    GIL); GRANFLOW_READ_AHEAD=0 turns both off."""
     return os.environ.get("GRANFLOW_READ_AHEAD", "1") != "0"
 
 
@@ -325,8 +326,6 @@ class ReadAhead:
     and starts reading the one after it: at most two snapshots in memory."""
 
     def __init__(self, source: Any, refs: Sequence[Any], *, skip_first: bool = False) -> None:
-        from concurrent.futures import ThreadPoolExecutor
-
         self.source = source
         self.refs = list(refs)
         self._pos = {id(r): k for k, r in enumerate(self.refs)}
@@ -399,12 +398,33 @@ def _map(tasks: Iterator[tuple], jobs: int, mapper: Mapper | None) -> Iterator[P
     if mapper is not None:
         yield from mapper(run_chunk, *zip(*tasks, strict=True))
         return
+    if jobs <= 1 and read_ahead_enabled():
+        yield from _pipelined(tasks)
+        return
     if jobs <= 1:
         for t in tasks:
             yield run_chunk(*t)
         return
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         yield from pool.map(run_chunk, *zip(*tasks, strict=True))
+
+
+def _pipelined(tasks: Iterator[tuple]) -> Iterator[Partial]:
+    """The serial engine as a pipeline of three threads: while the caller derives and writes
+    frame k (NetCDF holds the GIL), a worker sums snapshot k + 1 (compiled, GIL released)
+    and the read-ahead thread parses k + 2. One chunk ahead: memory stays bounded, and the
+    sums are the serial engine's, in the same order, bit for bit."""
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="granflow-sums")
+    ahead: deque = deque()
+    try:
+        for t in tasks:
+            ahead.append(pool.submit(run_chunk, *t))
+            if len(ahead) > 1:
+                yield ahead.popleft().result()
+        while ahead:
+            yield ahead.popleft().result()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def coarse_grain(source: Any, cg: CoarseGrain, *, jobs: int = 1,

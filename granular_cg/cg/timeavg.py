@@ -18,7 +18,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import sparse
 
 _EPS = 1e-9
 
@@ -161,28 +160,83 @@ def members(spec: TimeSpec) -> int:
     return len(spec.wt_scan) if spec.wt_scan else 1
 
 
-def weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> sparse.csc_matrix:
+@dataclass(frozen=True)
+class Weights:
+    """A sparse matrix W[r, s] stored by column (CSC: ``indptr``, ``indices`` = rows,
+    ``data``), with just what the engine needs: column slices, the last column of each row,
+    a dense copy. numpy only: scipy.sparse costs more to import than a run spends on it."""
+
+    shape: tuple[int, int]
+    indptr: np.ndarray
+    indices: np.ndarray
+    data: np.ndarray
+
+    @classmethod
+    def from_triplets(cls, vals: np.ndarray, rows: np.ndarray, cols: np.ndarray,
+                      shape: tuple[int, int]) -> Weights:
+        """W from (value, row, column) triplets; repeated positions are summed."""
+        rows = np.asarray(rows, np.int64)
+        cols = np.asarray(cols, np.int64)
+        keys, inv = np.unique(cols * max(shape[0], 1) + rows, return_inverse=True)
+        data = np.bincount(inv.ravel(), weights=np.asarray(vals, float), minlength=len(keys))
+        kc = keys // max(shape[0], 1)
+        indptr = np.searchsorted(kc, np.arange(shape[1] + 1), side="left")
+        return cls((int(shape[0]), int(shape[1])), indptr.astype(np.int64),
+                   (keys % max(shape[0], 1)).astype(np.int64), data)
+
+    def triplets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        cols = np.repeat(np.arange(self.shape[1]), np.diff(self.indptr))
+        return self.data, self.indices, cols
+
+    def __getitem__(self, key: tuple) -> Weights:
+        """``W[:, cols]``: the columns ``cols`` (a slice or an index array), in that order."""
+        rows_key, cols_key = key
+        if rows_key != slice(None):
+            raise IndexError("Weights selects columns only: W[:, cols]")
+        cols = np.arange(self.shape[1])[cols_key]
+        counts = np.diff(self.indptr)[cols]
+        indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        take = (np.repeat(self.indptr[cols] - indptr[:-1], counts)
+                + np.arange(indptr[-1], dtype=np.int64))
+        return Weights((self.shape[0], len(cols)), indptr, self.indices[take],
+                       self.data[take])
+
+    def last_column(self) -> np.ndarray:
+        """The last column with an entry in each row (-1: none)."""
+        out = np.full(self.shape[0], -1, np.int64)
+        _, rows, cols = self.triplets()
+        np.maximum.at(out, rows, cols)
+        return out
+
+    def toarray(self) -> np.ndarray:
+        out = np.zeros(self.shape)
+        vals, rows, cols = self.triplets()
+        np.add.at(out, (rows, cols), vals)
+        return out
+
+
+def weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> Weights:
     """Sparse W[r, s]: weight of snapshot s in row r; rows sum to one (or are empty). Row
     r = k M + m is member m of frame k (M = :func:`members`: the half-widths of a w_t scan).
 
     Stored by column, so ``W[:, s]`` (the rows one snapshot feeds) is cheap.
     """
     if spec.wt_scan:
-        parts = [_one_weight_matrix(replace(spec, wt=w, wt_scan=None), times, frames).tocsr()
+        parts = [_one_weight_matrix(replace(spec, wt=w, wt_scan=None), times, frames)
                  for w in spec.wt_scan]
         m = len(parts)
-        stacked = sparse.vstack(parts, format="csr")
-        order = np.arange(stacked.shape[0]).reshape(m, len(frames)).T.ravel()
-        return stacked[order].tocsc()
+        vals, rows, cols = zip(*(part.triplets() for part in parts), strict=True)
+        rows = [r * m + k for k, r in enumerate(rows)]  # member k of frame r: row r M + k
+        return Weights.from_triplets(np.concatenate(vals), np.concatenate(rows),
+                                     np.concatenate(cols), (m * len(frames), len(times)))
     return _one_weight_matrix(spec, times, frames)
 
 
-def _one_weight_matrix(spec: TimeSpec, times: np.ndarray,
-                       frames: np.ndarray) -> sparse.csc_matrix:
+def _one_weight_matrix(spec: TimeSpec, times: np.ndarray, frames: np.ndarray) -> Weights:
     times = np.asarray(times, float)
     n = len(times)
     if spec.mode == "each":
-        return sparse.identity(n, format="csc")
+        return Weights.from_triplets(np.ones(n), np.arange(n), np.arange(n), (n, n))
     if spec.mode == "phase":
         bins = _phase_bins(spec, times)
         used = np.unique(bins[bins >= 0])
@@ -190,13 +244,13 @@ def _one_weight_matrix(spec: TimeSpec, times: np.ndarray,
         cols = np.flatnonzero(bins >= 0)
         rows = np.array([row_of[int(bins[c])] for c in cols], dtype=np.int64)
         counts = np.bincount(rows, minlength=len(used)).astype(float)
-        return sparse.csc_matrix((1.0 / counts[rows], (rows, cols)), shape=(len(used), n))
+        return Weights.from_triplets(1.0 / counts[rows], rows, cols, (len(used), n))
     if spec.mode == "window":
         cols = np.flatnonzero(_in_window(spec, times))
         rows = np.zeros(len(cols), dtype=np.int64)
         vals = np.full(len(cols), 1.0 / max(len(cols), 1))
-        return sparse.csc_matrix((vals, (rows, cols)), shape=(1, n))
-    rows, cols, vals = [], [], []
+        return Weights.from_triplets(vals, rows, cols, (1, n))
+    rows, cols, vals = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)], [np.zeros(0)]
     for k, T in enumerate(frames):
         s0 = np.searchsorted(times, T - spec.wt - _EPS * max(1.0, spec.wt), side="left")
         s1 = np.searchsorted(times, T + spec.wt + _EPS * max(1.0, spec.wt), side="right")
@@ -205,7 +259,5 @@ def _one_weight_matrix(spec: TimeSpec, times: np.ndarray,
             rows.append(np.full(s1 - s0, k))
             cols.append(np.arange(s0, s1))
             vals.append(w / w.sum())
-    if not rows:
-        return sparse.csc_matrix((len(frames), n))
-    return sparse.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                             shape=(len(frames), n))
+    return Weights.from_triplets(np.concatenate(vals), np.concatenate(rows),
+                                 np.concatenate(cols), (len(frames), n))
