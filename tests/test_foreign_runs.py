@@ -168,6 +168,8 @@ def test_2d_segregation_from_the_dumps(chute2d, profile2d, tmp_path):
     assert report["D_com_species"]["2"]["n"] == 81  # every dump of t = 10..20
     assert abs(report["D_com"]) < 0.2  # large discs 0.6 barely above the small after t = 20
     assert report["D_com"] == pytest.approx(report["D_com_fields"], abs=0.02)
+    # no manifest: the size ratio comes from the discs themselves (0.6 / 0.4)
+    assert report["size_ratio"] == pytest.approx(1.5, rel=1e-9)
 
 
 # ---------------------------------------------------------------------------------------

@@ -105,3 +105,23 @@ def test_coarse_grain_takes_theta_with_a_normal_axis(tmp_path, axis, expected):
                  "--gravity", "0", "0", "-1", "-o", str(tmp_path / "both.nc"))
     assert res.exit_code == 2 and "--gravity or --theta" in res.output
     assert not (tmp_path / "both.nc").exists()
+
+
+def test_species_diameter_and_density_from_the_particles_without_manifest(tmp_path):
+    """With no manifest, diameter(species) and intrinsic_density(species) come from the
+    particles (volume-weighted mean diameter, mass over volume), so size and density ratios
+    of a user's own run are known."""
+    run = write_run(tmp_path / "run", 2)
+    for p in run:  # species 2: one sphere of diameter 1.4 and mass 2
+        p.write_text(p.read_text().replace("3 2 0.5 1 ", "3 2 0.7 2 "))
+    out = tmp_path / "f.nc"
+    res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--boundary-types", "none",
+                 "-q", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        d = ds["diameter"].values
+        rho = ds["intrinsic_density"].values
+    v1, v2 = math.pi / 6, math.pi / 6 * 1.4**3
+    assert d[1:] == pytest.approx([1.0, 1.4], rel=1e-12)
+    assert rho[1:] == pytest.approx([1 / v1, 2 / v2], rel=1e-12)
+    assert d[0] == pytest.approx((2 * v1 * 1.0 + v2 * 1.4) / (2 * v1 + v2), rel=1e-12)

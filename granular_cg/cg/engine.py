@@ -484,7 +484,7 @@ def finish(frame: Frame, p: Plan, source: Any, attrs: dict[str, Any] | None) -> 
     out["n_snapshots_used"] = len(p.refs)
     out["n_frames"] = len(p.frames)
     frame.attrs = {**frame.attrs, **out}
-    return _species_coords(frame, source)
+    return _species_coords(frame, source, p)
 
 
 def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
@@ -495,15 +495,18 @@ def _no_frames_message(spec: TimeSpec, times: np.ndarray) -> str:
             f"(need t_last - t_first >= 2 wt)")
 
 
-def _species_coords(frame: Frame, source: Any) -> Frame:
-    """Add intrinsic_density(species) and diameter(species) from the manifest if known."""
+def _species_coords(frame: Frame, source: Any, p: Plan) -> Frame:
+    """Add intrinsic_density(species) and diameter(species): from the manifest where it
+    gives them, otherwise from the particles of the first snapshot (a user's own run)."""
     manifest = getattr(source, "manifest", None) or {}
     by_label = {str(s.get("label")): s for s in manifest.get("species") or []}
     labels = [str(v) for v in frame.coords["species"].values][1:]
-    rho_p = [float(by_label.get(lab, {}).get("density", np.nan)) for lab in labels]
-    diam = [float(by_label.get(lab, {}).get("diameter", np.nan)) for lab in labels]
-    phi = np.array([float(by_label.get(lab, {}).get("volume_fraction", np.nan))
-                    for lab in labels])
+    rho_p, diam, phi = (np.array([float(by_label.get(lab, {}).get(key, np.nan))
+                                  for lab in labels])
+                        for key in ("density", "diameter", "volume_fraction"))
+    if not (np.all(np.isfinite(rho_p)) and np.all(np.isfinite(diam))
+            and np.all(np.isfinite(phi))) and p.first_snapshot is not None:
+        rho_p, diam, phi = _species_from_particles(p.first_snapshot, p.setup, len(labels))
     ok = np.all(np.isfinite(phi)) and phi.sum() > 0
     bulk_rho = float(np.average(rho_p, weights=phi)) if ok else np.nan
     bulk_d = float(np.average(diam, weights=phi)) if ok else np.nan
@@ -514,6 +517,24 @@ def _species_coords(frame: Frame, source: Any) -> Frame:
         diameter=Var(("species",), np.array([bulk_d, *diam]),
                      {"long_name": "particle diameter (bulk: volume-weighted mean)",
                       "units": "d"}))
+
+
+def _species_from_particles(snap: Snapshot, setup: Setup, n_species: int
+                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per species: intrinsic density (mass / particle volume, disc area in 2D), the
+    volume-weighted mean diameter and the solid volume, from one snapshot's particles."""
+    spec = setup.type_map.species_index(snap.types)
+    vals = setup.layout.particle_values(snap, np.zeros(len(snap)))
+    vol = vals[:, setup.layout["volume"]].ravel()
+    mass = vals[:, setup.layout["mass"]].ravel()
+    out = np.full((3, n_species), np.nan)
+    for s in range(n_species):
+        mine = spec == s
+        v = vol[mine].sum()
+        if v > 0:
+            out[:, s] = (mass[mine].sum() / v,
+                         float(np.average(2.0 * snap.radius[mine], weights=vol[mine])), v)
+    return out[0], out[1], out[2]
 
 
 def environment_jobs(jobs: int | None) -> int:
