@@ -172,9 +172,8 @@ def test_the_bore_of_region_iii_moves_as_rankine_hugoniot_says():
     """Inviscid F0 = 2, Bc = 0.4 (region iii): the jump formed at the contraction runs
     upstream; the unsteady scheme's bore keeps the speed and the depth behind it that Eq.
     2.27 with S != 0 gives for a subcritical nozzle-controlled state behind it."""
+    from granular_cg.continuum.shallow_bore import upstream_bore
     from granular_cg.continuum.shallow_solve import ShallowProblem
-    from granular_cg.continuum.shallow_steady import upstream_bore
-    from granular_cg.continuum.shallow_unsteady import solve_shallow_unsteady
 
     p = ShallowProblem(froude=2.0, bc=0.4, model=ShallowModel(26.0), w0=20.0)
     b = upstream_bore(p.inflow_depth, p.inflow_velocity, 0.4, p.model.gn)
@@ -194,3 +193,71 @@ def test_the_bore_of_region_iii_moves_as_rankine_hugoniot_says():
     assert len(t) >= 5
     assert np.polyfit(t, x, 1)[0] == pytest.approx(b.speed, rel=0.05)
     assert np.median(behind) == pytest.approx(b.h, rel=0.01)
+
+
+WEINHART = FrictionLaw(17.56, 32.26, 3.84, 0.19, 0.045, 1.0)
+
+
+def test_the_bore_theory_without_friction_is_the_closed_form():
+    """frictional_bore with mu = tan(theta) (the march from the regularised critical point,
+    the storage sweeps) reduces to the inviscid bore of Eq. 2.27 and keeps its speed."""
+    from granular_cg.continuum.shallow_bore import frictional_bore, upstream_bore
+    from granular_cg.continuum.shallow_solve import ShallowProblem
+
+    p = ShallowProblem(froude=2.0, bc=0.4, model=ShallowModel(26.0), w0=20.0)
+    exact = upstream_bore(p.inflow_depth, p.inflow_velocity, 0.4, p.model.gn)
+    t = frictional_bore(2.0, p.inflow_depth, p.channel, p.model, positions=5, sweeps=2)
+    assert np.allclose(t.speed, exact.speed, rtol=2e-4)  # RK4 (800 steps) and the fillet
+    assert np.allclose(t.h, exact.h, rtol=5e-5)
+    assert np.isnan(t.arrest_x) and "constant speed" in t.status
+
+
+def _bore_path(r, h0: float, x_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, x_b, depth behind) of the jump in an unsteady run: x_b where h first rises
+    half-way from h0 to its maximum upstream of x_m, the depth behind extrapolated back to
+    x_b by a line through h on [x_b + 3, x_b + 15] (over the oscillations behind a jump)."""
+    out = []
+    for k in range(len(r.t)):
+        h = r.h[k]
+        level = h0 + 0.5 * (h[r.x < x_m].max() - h0)
+        j = int(np.nonzero(h > level)[0][0])
+        if j == 0 or h.max() < 1.5 * h0:
+            continue
+        xb = r.x[j - 1] + (level - h[j - 1]) / (h[j] - h[j - 1]) * (r.x[j] - r.x[j - 1])
+        near = (r.x > xb + 3) & (r.x < xb + 15)
+        out.append((r.t[k], xb, np.polyval(np.polyfit(r.x[near], h[near], 1), xb)))
+    return tuple(np.array(v) for v in zip(*out, strict=True))
+
+
+def test_the_frictional_bore_slows_as_the_unsteady_solver_says():
+    """Weinhart-type law, theta = 26, F0 = 3, Bc = 0.35 (region iii, no steady shock): the
+    jump formed at the nozzle runs up the inflow and slows down. Once it is more than half
+    the upstream channel away from the contraction (x_b in [10, 60], where the formation
+    transient has decayed) the unsteady scheme (220 cells) moves it at the theory's S(x_b)
+    within 3 % and leaves behind it the theory's depth within 1 %; without the storage term
+    of the mass balance (one sweep, the purely quasi-steady jump) the speed is ~10 % off."""
+    from granular_cg.continuum.shallow_bore import frictional_bore
+    from granular_cg.continuum.shallow_solve import ShallowProblem
+
+    model = ShallowModel(26.0, WEINHART)
+    p = ShallowProblem(froude=3.0, bc=0.35, model=model)
+    h0, x_m = p.inflow_depth, float(p.channel.x_m)
+    theory = frictional_bore(3.0, h0, p.channel, model, positions=13, n=400)
+    assert np.isnan(theory.arrest_x) and theory.status.startswith("decelerates")
+    r = solve_shallow_unsteady(p.channel, model, h0, p.inflow_velocity, 220, 104.0, n_out=52,
+                               h_init=h0, u_init=p.inflow_velocity)
+    t, xb, behind = _bore_path(r, h0, x_m)
+    speed = np.gradient(xb, t)
+    window = (xb > 10) & (xb < 60)
+    assert window.sum() >= 10
+    S = np.interp(xb[window], theory.x, theory.speed)
+    assert np.max(np.abs(speed[window] / S - 1)) < 0.03
+    assert np.median(np.abs(behind[window] / np.interp(xb[window], theory.x, theory.h) - 1)) \
+        < 0.01
+    # it decelerates: slower near the inflow than half-way up, in both
+    assert abs(np.interp(10, theory.x, theory.speed)) < 0.95 * abs(
+        np.interp(60, theory.x, theory.speed))
+    assert abs(speed[window][-1]) < 0.95 * abs(speed[window][0])
+    plain = frictional_bore(3.0, h0, p.channel, model, positions=13, n=400, sweeps=1)
+    S_plain = np.interp(xb[window], plain.x, plain.speed)
+    assert np.max(np.abs(speed[window] / S_plain - 1)) > 0.05

@@ -179,3 +179,36 @@ def test_inflow_below_h_stop_and_froude_min_are_flagged(tmp_path, friction):
     law = _json.loads(friction.read_text())
     with xr.open_dataset(out) as ds:
         assert float(ds.froude.min()) == pytest.approx(max(0.05, law["beta"] - law["gamma"]))
+
+
+WEINHART = {"law": "pouliquen-weinhart", "delta1": 17.56, "delta2": 32.26, "A": 3.84,
+            "beta": 0.19, "gamma": 0.045, "d": 1.0}
+
+
+def test_region_iii_reports_the_bore_inviscid_and_frictional(tmp_path):
+    """Inviscid F0 = 3, Bc = 0.35: the bore's constant speed and the state behind it as
+    attributes. Weinhart-type law, F0 = 2, Bc = 0.6: the jump leaves the contraction, slows
+    and is arrested where the steady solver puts the steady shock upstream of the
+    contraction; bore_* on x_bore along its path, nan upstream of the arrest."""
+    law = tmp_path / "weinhart.json"
+    law.write_text(json.dumps(WEINHART))
+    inv, fr = tmp_path / "inv.nc", tmp_path / "fr.nc"
+    assert run("shallow", "--froude", 3, "--bc", 0.35, "-q", "-o", inv).exit_code == 0
+    res = run("shallow", "--froude", 2, "--bc", 0.6, "--friction", law, "-q", "-o", fr)
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(inv) as ds:
+        assert ds.attrs["regime"].startswith("upstream-moving shock (iii)")
+        assert ds.attrs["bore_speed"] < 0 and ds.attrs["bore_froude_behind"] < 1
+        assert "x_bore" not in ds.dims
+    with xr.open_dataset(fr) as ds:
+        assert ds.attrs["regime"] == "steady shock upstream of the contraction (iii)"
+        x_a = ds.attrs["bore_arrest_x"]
+        assert x_a == pytest.approx(ds.attrs["shock_x"], abs=0.5)
+        assert "arrested" in ds.attrs["bore_status"]
+        S = ds["bore_speed"]
+        assert ds.attrs["bore_speed"] == pytest.approx(float(S[-1])) and float(S[-1]) < 0
+        assert bool(np.all(np.isnan(S.where(ds.x_bore < x_a, drop=True))))
+        moving = S.where(ds.x_bore > x_a, drop=True)
+        assert bool(np.all(moving < 0)) and bool(np.all(np.diff(moving) < 0))  # slowing
+        time = ds["bore_time"].where(ds.x_bore > x_a, drop=True)
+        assert bool(np.all(np.diff(time) < 0)) and float(time[-1]) == 0.0

@@ -115,8 +115,48 @@ def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000,
                      **{k: v for k, v in sol.info.items()},
                      "shock_condition": "h_d/h_u = (-1 + sqrt(1 + 8 F_u^2))/2 "
                                         "(Rankine-Hugoniot, Eq. 2.17-2.19 with s = 0)"})
+    if p.froude > 1 and "(iii)" in sol.regime:
+        _add_bore(ds, p, sol.regime)
     return finish(ds, "steady width-averaged shallow granular flow through a contraction "
                       "(thesis Ch. 2)")
+
+
+def _add_bore(ds: xr.Dataset, p: ShallowProblem, regime: str) -> None:
+    """The bore of region (iii) (Eq. 2.20, 2.27 with S != 0): inviscid, its constant speed
+    and the uniform state behind it; frictional, the same at the contraction entrance x_m
+    and, on x_bore, along its path upstream (module granular_cg.continuum.shallow_bore)."""
+    from granular_cg.continuum.shallow_bore import frictional_bore, upstream_bore
+
+    if p.model.law is None:
+        if regime.startswith("upstream-moving"):
+            b = upstream_bore(p.inflow_depth, p.inflow_velocity, p.bc, p.model.gn)
+            ds.attrs.update(bore_speed=b.speed, bore_depth_behind=b.h, bore_velocity_behind=b.u,
+                            bore_froude_behind=b.froude,
+                            bore_model="inviscid: uniform state behind, critical at the nozzle "
+                                       "(Eq. 2.14, 2.27); constant speed")
+        return
+    t = frictional_bore(p.froude, p.inflow_depth, p.channel, p.model)
+    meta = {"speed": ("bore_speed", "velocity of the bore (< 0: upstream)", "sqrt(g d)"),
+            "h": ("bore_depth_behind", "flow depth just behind the bore", "d"),
+            "u": ("bore_velocity_behind", "velocity just behind the bore", "sqrt(g d)"),
+            "froude": ("bore_froude_behind", "Froude number just behind the bore", "1"),
+            "nozzle_flux": ("bore_nozzle_flux", "mass flux through the nozzle", "d^3/sqrt(d/g)"),
+            "time": ("bore_time", "time since the bore left the contraction entrance x_m",
+                     "sqrt(d/g)")}
+    reached = np.isfinite(t.time)  # upstream of an arrest the bore never gets
+    for field, (name, long_name, units) in meta.items():
+        values = getattr(t, field)
+        ds[name] = (("x_bore",), np.where(reached, values, np.nan),
+                    {"long_name": long_name, "units": units})
+        if field != "time":
+            ds.attrs[name] = float(values[-1])
+    ds.coords["x_bore"] = ("x_bore", t.x, {"long_name": "position of the bore", "units": "d"})
+    ds.attrs.update(bore_speed_inflow=float(t.speed[0]), bore_arrest_x=t.arrest_x,
+                    bore_status=t.status, bore_storage_sweep_change=t.storage_change,
+                    bore_model="frictional, quasi-steady nozzle-controlled flow behind the bore "
+                               "(Eq. 2.11 from the critical point), integral mass balance with "
+                               "storage, Rankine-Hugoniot jump (Eq. 2.20); scalar bore_* "
+                               "attributes at x_m")
 
 
 def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: int, *,

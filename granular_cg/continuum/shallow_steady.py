@@ -226,41 +226,6 @@ def critical_froude_inviscid(bc: float, branch: str) -> float:
     return float(brentq(g, a, b, xtol=1e-15, rtol=1e-15, maxiter=500))
 
 
-@dataclass(frozen=True)
-class Bore:
-    """A shock moving into the inflow (region (iii)): its speed and the state behind it."""
-
-    speed: float  # S < 0: upstream
-    h: float      # depth behind the bore (between it and the contraction)
-    u: float
-    froude: float
-
-
-def upstream_bore(h0: float, u0: float, bc: float, gn: float) -> Bore:
-    """The bore of region (iii) for an inviscid flow (Eq. 2.27 with S != 0): behind it the
-    flow is subcritical with the Froude number F1 that the nozzle passes critically
-    (Eq. 2.14: F1 (3/(2 + F1^2))^(3/2) = Bc, subcritical root); the Rankine-Hugoniot
-    conditions h0 (u0 - S) = h1 (u1 - S) and m (u0 - u1) = g_n (h1^2 - h0^2)/2 with
-    m = h0 (u0 - S) fix h1 and S."""
-    F1 = critical_froude_inviscid(bc, "sub")
-
-    def speed(h1: float) -> float:
-        u1 = F1 * math.sqrt(gn * h1)
-        return (h1 * u1 - h0 * u0) / (h1 - h0)
-
-    def residual(h1: float) -> float:
-        u1 = F1 * math.sqrt(gn * h1)
-        m = h0 * (u0 - speed(h1))
-        return m * (u0 - u1) - 0.5 * gn * (h1 * h1 - h0 * h0)
-
-    lo, hi = h0 * (1.0 + 1e-9), h0 * 2.0
-    while residual(hi) * residual(lo) > 0 and hi < 1e6 * h0:
-        hi *= 2.0
-    h1 = float(brentq(residual, lo, hi, xtol=1e-14 * h0, rtol=1e-14, maxiter=500))
-    u1 = F1 * math.sqrt(gn * h1)
-    return Bore(speed=speed(h1), h=h1, u=u1, froude=F1)
-
-
 def conjugate_ratio(F_u: np.ndarray) -> np.ndarray:
     """h_d/h_u = (-1 + sqrt(1 + 8 F_u^2))/2 across a steady shock (Eq. 2.19, 2.28)."""
     F_u = np.asarray(F_u, dtype=float)
@@ -310,9 +275,11 @@ def critical_point(Q: np.ndarray, ch: Channel, model: ShallowModel) -> CriticalP
 
 
 def nozzle_branch(Q: np.ndarray, ch: Channel, model: ShallowModel, branch: str,
-                  x_to: float, n: int = 2000, delta: float | None = None) -> March:
+                  x_to: float | np.ndarray, n: int = 2000, delta: float | None = None
+                  ) -> March:
     """The branch through the critical point marched upstream from it to x_to with RK4
-    ('sub': subcritical upstream, 'super': supercritical upstream). Vectorised."""
+    ('sub': subcritical upstream, 'super': supercritical upstream). Vectorised (x_to may
+    differ per column)."""
     if branch not in ("sub", "super"):
         raise GranflowError(f"branch must be 'sub' or 'super', got {branch!r}")
     cp = critical_point(Q, ch, model)
@@ -320,7 +287,8 @@ def nozzle_branch(Q: np.ndarray, ch: Channel, model: ShallowModel, branch: str,
     slope = cp.slope_sub if branch == "sub" else cp.slope_super
     eps = -1e-3 if branch == "sub" else 1e-3
     F1 = np.where(cp.regular, 1.0 - slope * delta, 1.0 + eps)
-    return march(F1, cp.x - delta, np.full(np.shape(F1), float(x_to)), Q, ch, model, n=n)
+    x_stop = np.broadcast_to(np.asarray(x_to, dtype=float), np.shape(F1))
+    return march(F1, cp.x - delta, x_stop, Q, ch, model, n=n)
 
 
 def nozzle_downstream(Q: float, ch: Channel, model: ShallowModel, n: int = 400,
@@ -525,12 +493,6 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
         else:
             F = F_sub
             regime = "upstream-moving shock (iii): no steady shock in the channel"
-            if model.law is None:
-                b = upstream_bore(h0, F0 * math.sqrt(model.gn * h0), float(np.asarray(ch.Bc)),
-                                  model.gn)
-                info.update(bore_speed=float(b.speed), bore_depth_behind=float(b.h),
-                            bore_velocity_behind=float(b.u),
-                            bore_froude_behind=float(b.froude))
         if branch == "shock":
             info["branch"] = "shock (the multiple-state region's other state)"
     h = depth(F, W, Q, model.gn)
