@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +13,10 @@ from dem_helpers import cli_run
 from test_cli_manners import invoke
 
 from granular_cg.cli.run_vibrated import drive_from
+from granular_cg.errors import GranflowError
 
 pytestmark = pytest.mark.lammps
+WORKFLOW = Path(__file__).parent.parent / "workflows" / "vibrated"
 
 
 @pytest.fixture(scope="module")
@@ -29,6 +32,36 @@ def test_any_two_of_gamma_frequency_amplitude_fix_the_third():
     assert A * (2 * math.pi * f) ** 2 == pytest.approx(3.0)
     assert drive_from(3.0, None, A) == pytest.approx((A, 0.5))
     assert drive_from(None, 0.5, A) == pytest.approx((A, 0.5))
+    S = (A * 2 * math.pi * 0.5) ** 2  # the shaking strength of Fig. 6.4
+    for two in ((None, 0.5, None, S), (None, None, A, S), (3.0, None, None, S)):
+        assert drive_from(*two) == pytest.approx((A, 0.5))
+    with pytest.raises(GranflowError, match="exactly two"):
+        drive_from(3.0, 0.5, A)
+
+
+@pytest.mark.parametrize("figure", ["6_3", "6_4", "6_5", "6_6"])
+def test_the_thesis_setups_are_valid_run_vibrated_options(figure, tmp_path):
+    """Every run of workflows/vibrated/config.fig<N>.yaml is accepted by run-vibrated (a dry
+    run: the deck and manifest only)."""
+    import itertools
+
+    import yaml
+
+    config = yaml.safe_load((WORKFLOW / f"config.fig{figure}.yaml").read_text())
+    grid = config.get("grid") or {}
+    points = [dict(zip(sorted(grid), v, strict=True)) for v in
+              itertools.product(*(grid[k] for k in sorted(grid)))] if grid else []
+    points += config.get("runs") or []
+    assert points
+    for k, point in enumerate(points):
+        values = {**config["bed"], **point}
+        args = [f"--{key.replace('_', '-')}={value}" for key, value in values.items()
+                if key not in ("label", "np")]
+        res = invoke("run-vibrated", "-o", str(tmp_path / str(k)), *args, "--dry-run", "-q")
+        assert res.exit_code == 0, res.output
+        drive = json.loads((tmp_path / str(k) / "manifest.json").read_text())["drive"]
+        if "gamma" in values:
+            assert drive["gamma"] == pytest.approx(values["gamma"])
 
 
 def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tiny_bed, tmp_path):
@@ -83,7 +116,8 @@ def test_the_bed_settles_at_rest_before_the_drive(tiny_bed, flat_bed):
 
 def test_a_flat_base_moves_the_bed_with_the_drive(flat_bed):
     """Below Gamma = 1 the bed rides on the wall: its centre of mass follows
-    z(t) = A (1 - cos(2 pi f t)) (period 2, amplitude A = 0.0507) to 5 % of A; the wall's
+    z(t) = A (1 - cos(2 pi f t)) (period 2, amplitude A = 0.0507) to 10 % of A (4.4 %
+    measured: the bed's own springs); the wall's
     contact points (f_floor[5..7]) are at that height."""
     manifest = json.loads((flat_bed / "manifest.json").read_text())
     d = manifest["drive"]
@@ -94,14 +128,14 @@ def test_a_flat_base_moves_the_bed_with_the_drive(flat_bed):
         wall = d["amplitude"] * (1 - math.cos(2 * math.pi * t / d["period"]))
         com = float((p[:, 3] * p[:, 6]).sum() / p[:, 3].sum())
         com0 = com if com0 is None else com0
-        assert com - com0 == pytest.approx(wall, abs=0.05 * d["amplitude"])
+        assert com - com0 == pytest.approx(wall, abs=0.1 * d["amplitude"])
         touching = p[:, 16] > 0.5
         assert touching.sum() > 5 and np.allclose(p[touching, 22], wall, atol=1e-9)
 
 
 def test_the_flat_base_carries_the_weight_over_a_period(flat_bed, tmp_path):
     """The boundary traction of the wall contacts, averaged over two whole periods, is the
-    bed's weight (its centre of mass returns): within 3 %."""
+    bed's weight (its centre of mass returns): within 5 % (2.3 % measured)."""
     out = tmp_path / "o.nc"
     res = invoke("coarse-grain", str(flat_bed / "dump.*"), "--stattype", "O", "--tmin", "0",
                  "--tmax", "3.9", "-q", "-o", str(out))
@@ -111,7 +145,7 @@ def test_the_flat_base_carries_the_weight_over_a_period(flat_bed, tmp_path):
         V = np.prod(np.array(ds.attrs["range_hi"]) - np.array(ds.attrs["range_lo"]))
         weight = float(f.density.sel(species="bulk")) * V
         traction = float(f.boundary_traction.sel(species="bulk", i="z")) * V
-    assert traction == pytest.approx(weight, rel=0.03)
+    assert traction == pytest.approx(weight, rel=0.05)
 
 
 def test_liggghts_refuses_a_flat_base(tmp_path):

@@ -14,20 +14,34 @@ from granular_cg.dem.params import ChuteParams
 from granular_cg.errors import GranflowError
 
 
-def drive_from(gamma: float | None, frequency: float | None,
-               amplitude: float | None) -> tuple[float, float]:
-    """(amplitude, frequency) from any two of Gamma = A (2 pi f)^2 / g, f and A (g = 1)."""
-    given = [v is not None for v in (gamma, frequency, amplitude)]
-    if sum(given) != 2:
-        raise GranflowError("give exactly two of --gamma, --frequency and --amplitude")
-    for name, v in (("--gamma", gamma), ("--frequency", frequency), ("--amplitude", amplitude)):
-        if v is not None and not (math.isfinite(v) and v > 0):
+def drive_from(gamma: float | None, frequency: float | None, amplitude: float | None,
+               shaking_strength: float | None = None) -> tuple[float, float]:
+    """(amplitude, frequency) from any two of Gamma = A w^2 / g, f, A and the shaking
+    strength S = (A w)^2 / (g d), w = 2 pi f (thesis Sec. 6.3.1; g = d = 1)."""
+    given = {"--gamma": gamma, "--frequency": frequency, "--amplitude": amplitude,
+             "--shaking-strength": shaking_strength}
+    named = {k: v for k, v in given.items() if v is not None}
+    if len(named) != 2:
+        raise GranflowError("give exactly two of --gamma, --frequency, --amplitude and "
+                            "--shaking-strength")
+    for name, v in named.items():
+        if not (math.isfinite(v) and v > 0):
             raise GranflowError(f"{name} must be a positive number, got {v}")
+    A, w = _amplitude_and_omega(gamma, frequency, amplitude, shaking_strength)
+    return float(A), float(w / (2 * math.pi))
+
+
+def _amplitude_and_omega(gamma: float | None, frequency: float | None,
+                         amplitude: float | None, s: float | None) -> tuple[float, float]:
+    """A and w = 2 pi f from the two of (Gamma, f, A, S) that are given."""
+    w = None if frequency is None else 2 * math.pi * frequency
+    if w is None and amplitude is not None:
+        w = math.sqrt(gamma / amplitude) if gamma is not None else math.sqrt(s) / amplitude
+    if w is None:  # Gamma and S: A w = sqrt(S), A w^2 = Gamma
+        w = gamma / math.sqrt(s)
     if amplitude is None:
-        amplitude = gamma / (2 * math.pi * frequency) ** 2
-    elif frequency is None:
-        frequency = math.sqrt(gamma / amplitude) / (2 * math.pi)
-    return float(amplitude), float(frequency)
+        amplitude = gamma / w**2 if gamma is not None else math.sqrt(s) / w
+    return amplitude, w
 
 
 @click.command("run-vibrated", cls=Command, context_settings={"show_default": True})
@@ -42,6 +56,8 @@ def drive_from(gamma: float | None, frequency: float | None,
               help="Dimensionless acceleration Gamma = A (2 pi f)^2 / g.")
 @click.option("--frequency", type=float, default=None, help="Drive frequency f (1/t).")
 @click.option("--amplitude", type=float, default=None, help="Drive amplitude A (d).")
+@click.option("--shaking-strength", type=float, default=None,
+              help="Shaking strength S = (A 2 pi f)^2 / (g d) (Fig. 6.4 holds it fixed).")
 @click.option("--size-ratio", type=float, default=1.4, help="s = d2/d1.")
 @click.option("--density-ratio", type=float, default=1.0, help="r = rho2/rho1.")
 @click.option("--phi", type=float, default=0.5, help="Volume fraction of species 1.")
@@ -61,8 +77,10 @@ def drive_from(gamma: float | None, frequency: float | None,
 @click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
 @click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
-def run_vibrated(out, gamma, frequency, amplitude, species, nprocs, dry_run, quiet,
-                 dump_every, **options):
+def run_vibrated(out: str, gamma: float | None, frequency: float | None,
+                 amplitude: float | None, shaking_strength: float | None,
+                 species: tuple[str, ...], nprocs: int, dry_run: bool, quiet: bool,
+                 dump_every: float | None, **options) -> None:
     """A bed of a (bi)disperse mixture on a base that oscillates vertically (thesis Sec.
     6.3.1), in a box periodic in x and y (or with --side-walls).
 
@@ -81,7 +99,7 @@ def run_vibrated(out, gamma, frequency, amplitude, species, nprocs, dry_run, qui
     """
     from granular_cg.dem.chute import run_chute
 
-    A, f = drive_from(gamma, frequency, amplitude)
+    A, f = drive_from(gamma, frequency, amplitude, shaking_strength)
     period = 1.0 / f
     params = ChuteParams(theta=0.0, species=parse_species(species), np=nprocs,
                          drive_amplitude=A, drive_frequency=f,
