@@ -200,3 +200,15 @@ def test_vibrated_workflow_sweeps_frequency_and_density_ratio(tmp_path):
     assert len(rows) == len(grid["frequency"]) * len(grid["density_ratio"])
     assert all(0.0 <= r["I_s"] <= 0.5 for r in rows)
     assert (out / "segregation_intensity.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_vibrated_ranks_come_from_the_bed_section(tmp_path):
+    """run-vibrated gets the ranks of the config's ``bed.np`` (2 in the Fig. 6.6 setup)."""
+    config = ROOT / "vibrated" / "config.fig6_6.yaml"
+    assert yaml.safe_load(config.read_text())["bed"]["np"] == 2
+    cmd = ["snakemake", "-s", str(ROOT / "vibrated" / "Snakefile"), "--configfile",
+           str(config), "--directory", str(tmp_path), "--cores", "2", "-n", "-p"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-3000:]
+    runs = [ln for ln in (res.stdout + res.stderr).splitlines() if "granflow run-vibrated" in ln]
+    assert runs and all("--np 2" in ln for ln in runs)

@@ -37,9 +37,9 @@ def segregation_intensity(profile: xr.Dataset, species: str = "1") -> float:
 
 def com_rise(series: xr.Dataset) -> xr.DataArray:
     """Centre of mass of each species and the bulk above its value in the first snapshot.
-    The thesis measures the rise above the bed at rest; run-vibrated's first snapshot is the
-    bed as inserted (it settles while the drive starts), so give dumps whose first snapshot
-    is at rest for that reading."""
+    The thesis measures the rise above the bed at rest (Sec. 6.3.1); run-vibrated settles
+    the bed on the still base before the drive starts, so its first snapshot is that rest
+    state (the manifest's ``bed_settle``). Other dumps need a first snapshot at rest."""
     com = series["com"]
     return com - com.isel(time=0)
 

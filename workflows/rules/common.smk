@@ -39,9 +39,10 @@ def section(name, drop=()):
     return {k: v for k, v in (config.get(name) or {}).items() if k not in drop}
 
 
-def ranks():
-    """MPI ranks per DEM job (config chute.np): the 'tasks' resource of run_chute."""
-    return int(section("chute").get("np", 1))
+def ranks(name="chute"):
+    """MPI ranks per DEM job (config <name>.np: chute, or bed for vibrated beds): the
+    'tasks' resource of the DEM rule."""
+    return int(section(name).get("np", 1))
 
 
 def omp_threads():
