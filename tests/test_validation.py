@@ -94,3 +94,87 @@ def test_a_exponent_fit_recovers_a_known_line():
     (A, k, a), (sA, sk, sa) = fit_a_exponent(pts)
     assert abs(a - 2.4) < 3 * sa and 0 < sa < 0.3
     assert A == pytest.approx(0.4, abs=5 * sA)
+
+
+def _campaign(tmp_path, scans: dict[str, object]):
+    """A campaign folder with one run (s = 2) and the given reduced files."""
+    import json
+
+    from granular_cg.validation.campaign import Campaign
+
+    data = tmp_path / "data"
+    for sub in ("manifests", "segregation", "wscan", "wtscan"):
+        (data / sub).mkdir(parents=True)
+    (data / "campaign.json").write_text(json.dumps(
+        {"format": 1, "tc": 0.005, "reference_box": [20, 10], "small_box": [10, 5]}))
+    params = {"tc": 0.005, "size_ratio": 2.0, "density_ratio": 1.0, "length": 20.0,
+              "width": 10.0, "seed": 1, "dump_every": 0.5}
+    (data / "manifests" / "s2.json").write_text(json.dumps(
+        {"parameters": params, "theta_deg": 26.0}))
+    (data / "segregation" / "s2.json").write_text(json.dumps(
+        {"selection": {"tmin": 600.0, "tmax": 1000.0}}))
+    for rel, ds in scans.items():
+        ds.to_netcdf(data / rel)
+    return Campaign(tmp_path)
+
+
+def _piecewise_log(x, knots, slopes):
+    """f(x) = exp(sum of slope * clipped ln x segments): d ln f / d ln x = slope between
+    successive knots (a closed-form field with known plateaus)."""
+    lx = np.log(x)
+    out = np.zeros_like(lx)
+    for (a, b), s in zip(zip(knots[:-1], knots[1:], strict=True), slopes, strict=True):
+        out += s * (np.clip(lx, np.log(a), np.log(b)) - np.log(a))
+    return np.exp(out)
+
+
+WSCAN = np.array([0.005, 0.0075, 0.01, 0.015, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3,
+                  0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0])
+WTSCAN = np.array([1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0, 85.0, 100.0])
+
+
+def _wscan(height: float):
+    import xarray as xr
+
+    # flat on [0.01, 0.2] and [0.75, 1.5], changing by 0.1 per e-fold elsewhere
+    knots = [0.001, 0.01, 0.2, 0.75, 1.5, 10.0]
+    phi = 0.5 * _piecewise_log(WSCAN, knots, [0.1, 0.0, 0.1, 0.0, -0.1])
+    z = height + np.linspace(-0.045, 0.045, 10)
+    vals = np.broadcast_to(phi[:, None, None, None], (len(WSCAN), 1, 3, 10)).copy()
+    return xr.Dataset({"volume_fraction": (("w", "time", "species", "z"), vals)},
+                      coords={"w": WSCAN, "time": [800.0], "species": ["bulk", "1", "2"],
+                              "z": z, "diameter": ("species", [1.5, 1.0, 2.0])})
+
+
+def _wtscan():
+    import xarray as xr
+
+    t = np.arange(100.0, 251.0, 10.0)
+    z = np.linspace(0.0, 10.0, 20)
+    base = 0.25 + 0.2 * np.tanh((z[None, :] - 5.0) / 2.0) * (t[:, None] / 250.0)
+    g = _piecewise_log(WTSCAN, [0.5, 30.0, 85.0, 200.0], [-0.2, 0.0, 0.1])
+    vals = np.stack([np.stack([base * gk] * 3, axis=1) for gk in g])  # wt, time, species, z
+    return xr.Dataset({"volume_fraction": (("wt", "time", "species", "z"), vals)},
+                      coords={"wt": WTSCAN, "time": t, "species": ["bulk", "1", "2"], "z": z,
+                              "diameter": ("species", [1.5, 1.0, 2.0])}, attrs={"w": 0.4})
+
+
+def test_w_and_wt_plateaus_found_on_closed_form_scans(tmp_path):
+    """Fig. 3.4 and 3.6 experiments: the plateaus of scans whose fields are flat on known
+    intervals are those intervals; each end carries the scan's grid step as uncertainty."""
+    from granular_cg.validation import experiments as E
+    from granular_cg.validation import figures as F
+
+    c = _campaign(tmp_path, {"wscan/s2_z1.nc": _wscan(1.0), "wscan/s2_z5.nc": _wscan(5.0),
+                             "wtscan/s2.nc": _wtscan()})
+    w = E.w_plateaus(c)
+    assert (w["w_plateau1_lo_s2"].value, w["w_plateau1_hi_s2"].value) == (0.01, 0.2)
+    assert (w["w_plateau2_lo_s2"].value, w["w_plateau2_hi_s2"].value) == (0.75, 1.5)
+    assert all(e.verdict == "agrees" for e in w.values())
+    assert w["w_plateau2_hi_s2"].uncertainty == pytest.approx(0.5)
+    wt = E.wt_plateau(c)
+    assert (wt["wt_plateau_lo"].value, wt["wt_plateau_hi"].value) == (30.0, 85.0)
+    assert wt["wt_plateau_lo"].verdict == "agrees"
+    entries = {**w, **wt}
+    assert F.w_plateaus(c, tmp_path / "w.png") and F.wt_plateau(c, entries, tmp_path / "t.png")
+    assert (tmp_path / "t.png").read_bytes().startswith(b"\x89PNG")

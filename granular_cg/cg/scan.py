@@ -18,51 +18,61 @@ SPATIAL = ("x", "y", "z")
 
 
 def w_sensitivity(ds: xr.Dataset, variable: str = "density", species: str = "bulk",
-                  **sel: str) -> xr.DataArray:
+                  dim: str = "w", **sel: str) -> xr.DataArray:
     """Relative change of a field per unit log w between successive widths.
 
     S(w_{k+1/2}) = ||f(w_{k+1}) - f(w_k)|| / (||f(w_{k+1/2})|| ln(w_{k+1}/w_k)), with the
     L2 norm over space (and time); small S marks a plateau. The result is labelled by the
-    geometric mean of each pair of widths.
+    geometric mean of each pair of widths. ``dim="wt"`` does the same for a scan of the
+    time half-width (Eq. 3.46, Fig. 3.6).
     """
-    if "w" not in ds.dims or ds.sizes["w"] < 2:
-        raise ValueError("a width scan needs a dataset with at least two values of w")
-    f = ds[variable].sel(species=species, **sel).sortby("w")
-    w = f.w.values
-    other = [d for d in f.dims if d != "w"]
-    diff = np.sqrt((f.diff("w", label="upper") ** 2).sum(other)).values
-    mid = 0.5 * (f.isel(w=slice(1, None)).values + f.isel(w=slice(None, -1)).values)
+    if dim not in ds.dims or ds.sizes[dim] < 2:
+        raise ValueError(f"a {dim} scan needs a dataset with at least two values of {dim}")
+    f = ds[variable].sel(species=species, **sel).sortby(dim)
+    w = f[dim].values
+    other = [d for d in f.dims if d != dim]
+    diff = np.sqrt((f.diff(dim, label="upper") ** 2).sum(other)).values
+    mid = 0.5 * (f.isel({dim: slice(1, None)}).values + f.isel({dim: slice(None, -1)}).values)
     scale = np.sqrt((mid ** 2).reshape(len(w) - 1, -1).sum(axis=1))
     with np.errstate(divide="ignore", invalid="ignore"):
         s = diff / (scale * np.log(w[1:] / w[:-1]))
-    return xr.DataArray(s, dims="w_mid", coords={"w_mid": np.sqrt(w[1:] * w[:-1])},
-                        name=f"{variable}_w_sensitivity",
-                        attrs={"long_name": f"relative change of {variable} per unit ln w",
+    return xr.DataArray(s, dims=f"{dim}_mid", coords={f"{dim}_mid": np.sqrt(w[1:] * w[:-1])},
+                        name=f"{variable}_{dim}_sensitivity",
+                        attrs={"long_name": f"relative change of {variable} per unit ln {dim}",
                                "units": "1"})
 
 
+def runs_below(s: np.ndarray, grid: np.ndarray, tol: float,
+               min_pairs: int = 1) -> list[tuple[float, float]]:
+    """The maximal runs of at least ``min_pairs`` consecutive pairs of ``grid`` whose
+    sensitivity ``s`` (one value per pair, NaN: not below) is at most ``tol``, as
+    (first, last) grid values, in grid order."""
+    ok = np.append(np.nan_to_num(s, nan=np.inf) <= tol, False)
+    out, start = [], None
+    for k, below in enumerate(ok):
+        if below and start is None:
+            start = k
+        elif not below and start is not None:
+            if k - start >= min_pairs:
+                out.append((float(grid[start]), float(grid[k])))
+            start = None
+    return out
+
+
 def plateau(ds: xr.Dataset, variable: str = "density", species: str = "bulk",
-            tol: float | None = None, **sel: str) -> tuple[float, float]:
-    """The widest interval of w over which :func:`w_sensitivity` stays below ``tol``.
+            tol: float | None = None, dim: str = "w", **sel: str) -> tuple[float, float]:
+    """The widest interval of w (or of ``dim``) over which :func:`w_sensitivity` stays below
+    ``tol``.
 
     ``tol`` defaults to twice the smallest sensitivity of the scan. Returns (w_lo, w_hi),
     the first and last width of the run of consecutive pairs below the tolerance.
     """
-    s = w_sensitivity(ds, variable, species, **sel)
-    vals = np.nan_to_num(s.values, nan=np.inf)
-    tol = 2.0 * float(vals.min()) if tol is None else tol
-    w = np.sort(ds.w.values)
-    best, start = (0, -1), None
-    for k, ok in enumerate(np.append(vals <= tol, False)):
-        if ok and start is None:
-            start = k
-        elif not ok and start is not None:
-            if k - start > best[1] - best[0] + 1 or best[1] < 0:
-                best = (start, k - 1)
-            start = None
-    if best[1] < 0:
-        raise ValueError(f"no pair of widths changes {variable} by less than {tol}")
-    return float(w[best[0]]), float(w[best[1] + 1])
+    s = w_sensitivity(ds, variable, species, dim, **sel).values
+    tol = 2.0 * float(np.nan_to_num(s, nan=np.inf).min()) if tol is None else tol
+    found = runs_below(s, np.sort(ds[dim].values), tol)
+    if not found:
+        raise ValueError(f"no pair of {dim} values changes {variable} by less than {tol}")
+    return max(found, key=lambda run: np.log(run[1] / run[0]))
 
 
 def sensitivity_at(ds: xr.Dataset, variable: str = "volume_fraction", species: str = "bulk",
@@ -90,14 +100,5 @@ def plateaus(ds: xr.Dataset, variable: str = "volume_fraction", species: str = "
     runs of at least ``min_pairs`` consecutive width pairs over which the field changes by
     less than ``tol`` per e-fold of w (:func:`sensitivity_at`), as (w_lo, w_hi), smallest w
     first. The thesis's two are the first (sub-particle) and the last (particle scale)."""
-    s = np.nan_to_num(sensitivity_at(ds, variable, species, **at).values, nan=np.inf)
-    w = np.sort(ds.w.values)
-    out, start = [], None
-    for k, ok in enumerate(np.append(s <= tol, False)):
-        if ok and start is None:
-            start = k
-        elif not ok and start is not None:
-            if k - start >= min_pairs:
-                out.append((float(w[start]), float(w[k])))
-            start = None
-    return out
+    s = sensitivity_at(ds, variable, species, **at).values
+    return runs_below(s, np.sort(ds.w.values), tol, min_pairs)

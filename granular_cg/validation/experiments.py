@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
+from granular_cg.cg.scan import runs_below
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.validation import measures as M
 from granular_cg.validation.campaign import Campaign, Run
@@ -370,9 +372,98 @@ def box_label_of(c: Campaign) -> str:
     return f"{c.small_box[0]:g} x {c.small_box[1]:g}"
 
 
+#: Fig. 3.4 (Sec. 3.3.2): the plateaus of the bulk volume fraction in w, per size ratio:
+#: (sub-particle, particle scale) as (w_lo, w_hi)
+W_PLATEAUS = {2.0: ((0.01, 0.2), (0.75, 1.5)), 3.5: ((0.03, 0.2), (2.3, 3.5))}
+#: the criterion: the field changes by less than this per e-fold of the scanned width
+PLATEAU_TOL = 0.02
+#: Fig. 3.6 (Sec. 3.3.4): the w_t plateau of an unsteady s = 2 mixture at w = 0.4
+WT_PLATEAU = (30.0, 85.0)
+
+
+def wscan_files(c: Campaign) -> dict[str, list[tuple[float, Path]]]:
+    """Run name -> [(height, file)] of the committed width scans (wscan/<run>_z<h>.nc)."""
+    out: dict[str, list[tuple[float, Path]]] = {}
+    for path in sorted((c.data / "wscan").glob("*_z*.nc")):
+        name, _, height = path.stem.rpartition("_z")
+        if name in c.runs:
+            out.setdefault(name, []).append((float(height), path))
+    return out
+
+
+def grid_step(grid: np.ndarray, value: float) -> float:
+    """The spacing of a scan's grid at ``value``: the resolution of a plateau's end."""
+    k = int(np.argmin(np.abs(grid - value)))
+    return float(np.max(np.abs(np.diff(grid[max(k - 1, 0):k + 2]))))
+
+
+def w_plateaus(c: Campaign) -> dict[str, Entry]:
+    """Fig. 3.4: the sub-particle and particle-scale plateaus of the bulk volume fraction
+    in w at a bulk height (the near-base height in the note), per size ratio."""
+    out: dict[str, Entry] = {}
+    for name, files in wscan_files(c).items():
+        run = c.runs[name]
+        thesis = W_PLATEAUS.get(run.size_ratio)
+        if thesis is None:
+            continue
+        found = {h: M.w_plateaus(M.load(p), h, PLATEAU_TOL) for h, p in files}
+        bulk_h = max(found)
+        grid = np.sort(M.load(dict(files)[bulk_h])["w"].values)
+        first, last = M.split_plateaus(found[bulk_h])
+        others = "; ".join(f"z = {h:g}: {M.describe_plateaus(v)}" for h, v in found.items()
+                           if h != bulk_h)
+        note = (f"run {name}, steady window {steady_window(run)}; bulk volume fraction at "
+                f"z = {bulk_h:g} plateau: |d ln phi / d ln w| < "
+                f"{PLATEAU_TOL:g} over at least two successive pairs of the scan "
+                f"(w = {grid.min():g} .. {grid.max():g}, {grid.size} widths); found "
+                f"{M.describe_plateaus(found[bulk_h])}; {others}; thesis Fig. 3.4")
+        tag = f"s{run.size_ratio:g}"
+        for k, (plateau, (lo, hi)) in enumerate(((first, thesis[0]), (last, thesis[1])), 1):
+            for end, value, ref in (("lo", plateau[0], lo), ("hi", plateau[1], hi)):
+                u = grid_step(grid, value) if math.isfinite(value) else None
+                out[f"w_plateau{k}_{end}_{tag}"] = Entry(
+                    f"{'sub-particle' if k == 1 else 'particle-scale'} plateau of the bulk "
+                    f"volume fraction in w: {'lower' if end == 'lo' else 'upper'} end", ref,
+                    value, u, "d", run.tc, note)
+    return out
+
+
+def wt_plateau(c: Campaign) -> dict[str, Entry]:
+    """Fig. 3.6: the plateau in the time half-width w_t of the large species' volume
+    fraction profiles during segregation from the mixed start (Eq. 3.46)."""
+    out: dict[str, Entry] = {}
+    for path in sorted((c.data / "wtscan").glob("*.nc")):
+        run = c.runs.get(path.stem)
+        if run is None:
+            continue
+        ds = M.load(path)
+        large = M.large_species(ds)
+        s = M.wt_sensitivity(ds, large)
+        grid = np.sort(ds["wt"].values)
+        found = runs_below(s, grid, PLATEAU_TOL)
+        rule = f"< {PLATEAU_TOL:g} per e-fold of w_t"
+        if not found:  # the flattest stretch: twice the smallest change
+            tol = 2.0 * float(np.nanmin(s))
+            found = runs_below(s, grid, tol)
+            rule = f"<= {tol:.3g} per e-fold (twice the smallest; none below {PLATEAU_TOL:g})"
+        lo, hi = max(found, key=lambda run_: np.log(run_[1] / run_[0]))
+        t = ds["time"].values
+        note = (f"run {run.name}: dumps every {run.parameters.get('dump_every', 1):g}, "
+                f"w = {ds.attrs.get('w', 0.4)}, frames t = {t.min():g} .. {t.max():g} during "
+                f"segregation from the mixed start; relative L2 change of the species-"
+                f"{large} volume fraction profiles (z, all frames) {rule}; w_t scanned "
+                f"{', '.join(f'{v:g}' for v in grid)}; thesis Fig. 3.6 (s = 2, w = 0.4)")
+        for end, value, ref in (("lo", lo, WT_PLATEAU[0]), ("hi", hi, WT_PLATEAU[1])):
+            out[f"wt_plateau_{end}"] = Entry(
+                f"w_t plateau of the volume fraction profiles: "
+                f"{'lower' if end == 'lo' else 'upper'} end", ref, value,
+                grid_step(grid, value), "sqrt(d/g)", run.tc, note)
+    return out
+
+
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
                                        table_5_1, closure_direction, segregation_map,
-                                       friction_law)
+                                       friction_law, w_plateaus, wt_plateau)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

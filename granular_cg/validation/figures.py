@@ -289,6 +289,90 @@ def friction_collapse(c: Campaign, path: Path) -> bool:
     return True
 
 
+def _shade(ax: Any, intervals: list[tuple[float, float]], color: str, label: str) -> None:
+    for k, (lo, hi) in enumerate(intervals):
+        if np.isfinite(lo) and np.isfinite(hi):
+            ax.axvspan(lo, hi, color=color, alpha=0.18, lw=0, label=label if k == 0 else None)
+
+
+def w_plateaus(c: Campaign, path: Path) -> bool:
+    """Fig. 3.4: the bulk volume fraction against w at each scanned height, its change per
+    e-fold of w, the plateaus found and the thesis's."""
+    scans = E.wscan_files(c)
+    if not scans:
+        return False
+    name, files = next(iter(scans.items()))
+    run = c.runs[name]
+    fig, axes = _figure(2, width=3.6, height=3.0)
+    ax, ax2 = axes[0]
+    for k, (h, p) in enumerate(sorted(files)):
+        ds = M.load(p)
+        phi = ds["volume_fraction"].sel(species="bulk").interp(z=h)
+        phi = phi.mean([d for d in phi.dims if d != "w"])
+        ax.semilogx(phi["w"], phi, "o-", color=f"C{k}", ms=3, lw=1, label=f"z = {h:g}")
+        sens = M.sensitivity_at_height(ds, h)
+        ax2.loglog(sens["w_mid"], sens, "o-", color=f"C{k}", ms=3, lw=1, label=f"z = {h:g}")
+        if k == len(files) - 1:
+            _shade(ax, M.w_plateaus(ds, h, E.PLATEAU_TOL), f"C{k}", "plateaus found")
+    thesis = E.W_PLATEAUS.get(run.size_ratio, ())
+    for lo, hi in thesis:
+        ax.axvline(lo, color="0.4", ls=":", lw=1)
+        ax.axvline(hi, color="0.4", ls=":", lw=1)
+    ax.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
+    ax.set_xlabel(r"kernel width $w$ ($d$)")
+    ax.set_ylabel(r"bulk volume fraction $\phi$")
+    ax.set_title(f"width scan, s = {run.size_ratio:g} (Fig. 3.4)")
+    ax.legend(fontsize=7)
+    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label="plateau criterion")
+    ax2.set_xlabel(r"$w$ ($d$)")
+    ax2.set_ylabel(r"$|d \ln\phi / d \ln w|$")
+    ax2.set_title("change per e-fold of w")
+    ax2.legend(fontsize=7)
+    _save(fig, path)
+    return True
+
+
+def wt_plateau(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
+    """Fig. 3.6: the large species' volume fraction at mid-height against time for several
+    w_t, and the profiles' change per e-fold of w_t with the plateau."""
+    files = [p for p in sorted((c.data / "wtscan").glob("*.nc")) if p.stem in c.runs]
+    if not files or "wt_plateau_lo" not in entries:
+        return False
+    ds = M.load(files[0])
+    large = M.large_species(ds)
+    phi = ds["volume_fraction"].sel(species=large)
+    z_mid = float(ds["z"].values[len(ds["z"]) // 2])
+    fig, axes = _figure(2, width=3.6, height=3.0)
+    ax, ax2 = axes[0]
+    wts = np.sort(ds["wt"].values)
+    for k, wt in enumerate(wts):
+        ax.plot(ds["time"], phi.sel(wt=wt).interp(z=z_mid), lw=1,
+                color=plt_color(k, len(wts)), label=rf"$w_t$ = {wt:g}")
+    ax.set_xlabel(r"time ($\sqrt{d/g}$)")
+    ax.set_ylabel(rf"$\phi$ of species {large} at z = {z_mid:.3g}")
+    ax.set_title("segregation from the mixed start")
+    ax.legend(fontsize=6, ncol=2)
+    sens = M.wt_sensitivity(ds, large)
+    ax2.loglog(np.sqrt(wts[1:] * wts[:-1]), sens, "ko-", ms=3, lw=1, label="this campaign")
+    lo, hi = entries["wt_plateau_lo"].value, entries["wt_plateau_hi"].value
+    ax2.axvspan(lo, hi, color="C0", alpha=0.18, lw=0, label="plateau found")
+    for v in E.WT_PLATEAU:
+        ax2.axvline(v, color="0.4", ls=":", lw=1)
+    ax2.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
+    ax2.set_xlabel(r"time half-width $w_t$ ($\sqrt{d/g}$)")
+    ax2.set_ylabel("relative change per e-fold of $w_t$")
+    ax2.set_title("Fig. 3.6")
+    ax2.legend(fontsize=7)
+    _save(fig, path)
+    return True
+
+
+def plt_color(k: int, n: int) -> Any:
+    import matplotlib
+
+    return matplotlib.colormaps["viridis"](k / max(n - 1, 1))
+
+
 def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
     """Every figure whose data are present; returns the names written."""
     made = []
@@ -298,7 +382,9 @@ def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
                        ("dcom_series.png", lambda p: dcom_series(c, p)),
                        ("table_5_1.png", lambda p: table_5_1(c, p)),
                        ("segregation_map.png", lambda p: segregation_map(c, entries, p)),
-                       ("friction.png", lambda p: friction_collapse(c, p))):
+                       ("friction.png", lambda p: friction_collapse(c, p)),
+                       ("w_plateaus.png", lambda p: w_plateaus(c, p)),
+                       ("wt_plateau.png", lambda p: wt_plateau(c, entries, p))):
         if make(outdir / name):
             made.append(name)
     return made

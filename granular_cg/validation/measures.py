@@ -14,10 +14,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from granular_cg.cg.scan import plateaus, sensitivity_at, w_sensitivity
 from granular_cg.closures.fields import cell_widths, component, time_window
 from granular_cg.closures.profiles import surface_height
 from granular_cg.closures.segregation_fit import fit_stress_fractions
@@ -237,3 +239,48 @@ def snapshot_error_curve(snaps: xr.Dataset, counts: Sequence[int]) -> tuple[np.n
         groups = [rho[k:k + n].mean(axis=0) for k in range(0, rho.shape[0] - n + 1, n)]
         errs.append(np.mean([np.sqrt(np.sum((g - ref) ** 2)) / norm for g in groups]))
     return np.asarray(counts, float), np.asarray(errs)
+
+
+def load(path: str | Path) -> xr.Dataset:
+    """A committed NetCDF file of the reduced data, loaded and closed."""
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def w_plateaus(scan: xr.Dataset, height: float, tol: float) -> list[tuple[float, float]]:
+    """The plateaus in w of the bulk volume fraction at ``height`` (Fig. 3.4), each a run
+    of at least two successive width pairs changing it by less than ``tol`` per e-fold."""
+    return plateaus(scan, "volume_fraction", "bulk", tol=tol, min_pairs=2, z=height)
+
+
+def sensitivity_at_height(scan: xr.Dataset, height: float) -> xr.DataArray:
+    """|d ln phi / d ln w| of the bulk volume fraction at ``height`` (Fig. 3.4)."""
+    return sensitivity_at(scan, "volume_fraction", "bulk", z=height)
+
+
+def split_plateaus(found: list[tuple[float, float]], sub_particle: float = 0.5
+                   ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(first, last): the sub-particle plateau (the first, ending below ``sub_particle``)
+    and the particle-scale one (the last, starting above it); NaNs where there is none."""
+    none = (math.nan, math.nan)
+    first = found[0] if found and found[0][1] <= sub_particle else none
+    last = found[-1] if found and found[-1][0] >= sub_particle else none
+    return first, last
+
+
+def describe_plateaus(found: list[tuple[float, float]]) -> str:
+    return ", ".join(f"{lo:g}-{hi:g}" for lo, hi in found) or "no plateau"
+
+
+def large_species(ds: xr.Dataset) -> str:
+    """The label of the species with the largest diameter (the last when unknown)."""
+    labels = [str(v) for v in ds["species"].values][1:]
+    d = ds["diameter"].values[1:] if "diameter" in ds.coords else np.full(len(labels), np.nan)
+    return labels[int(np.nanargmax(d))] if np.isfinite(d).any() else labels[-1]
+
+
+def wt_sensitivity(scan: xr.Dataset, species: str) -> np.ndarray:
+    """Relative L2 change of a species' volume fraction profiles (z and every frame) per
+    e-fold of the time half-width w_t, between successive w_t of the scan (Eq. 3.46)."""
+    return w_sensitivity(scan, "volume_fraction", species, dim="wt").values
+
