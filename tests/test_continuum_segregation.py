@@ -209,3 +209,105 @@ def test_shipped_closure_segregates_table_5_1_mixtures_as_the_dem_does(tmp_path,
         outlet = ds["phi"].isel(x=-1)
         bottom, top = float(outlet.isel(z=0)), float(outlet.isel(z=-1))
     assert (bottom > top) == sinks
+
+
+# --- n species with the pressure scaling of Eq. 4.3 -------------------------------------
+
+def _species(sizes, densities, fractions, *, length=3.0, nx=6, nz=60, sr=1.0):
+    from granular_cg.continuum.segregation_species import Mixture, march_species
+
+    mix = Mixture(tuple(sizes), tuple(densities), tuple(fractions), A)
+    return mix, march_species(mix, VelocityProfile(0.0), sr, length, nx, nz)
+
+
+def test_legacy_bidisperse_solve_is_unchanged():
+    """`solve segregation` with the bidisperse options keeps the solver of Eq. 4.9: the
+    outlet column of two small solves as the solver wrote it before n species existed
+    (identical bits on the machine that recorded them; 1e-14 leaves room for another libm)."""
+    from granular_cg.continuum.segregation_solve import SegregationProblem, solve_segregation_steady
+
+    before = {
+        (): [0.9999999999999959, 0.9999999999999917, 0.9999999999999776, 0.9999999999999437,
+             0.9999159741190505, 5.14373973065042e-05, 2.058461483772004e-05,
+             7.700060313790135e-06, 2.8692402019778568e-06, 1.4345683794253966e-06],
+        (("size_ratio", 1.26), ("density_ratio", 0.5), ("phi0", 0.6), ("alpha", 0.3)): [
+            0.9999999999925303, 0.9999999999850607, 0.9999999999613073, 0.9999999998886941,
+            0.9999999997176207, 0.9999656574258171, 2.1378555165529576e-05,
+            8.183460118504024e-06, 3.1874635093636868e-06, 1.5935501766762872e-06]}
+    for kw, outlet in before.items():
+        ds = solve_segregation_steady(SegregationProblem(nx=12, nz=10, **dict(kw)))
+        assert np.allclose(ds["phi"].values[-1], outlet, rtol=1e-14, atol=0.0)
+
+
+def test_two_species_flux_is_eq_4_9_with_the_volume_reference():
+    """For n = 2 the pair flux is J^1 = -G(phi) rho/rho_2 with G of Eq. 4.9: the thesis's
+    flux at equal densities; no segregation on s^a = r either way."""
+    from granular_cg.continuum.segregation_species import Mixture
+
+    phi = np.linspace(0.01, 0.99, 23)
+    for s, r in ((1.4, 1.0), (1.26, 0.5), (0.7, 2.0)):
+        mix = Mixture((1.0, s), (1.0, r), (0.5, 0.5), A)
+        comp = np.stack([phi, 1 - phi])
+        J1 = phi * (1 - phi) * mix.pair_velocity(comp, 0, 1)
+        G = PressureScaling(s, r, A).G(phi)
+        assert np.allclose(J1, -G * (phi + (1 - phi) * r) / r, rtol=1e-13, atol=1e-15)
+    flat = Mixture((1.0, S), (1.0, S ** A), (0.5, 0.5), A)
+    assert np.all(flat.pair_velocity(np.stack([phi, 1 - phi]), 0, 1) == 0)
+
+
+def test_every_species_volume_flux_is_conserved_exactly():
+    mix, res = _species((1.0, 1.4, 2.0), (1.0, 2.0, 0.7), (0.3, 0.3, 0.4), length=2.0)
+    assert np.max(np.abs(res.flux_integral - np.array(mix.fractions)[:, None])) < 1e-13
+    assert np.max(np.abs(res.phi.sum(axis=0) - 1.0)) < 1e-13
+    assert res.phi.min() >= -1e-14 and res.phi.max() <= 1 + 1e-13
+    assert np.ptp(res.phi[:, -1], axis=1).min() > 0.5  # and it segregates
+
+
+def test_three_species_two_of_them_identical_are_the_two_species_solution():
+    """Species 2 and 3 alike (same size and density): their sum moves as species 2 of the
+    bidisperse mixture, to round-off, with unequal densities too; at equal densities both
+    converge to the exact shocks of Eq. 4.16-4.19 as the thesis's solver does."""
+    _, three = _species((1.0, 1.4, 1.4), (1.0, 2.0, 2.0), (0.5, 0.2, 0.3), nz=80)
+    _, two = _species((1.0, 1.4), (1.0, 2.0), (0.5, 0.5), nz=80)
+    assert np.max(np.abs(three.phi[0] - two.phi[0])) < 1e-12
+    assert np.max(np.abs(three.phi[1] + three.phi[2] - two.phi[1])) < 1e-12
+    assert np.allclose(three.phi[1] * 0.3, three.phi[2] * 0.2, atol=1e-13)  # mixed as fed
+    exact = HomogeneousShocks(PHI0, PressureScaling(S, 1.0, A).sa - 1.0, S ** A)
+    L = 2.0 * exact.x_triple
+    errors = []
+    for nz in (50, 100, 200):
+        _, res = _species((1.0, S, S), (1.0, 1.0, 1.0), (0.5, 0.25, 0.25), length=L, nx=nz,
+                          nz=nz)
+        ref = np.stack([exact.cell_average_psi(x, res.psi_edges) for x in res.x])
+        errors.append(np.abs(res.phi[0] - ref).mean() * L)
+    assert errors[-1] < 2e-3 and errors[0] / errors[-1] > 3.5, errors  # first order or better
+
+
+def test_far_downstream_the_species_stack_in_pure_layers():
+    """The closed-form limit: pure layers ordered by s^a/rho with the inflow shares as
+    thicknesses in psi. A dense large species (s = 2, rho = 10: s^3/rho = 0.8) sinks below
+    the small one (1): density beats size."""
+    from granular_cg.continuum.segregation_species import segregated_layers
+
+    mix, res = _species((1.0, 1.4, 2.0), (1.0, 1.0, 10.0), (0.3, 0.3, 0.4), length=6.0)
+    layers = segregated_layers(mix, res.psi_edges)
+    assert np.abs(res.phi[:, -1] - layers).mean() < 2e-3
+    assert np.array_equal(np.argmax(layers, axis=0)[[0, 30, -1]], [2, 0, 1])
+    assert np.allclose(layers @ np.diff(res.psi_edges), mix.fractions)
+
+
+def test_species_of_equal_mobility_do_not_segregate():
+    mix, res = _species((1.0, 2.0, 1.5), (1.0, 8.0, 1.5 ** 3), (0.2, 0.5, 0.3), nx=3)
+    assert np.max(np.abs(res.phi - np.array(mix.fractions)[:, None, None])) < 1e-15
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(sizes=(1.0,), densities=(1.0,), fractions=(1.0,)), "same number"),
+    (dict(sizes=(1.0, -1.0), densities=(1.0, 1.0), fractions=(0.5, 0.5)), "size"),
+    (dict(sizes=(1.0, 1.4), densities=(1.0, 1.0), fractions=(0.5, 0.6)), "sum to 1"),
+])
+def test_bad_mixtures_are_rejected(kwargs, message):
+    from granular_cg.continuum.segregation_species import Mixture
+
+    with pytest.raises(GranflowError, match=message):
+        Mixture(**kwargs)

@@ -98,6 +98,12 @@ def test_regimes_curves_over_froude(tmp_path, friction):
     (["shallow", "--froude", 3, "--bc", 0.5, "--w0", -2], "width"),
     (["shallow", "--froude", -1, "--bc", 0.5], "froude"),
     (["regimes", "--w0", -1], "width"),
+    (["segregation", "--species", "1:1:0.5", "--species", "1.4:1"], "SIZE:DENSITY:FRACTION"),
+    (["segregation", "--species", "1:1:0.5", "--species", "1.4:x:0.5"], "1.4:x:0.5"),
+    (["segregation", "--species", "1:1:0.5", "--species", "1.4:1:0.6"], "sum to 1"),
+    (["segregation", "--species", "1:1:1"], "at least two"),
+    (["segregation", "--species", "1:1:0.5", "--species", "1.4:1:0.5", "--unsteady"],
+     "--unsteady"),
 ])
 def test_bad_parameters_exit_2_and_write_nothing(tmp_path, args, message):
     out = tmp_path / "out.nc"
@@ -212,3 +218,18 @@ def test_region_iii_reports_the_bore_inviscid_and_frictional(tmp_path):
         assert bool(np.all(moving < 0)) and bool(np.all(np.diff(moving) < 0))  # slowing
         time = ds["bore_time"].where(ds.x_bore > x_a, drop=True)
         assert bool(np.all(np.diff(time) < 0)) and float(time[-1]) == 0.0
+
+
+def test_segregation_of_three_species(tmp_path):
+    out, png = tmp_path / "s3.nc", tmp_path / "s3.png"
+    r = run("segregation", "--species", "1:1:0.3", "--species", "1.4:1:0.3", "--species",
+            "2:1:0.4", "--nx", 8, "--nz", 30, "--length", 3, "-q", "-o", out, "--plot", png)
+    assert r.exit_code == 0, r.output
+    with xr.open_dataset(out) as ds:
+        assert ds["phi"].dims == ("species", "x", "z") and ds.sizes["species"] == 3
+        assert np.allclose(ds["species_flux"], [[0.3], [0.3], [0.4]], atol=1e-13)
+        assert list(ds["size"].values) == [1.0, 1.4, 2.0]
+        top = ds["phi"].isel(x=-1, z=-1)
+        assert int(np.argmax(top.values)) == 2  # the largest rises to the surface
+        assert ds.attrs["species_count"] == 3
+    assert png.stat().st_size > 1000

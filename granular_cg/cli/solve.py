@@ -93,19 +93,28 @@ def solve() -> None:
 @click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
 @click.option("--limiter", type=click.Choice(["mc", "minmod", "vanleer", "none"]),
               default="mc", show_default=True, help="Slope limiter (none: first order).")
+@click.option("--species", "species", multiple=True, metavar="SIZE:DENSITY:FRACTION",
+              help="One species of a polydisperse mixture (repeat, n >= 2): size and "
+                   "intrinsic density relative to any reference, inflow volume fraction "
+                   "(the fractions sum to 1). Steady, homogeneous inflow, linear shear, "
+                   "pressure scaling of Eq. 4.3; replaces --size-ratio, --density-ratio, "
+                   "--phi0.")
 @opts.outputs("NetCDF file to write.")
 def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, closure, B1,
                 length, nx, nz, method, unsteady, t_end, frames, phi_initial, cfl, limiter,
-                output, plot, quiet) -> None:
-    """Bidisperse segregation in a chute flow (thesis Eq. 4.9-4.21, 5.12).
+                species, output, plot, quiet) -> None:
+    """Segregation in a chute flow (thesis Eq. 4.9-4.21, 5.12; n species: Eq. 4.3).
 
     Writes phi (volume fraction of species 1) on x and z (and t with --unsteady), the
-    analytic shocks z_shock1..3 and phi_analytic when they apply.
+    analytic shocks z_shock1..3 and phi_analytic when they apply. With --species, phi of
+    every species on (species, x, z) and the fully segregated limit phi_segregated.
 
     \b
     Example:
       granflow solve segregation --size-ratio 1.4 --density-ratio 1 --a 3 --sr 1 \\
           --phi0 0.5 --inflow homogeneous --shear linear --alpha 0 -o seg.nc
+      granflow solve segregation --species 1:1:0.3 --species 1.4:1:0.3 \\
+          --species 2:1:0.4 -o seg3.nc
     """
     from granular_cg.continuum.segregation_solve import (
         SegregationProblem,
@@ -115,6 +124,10 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
 
     _finite(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr, phi0=phi0,
             alpha=alpha, B1=B1, t_end=t_end, cfl=cfl)
+    if species:
+        _segregation_species(species, a, sr, alpha, length, nx, nz, cfl, limiter, output,
+                             plot, quiet)
+        return
     check_outputs([output, plot], [])
     p = SegregationProblem(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr,
                            phi0=phi0, inflow=inflow, shear=shear, alpha=alpha, closure=closure,
@@ -126,6 +139,60 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
                                         phi0 if phi_initial is None else phi_initial, quiet)
     else:
         ds = solve_segregation_steady(p, method, quiet)
+    _write(ds, output, plot, "plot_segregation")
+
+
+#: options of the bidisperse solver that --species does not take
+NOT_WITH_SPECIES = ("size_ratio", "density_ratio", "phi0", "inflow", "shear", "closure", "B1",
+                    "method", "unsteady", "t_end", "frames", "phi_initial")
+
+
+def parse_species(values: tuple[str, ...], a: float):
+    """The Mixture of the --species SIZE:DENSITY:FRACTION options (GranflowError naming the
+    bad one)."""
+    from granular_cg.continuum.segregation_species import Mixture
+
+    rows = []
+    for text in values:
+        parts = text.split(":")
+        try:
+            row = [float(v) for v in parts]
+        except ValueError:
+            row = []
+        if len(row) != 3 or not all(math.isfinite(v) for v in row):
+            raise GranflowError(f"--species {text!r}: expected SIZE:DENSITY:FRACTION, three "
+                                "finite numbers such as 1.4:1:0.3")
+        rows.append(row)
+    if len(rows) < 2:
+        raise GranflowError("--species needs at least two species (one option each)")
+    sizes, densities, fractions = (tuple(col) for col in zip(*rows, strict=True))
+    try:
+        return Mixture(sizes, densities, fractions, a)
+    except GranflowError as exc:
+        raise GranflowError(f"--species: {exc.message}") from None
+
+
+def _segregation_species(species, a, sr, alpha, length, nx, nz, cfl, limiter, output, plot,
+                         quiet) -> None:
+    """`solve segregation --species ...`: the n-species steady solve."""
+    from click.core import ParameterSource
+
+    from granular_cg.continuum.segregation_solve import solve_segregation_species
+
+    ctx = click.get_current_context()
+    given = [p.opts[0] for p in ctx.command.params if p.name in NOT_WITH_SPECIES
+             and ctx.get_parameter_source(p.name) != ParameterSource.DEFAULT]
+    if given:
+        flags = ", ".join(given)
+        raise GranflowError(f"--species solves the steady problem from a homogeneous inflow "
+                            f"with linear shear and the pressure scaling of Eq. 4.3; drop "
+                            f"{flags}")
+    mix = parse_species(species, a)
+    if nx < 1 or nz < 2:
+        raise GranflowError(f"need --nx >= 1 and --nz >= 2, got {nx}, {nz}")
+    check_outputs([output, plot], [])
+    ds = solve_segregation_species(mix, sr, alpha=alpha, length=length, nx=nx, nz=nz,
+                                   cfl=cfl, limiter=limiter, quiet=quiet)
     _write(ds, output, plot, "plot_segregation")
 
 

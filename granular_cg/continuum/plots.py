@@ -21,8 +21,12 @@ def _save(fig, path: str) -> None:
 
 
 def plot_segregation(ds: xr.Dataset, path: str) -> None:
-    """phi(x, z) (last frame when unsteady) with the analytic shocks when present."""
+    """phi(x, z) (last frame when unsteady) with the analytic shocks when present; one
+    panel per species for an n-species solve."""
     plt = _pyplot()
+    if "species" in ds["phi"].dims:
+        _plot_species(ds, path, plt)
+        return
     phi = ds["phi"].isel(t=-1) if "t" in ds["phi"].dims else ds["phi"]
     fig, ax = plt.subplots(figsize=(7, 3.5))
     m = ax.pcolormesh(ds["x"], ds["z"], phi.transpose("z", "x"), vmin=0, vmax=1,
@@ -37,6 +41,23 @@ def plot_segregation(ds: xr.Dataset, path: str) -> None:
     if "t" in ds["phi"].dims:
         title += f", t = {float(ds['t'][-1]):.3g}"
     ax.set_title(title)
+    _save(fig, path)
+    plt.close(fig)
+
+
+def _plot_species(ds: xr.Dataset, path: str, plt) -> None:
+    """phi^nu(x, z) of every species, stacked."""
+    n = ds.sizes["species"]
+    fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n + 0.6), sharex=True, squeeze=False)
+    for ax, k in zip(axes[:, 0], range(n), strict=True):
+        m = ax.pcolormesh(ds["x"], ds["z"], ds["phi"].isel(species=k).transpose("z", "x"),
+                          vmin=0, vmax=1, cmap="viridis", shading="auto")
+        fig.colorbar(m, ax=ax, label=f"phi^{k + 1}")
+        ax.set_ylabel("z")
+        ax.set_title(f"species {k + 1}: size {float(ds['size'][k]):g}, density "
+                     f"{float(ds['density'][k]):g}, inflow {float(ds['inflow_fraction'][k]):g}",
+                     fontsize=8)
+    axes[-1, 0].set_xlabel("x")
     _save(fig, path)
     plt.close(fig)
 

@@ -72,6 +72,28 @@ def _rhs_psi(phi: np.ndarray, closure: SegregationClosure, rate_faces: np.ndarra
     return -(j[1:] - j[:-1]) / dpsi
 
 
+def march_stations(rhs: Callable[[np.ndarray], np.ndarray], phi: np.ndarray,
+                   stations: np.ndarray, dx_max: float, *, quiet: bool = True,
+                   desc: str = "segregation (steady)") -> tuple[np.ndarray, int]:
+    """March d_x phi = rhs(phi) with two-stage SSP Runge-Kutta steps of at most dx_max from
+    x = 0 through the increasing ``stations``; phi at each station stacked on a new first
+    axis, and the number of steps."""
+    phi = phi.copy()
+    out = []
+    x, steps = 0.0, 0
+    with progress_bar(total=len(stations), quiet=quiet, desc=desc, unit="station") as bar:
+        for xs in stations:
+            while x < xs:
+                h = min(dx_max, xs - x)
+                p1 = phi + h * rhs(phi)
+                phi = 0.5 * (phi + p1 + h * rhs(p1))
+                x = xs if h == xs - x else x + h
+                steps += 1
+            out.append(phi.copy())
+            bar.update()
+    return np.stack(out), steps
+
+
 def march_steady(closure: SegregationClosure, profile: VelocityProfile, S: float,
                  phi_in: np.ndarray, length: float, nx: int, *, cfl: float = 0.45,
                  limiter: str = "mc", quiet: bool = True) -> SteadyResult:
@@ -90,19 +112,10 @@ def march_steady(closure: SegregationClosure, profile: VelocityProfile, S: float
     speed = abs(S) * closure.max_speed() * float(np.max(closure.factor(z_faces), initial=0.0))
     dx_max = cfl * float(dpsi.min()) / speed if speed > 0 else length / nx
     stations = (np.arange(nx) + 0.5) * length / nx
-    phi = np.asarray(phi_in, dtype=float).copy()
-    out = np.empty((nx, nz))
-    x, steps = 0.0, 0
-    with progress_bar(total=nx, quiet=quiet, desc="segregation (steady)", unit="station") as bar:
-        for j, xs in enumerate(stations):
-            while x < xs:
-                h = min(dx_max, xs - x)
-                p1 = phi + h * _rhs_psi(phi, closure, rate_faces, dpsi, lim)
-                phi = 0.5 * (phi + p1 + h * _rhs_psi(p1, closure, rate_faces, dpsi, lim))
-                x = xs if h == xs - x else x + h
-                steps += 1
-            out[j] = phi
-            bar.update()
+    out, steps = march_stations(
+        lambda phi: _rhs_psi(phi, closure, rate_faces, dpsi, lim),
+        np.asarray(phi_in, dtype=float), stations, dx_max, quiet=quiet,
+        desc="segregation (steady)")
     return SteadyResult(x=stations, psi_edges=edges, phi=out, flux_integral=out @ dpsi,
                         steps=steps, info={"dx_max": dx_max, "cfl": cfl, "limiter": limiter})
 

@@ -20,6 +20,11 @@ from granular_cg.continuum.segregation_numerics import (
     march_steady,
     solve_unsteady,
 )
+from granular_cg.continuum.segregation_species import (
+    Mixture,
+    march_species,
+    segregated_layers,
+)
 from granular_cg.errors import GranflowError
 
 PHI_ATTRS = {"long_name": "volume fraction of species 1", "units": "1",
@@ -95,13 +100,27 @@ def _edges_z(profile: VelocityProfile, nz: int) -> tuple[np.ndarray, np.ndarray]
     return pe, profile.z(pe)
 
 
+def _psi_coords(profile: VelocityProfile, x: np.ndarray, nz: int) -> dict:
+    """Coordinates of a steady solution on nz psi-uniform cells at the stations x."""
+    pe, ze = _edges_z(profile, nz)
+    pc = 0.5 * (pe[:-1] + pe[1:])
+    return {
+        "x": ("x", x, {"long_name": "downslope position (cell centre)", "units": "L"}),
+        "z": ("z", profile.z(pc), {"long_name": "height above the base (centre of the "
+                                                "psi cell)", "units": "H"}),
+        "psi": ("z", pc, {"long_name": "depth-integrated velocity coordinate "
+                                       "psi = int_0^z u dz' (Eq. 4.13)", "units": "1"}),
+        "z_edges": ("z_edge", ze, {"long_name": "cell edges in z", "units": "H"}),
+        "u": ("z", profile.u(profile.z(pc)), {"long_name": "downslope velocity",
+                                              "units": "U", "equation": profile.equation})}
+
+
 def solve_segregation_steady(p: SegregationProblem, method: str = "numerical",
                              quiet: bool = True) -> xr.Dataset:
     """Steady solution on nz cells uniform in psi (Eq. 4.13) and nx x-cells."""
     closure, profile = p.build()
     length = p.domain_length()
-    pe, ze = _edges_z(profile, p.nz)
-    pc = 0.5 * (pe[:-1] + pe[1:])
+    pe, _ = _edges_z(profile, p.nz)
     x = (np.arange(p.nx) + 0.5) * length / p.nx
     exact = p.analytic()
     attrs: dict[str, object] = {"method": method}
@@ -128,15 +147,7 @@ def solve_segregation_steady(p: SegregationProblem, method: str = "numerical",
          "species1_flux": (("x",), phi @ np.diff(pe), {
              "long_name": "species-1 volume flux int phi u dz = int phi dpsi", "units": "1",
              "description": "conserved exactly in x by the scheme"})},
-        coords={
-            "x": ("x", x, {"long_name": "downslope position (cell centre)", "units": "L"}),
-            "z": ("z", profile.z(pc), {"long_name": "height above the base (centre of the "
-                                                    "psi cell)", "units": "H"}),
-            "psi": ("z", pc, {"long_name": "depth-integrated velocity coordinate "
-                                           "psi = int_0^z u dz' (Eq. 4.13)", "units": "1"}),
-            "z_edges": ("z_edge", ze, {"long_name": "cell edges in z", "units": "H"}),
-            "u": ("z", profile.u(profile.z(pc)), {"long_name": "downslope velocity",
-                                                  "units": "U", "equation": profile.equation})})
+        coords=_psi_coords(profile, x, p.nz))
     if exact is not None:
         _add_analytic(ds, exact, x, pe, profile)
     ds.attrs.update({**p.attrs(), **closure.attrs(), **attrs,
@@ -200,5 +211,59 @@ def solve_segregation_unsteady(p: SegregationProblem, t_end: float, frames: int,
     return finish(ds, "unsteady bidisperse segregation (thesis Ch. 4)")
 
 
-__all__ = ["SegregationProblem", "solve_segregation_steady",
-           "solve_segregation_unsteady"]
+def species_length(mix: Mixture, sr: float) -> float:
+    """Default downstream extent for n species: twice the segregation length 1/(|S V|) of
+    the slowest pair of distinct species at the inflow composition (for n = 2 with equal
+    densities, twice the triple-point distance x_t = D/S_r of Eq. 4.19)."""
+    c = np.asarray(mix.fractions, dtype=float)
+    rates = [abs(sr * float(mix.pair_velocity(c, i, k)))
+             for i in range(mix.n) for k in range(i + 1, mix.n)
+             if mix.mobility[i] != mix.mobility[k] and c[i] > 0 and c[k] > 0]
+    slowest = min(rates, default=0.0)
+    return 2.0 / slowest if slowest > 0 else 2.0
+
+
+def solve_segregation_species(mix: Mixture, sr: float, *, alpha: float = 0.0,
+                              length: float | None = None, nx: int = 200, nz: int = 100,
+                              cfl: float = 0.45, limiter: str = "minmod",
+                              quiet: bool = True) -> xr.Dataset:
+    """Steady segregation of n species from a homogeneous inflow with the pressure scaling
+    of Eq. 4.3 (module :mod:`~granular_cg.continuum.segregation_species`), constant shear."""
+    profile = VelocityProfile(alpha, "linear")
+    L = species_length(mix, sr) if length is None else float(length)
+    if not L > 0:
+        raise GranflowError(f"--length must be > 0, got {length}")
+    res = march_species(mix, profile, sr, L, nx, nz, cfl=cfl, limiter=limiter, quiet=quiet)
+    species = np.arange(1, mix.n + 1)
+    cell = "over psi (volume flux)"
+    ds = xr.Dataset(
+        {"phi": (("species", "x", "z"), res.phi, {
+            "long_name": "volume fraction of each species", "units": "1",
+            "cell_average": cell, "equation": "d_x phi^nu + d_psi J^nu = 0, J^nu = sr sum_k "
+            "phi^nu phi^k V_nuk (Eq. 4.3-4.6 for n species, volume-averaged reference)"}),
+         "species_flux": (("species", "x"), res.flux_integral, {
+             "long_name": "volume flux of each species int phi^nu dpsi", "units": "1",
+             "description": "conserved exactly in x by the scheme"}),
+         "phi_segregated": (("species", "z"), segregated_layers(mix, res.psi_edges), {
+             "long_name": "fully segregated state (closed form)", "units": "1",
+             "cell_average": cell, "description": "pure layers ordered by s^a/rho, each as "
+             "thick in psi as its inflow share: the limit far downstream"}),
+         "size": (("species",), np.asarray(mix.sizes), {"long_name": "particle size s_nu",
+                                                         "units": "relative"}),
+         "density": (("species",), mix.rho, {"long_name": "intrinsic density rho_nu",
+                                             "units": "relative"}),
+         "inflow_fraction": (("species",), np.asarray(mix.fractions),
+                             {"long_name": "inflow volume fraction", "units": "1"})},
+        coords={**_psi_coords(profile, res.x, nz),
+                "species": ("species", species, {"long_name": "species index"})})
+    ds.attrs.update({**mix.attrs(), "sr": sr, "alpha": alpha, "shear": "linear",
+                     "inflow": "homogeneous", "closure": "pressure-scaling (n species)",
+                     "length": L, "cfl": cfl, "limiter": limiter, "method": "numerical",
+                     "scheme": "MUSCL + upwinded antisymmetric pair fluxes + SSP-RK2 in x",
+                     "marching_steps": res.steps, "dx_max": res.info["dx_max"],
+                     "units": "non-dimensional: x in L, z in H, u in U (Eq. 4.8)"})
+    return finish(ds, f"steady segregation of {mix.n} species (thesis Ch. 4, Eq. 4.3)")
+
+
+__all__ = ["SegregationProblem", "solve_segregation_species", "solve_segregation_steady",
+           "solve_segregation_unsteady", "species_length"]
