@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -79,38 +80,59 @@ class Setup:
         return tuple(self.layout.start(n) for n in ("contact_stress", "drag", "traction"))
 
 
-def snapshot_sums(snap: Snapshot, setup: Setup, out: np.ndarray | None = None) -> np.ndarray:
+class Prepared(NamedTuple):
+    """What the deposits need of one snapshot whatever the grid and kernel (one layout and
+    type map): species of the particles, the contacts that carry something (indices,
+    forces, species), the particle values of the layout. Made once per snapshot, on the
+    read-ahead thread when there is one."""
+
+    spec: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    f: np.ndarray
+    si: np.ndarray
+    sj: np.ndarray
+    vals: np.ndarray
+
+
+def prepare(snap: Snapshot, setup: Setup) -> Prepared:
+    """The grid-independent part of :func:`snapshot_sums`."""
+    spec = _species(snap, setup.type_map)
+    i, j, f, si, sj, ncontact = _contact_arrays(snap, spec)
+    vals = np.ascontiguousarray(setup.layout.particle_values(snap, ncontact), np.float64)
+    return Prepared(np.ascontiguousarray(spec, np.int64), i, j, f, si, sj, vals)
+
+
+def snapshot_sums(snap: Snapshot, setup: Setup, out: np.ndarray | None = None,
+                  prepared: Prepared | None = None) -> np.ndarray:
     """Add the kernel sums of one snapshot to ``out`` (a new zero array if None) and return it.
 
     ``out`` has shape (n_species, nx, ny, nz, ncomp); averaged axes have length one and are
     not yet divided by their extent (see :func:`granular_cg.cg.fields.derive`).
+    ``prepared`` is :func:`prepare` of this snapshot for this setup's layout and type map.
     """
     sums = setup.empty() if out is None else out
-    spec = _species(snap, setup.type_map)
+    prep = prepare(snap, setup) if prepared is None else prepared
     if setup.stencil is not None:
-        _line(snap, spec, setup, sums)
+        _line(snap, prep, setup, sums)
         return sums
-    ncontact = np.zeros(len(snap), dtype=np.float64)
-    if snap.contacts is not None and len(snap.contacts):
-        _contacts(snap, spec, setup, sums, ncontact)
-    vals = setup.layout.particle_values(snap, ncontact)
-    _deposit(snap.x, None, spec, vals, 0, sums, setup, snap)
+    if len(prep.i):
+        _contacts(snap, prep, setup, sums)
+    _deposit(snap.x, None, prep.spec, prep.vals, 0, sums, setup, snap)
     return sums
 
 
-def _line(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray) -> None:
+def _line(snap: Snapshot, prep: Prepared, setup: Setup, sums: np.ndarray) -> None:
     """One resolved axis, polynomial kernel, midpoint values: particles and contacts in one
     pass by cell moments (:mod:`granular_cg.cg.moments`)."""
-    i, j, f, si, sj, ncontact = _contact_arrays(snap, spec)
-    vals = np.ascontiguousarray(setup.layout.particle_values(snap, ncontact), np.float64)
     bad = line_sums(np.ascontiguousarray(snap.x, np.float64),
-                    np.ascontiguousarray(snap.radius, np.float64),
-                    np.ascontiguousarray(spec, np.int64), vals, (i, j, f, si, sj),
+                    np.ascontiguousarray(snap.radius, np.float64), prep.spec, prep.vals,
+                    (prep.i, prep.j, prep.f, prep.si, prep.sj),
                     np.asarray(snap.box_length, dtype=np.float64), np.array(snap.periodic),
                     tuple(setup.line), tuple(setup.stencil), setup.contact_offsets,
                     _line_view(sums, setup.line.axis))
     if bad >= 0:
-        _coincident(snap, i, j, bad)
+        _coincident(snap, prep.i, prep.j, bad)
 
 
 def _contact_arrays(snap: Snapshot, spec: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -150,10 +172,8 @@ def _species(snap: Snapshot, type_map: TypeMap) -> np.ndarray:
     return spec
 
 
-def _contacts(snap: Snapshot, spec: np.ndarray, setup: Setup, sums: np.ndarray,
-              ncontact: np.ndarray) -> None:
-    i, j, f, si, sj, count = _contact_arrays(snap, spec)
-    ncontact += count
+def _contacts(snap: Snapshot, prep: Prepared, setup: Setup, sums: np.ndarray) -> None:
+    i, j, f, si, sj = prep.i, prep.j, prep.f, prep.si, prep.sj
     box = np.asarray(snap.box_length, dtype=np.float64)
     xj, cpt, nrm, li, lj, bad = contact_geometry(snap.x, snap.radius, i, j, box,
                                                  np.array(snap.periodic))

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from granular_cg.cg.accumulate import Setup, force_warning, snapshot_sums
+from granular_cg.cg.accumulate import Prepared, Setup, force_warning, prepare, snapshot_sums
 from granular_cg.cg.fields import derive, field_names
 from granular_cg.cg.frame import Frame, Var, stack
 from granular_cg.cg.grid import Grid
@@ -285,11 +285,19 @@ def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights
         lo, hi = W.indptr[c], W.indptr[c + 1]
         if hi == lo:
             continue
-        snap = first_snapshot if (c == 0 and first_snapshot is not None) else source.read(ref)
+        prep = None
+        if c == 0 and first_snapshot is not None:
+            snap = first_snapshot
+        elif isinstance(source, ReadAhead):
+            snap, prep = source.read_prepared(ref)
+        else:
+            snap = source.read(ref)
         check_periodic_box(snap, setups[0].grid)
         one[...] = 0.0
+        if prep is None:  # the setups differ in kernel width only: one preparation
+            prep = prepare(snap, setups[0])
         for i, setup in enumerate(setups):
-            snapshot_sums(snap, setup, one[i])
+            snapshot_sums(snap, setup, one[i], prep)
         for k, w in zip(W.indices[lo:hi], W.data[lo:hi], strict=True):
             out[k - first] += w * one
     return Partial(first, out, len(refs))
@@ -322,28 +330,38 @@ def read_ahead_enabled() -> bool:
 
 
 class ReadAhead:
-    """A source whose ``read(ref)`` returns the snapshot a worker thread has already read,
-    and starts reading the one after it: at most two snapshots in memory."""
+    """A source whose ``read(ref)`` returns the snapshot a worker thread has already read
+    (and, with ``setup``, prepared for its deposits: :func:`accumulate.prepare`), and starts
+    reading the one after it: at most two snapshots in memory."""
 
-    def __init__(self, source: Any, refs: Sequence[Any], *, skip_first: bool = False) -> None:
+    def __init__(self, source: Any, refs: Sequence[Any], *, skip_first: bool = False,
+                 setup: Setup | None = None) -> None:
         self.source = source
         self.refs = list(refs)
+        self.setup = setup
         self._pos = {id(r): k for k, r in enumerate(self.refs)}
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="granflow-read")
         self._pending: dict[int, Any] = {}
         self._ahead(1 if skip_first else 0)
 
+    def _load(self, ref: Any) -> tuple[Snapshot, Prepared | None]:
+        snap = self.source.read(ref)
+        return snap, (prepare(snap, self.setup) if self.setup is not None else None)
+
     def _ahead(self, k: int) -> None:
         if k < len(self.refs) and k not in self._pending:
-            self._pending[k] = self._pool.submit(self.source.read, self.refs[k])
+            self._pending[k] = self._pool.submit(self._load, self.refs[k])
 
-    def read(self, ref: Any) -> Snapshot:
+    def read_prepared(self, ref: Any) -> tuple[Snapshot, Prepared | None]:
         k = self._pos.get(id(ref))
         if k is None:
-            return self.source.read(ref)
+            return self.source.read(ref), None
         fut = self._pending.pop(k, None)
         self._ahead(k + 1)
-        return fut.result() if fut is not None else self.source.read(ref)
+        return fut.result() if fut is not None else self._load(ref)
+
+    def read(self, ref: Any) -> Snapshot:
+        return self.read_prepared(ref)[0]
 
     def close(self) -> None:
         for fut in self._pending.values():
@@ -363,7 +381,8 @@ def _iter_rows(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = N
     size = 1 if serial else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
     if serial and read_ahead_enabled():
-        source = ReadAhead(source, p.refs, skip_first=p.first_snapshot is not None)
+        source = ReadAhead(source, p.refs, skip_first=p.first_snapshot is not None,
+                           setup=p.setups[0])
     tasks = ((p.setups, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
               else None) for a, b in bounds)
     pending: dict[int, np.ndarray] = {}
