@@ -247,3 +247,23 @@ def test_si_output_scales_every_variable_by_its_reduced_unit(tmp_path):
     res = CliRunner().invoke(cli, ["coarse-grain", dumps, *CG, "-o", str(tmp_path / "x.nc"),
                                    "--units", "si", "--diameter", "0.003"])
     assert res.exit_code == 2 and "--particle-density" in res.output
+
+
+def test_frame_streams_are_raw_unless_compress_is_given(tmp_path):
+    """coarse-grain writes its frames raw (the compression policy of io/output.py);
+    --compress deflates them (level 1, shuffle) to the same values."""
+    from test_cli_manners import CG, invoke, write_run
+
+    run = write_run(tmp_path / "run", 3)
+    paths = {}
+    for flag in ([], ["--compress"]):
+        out = tmp_path / f"f{len(flag)}.nc"
+        res = invoke("coarse-grain", str(run[0].parent / "dump.*"), *CG, "--n", "10",
+                     *flag, "-o", str(out))
+        assert res.exit_code == 0, res.output
+        paths[bool(flag)] = out
+    with netCDF4.Dataset(paths[False]) as raw, netCDF4.Dataset(paths[True]) as packed:
+        assert not raw["density"].filters()["zlib"]
+        assert packed["density"].filters()["zlib"] and packed["density"].filters()["shuffle"]
+        for name in ("density", "stress", "velocity"):
+            np.testing.assert_array_equal(raw[name][:], packed[name][:])

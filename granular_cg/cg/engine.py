@@ -465,14 +465,16 @@ def coarse_grain(source: Any, cg: CoarseGrain, *, jobs: int = 1,
 def coarse_grain_to_netcdf(source: Any, cg: CoarseGrain, path: str | os.PathLike, *,
                            jobs: int = 1, progress: Callable[[int], None] | None = None,
                            attrs: dict[str, Any] | None = None,
-                           mapper: Mapper | None = None, si: Any = None) -> dict[str, Any]:
+                           mapper: Mapper | None = None, si: Any = None,
+                           compress: bool = False) -> dict[str, Any]:
     """Coarse-grain into a NetCDF file, frame by frame (memory bounded); returns a summary.
-    ``si`` (:class:`~granular_cg.io.units.SIScales`) writes SI units instead of reduced."""
+    ``si`` (:class:`~granular_cg.io.units.SIScales`) writes SI units instead of reduced;
+    ``compress`` deflates the fields (:data:`~granular_cg.io.output.COMPRESSION`)."""
     from granular_cg.io.output import FrameWriter
     from granular_cg.io.units import frame_to_si
 
     p = plan(source, cg)
-    with FrameWriter(path) as writer:
+    with FrameWriter(path, compress=compress) as writer:
         for k, sums in iter_frames(p, source, jobs=jobs, mapper=mapper, progress=progress):
             frame = p.frame(sums).expand("time", float(p.frames[k]))
             if k == 0:

@@ -102,6 +102,9 @@ def _range(name: str):
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               callback=opts.figure_path,
               help="Also draw the fields (profiles for one resolved axis): .png, .pdf or .svg.")
+@click.option("--compress", is_flag=True,
+              help="Deflate the fields (level 1, shuffle): about a third smaller, several "
+              "times slower to write; without it the fields are stored raw.")
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
@@ -110,7 +113,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                  phase_period, phase_bins, phase_origin, field_list, gravity, theta,
                  normal_axis, units_system,
                  si_diameter, si_density, si_gravity, dimension, jobs, dask_address,
-                 plot_path, as_json, quiet, **reader_opts):
+                 plot_path, compress, as_json, quiet, **reader_opts):
     """Coarse-grain particle (and contact) snapshots into continuum fields.
 
     PATHS are dump files or quoted glob patterns (expanded here, so there is no shell
@@ -180,7 +183,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     try:
         with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
             summary = run(source, cg, output, jobs=jobs, progress=bar.update,
-                          attrs=attrs, mapper=mapper, si=si)
+                          attrs=attrs, mapper=mapper, si=si, compress=compress)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     finally:

@@ -25,7 +25,12 @@ if TYPE_CHECKING:
 
     from granular_cg.cg.frame import Frame, Var
 
-#: deflate level 1 with shuffle: nearly all of the size gain at a small fraction of the cost
+#: The compression policy. Deflate level 1 with shuffle (nearly all of zlib's size gain at a
+#: fraction of its cost) for every NetCDF written at once (fits, solver output, series);
+#: coarse-graining's frame streams are written raw unless asked (``--compress``): their
+#: float64 fields shrink by only about a third (a 5.5 MB XYZ frame: 27.4 -> 17.4 MB for
+#: five frames) while deflating them takes 15 times the raw write and longer than the
+#: coarse-graining itself. ``nccopy -d1 -s`` compresses a raw file afterwards.
 COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
 
 
@@ -245,10 +250,12 @@ class FrameWriter:
     Usage: ``with FrameWriter(path) as w: w.start(first_frame, n_frames); w.write(k, frame)``.
     ``first_frame`` carries the coordinates and attributes of the file (time of length 1);
     every frame has the same variables. The file appears at ``path`` only on success.
+    Data variables are deflated only with ``compress`` (see :data:`COMPRESSION`).
     """
 
-    def __init__(self, path: str | os.PathLike) -> None:
+    def __init__(self, path: str | os.PathLike, compress: bool = False) -> None:
         self.path = path
+        self.compress = compress
         self.nc = None
         self.dims: dict[str, int] = {}
         self.variables: list[str] = []
@@ -314,7 +321,8 @@ class FrameWriter:
             out._Encoding = "utf-8"
             out[:] = text
         else:
-            compression = COMPRESSION if name not in var.dims else {"zlib": False}
+            compression = (COMPRESSION if self.compress and name not in var.dims
+                           else {"zlib": False})
             # one frame per chunk: a frame is final once written, so nothing stays cached
             chunks = ([1 if d == "time" else int(n) for d, n in zip(var.dims, values.shape,
                                                                      strict=True)]

@@ -414,6 +414,7 @@ runs:
     minutes: 4.2
 
 coarse_grain:                    # the steady depth profile of each run
+  compress: true                 # the committed reduced data: deflated
   stattype: Z
   w: 0.5
   n: 160
@@ -430,6 +431,7 @@ blocks:                          # block averages of each steady window (uncerta
   length: 100.0
 
 snapshot_profiles:               # per-snapshot profiles (runs with 'snapshots')
+  compress: true                 # the committed reduced data: deflated
   stattype: Z
   w: 0.1
   n: 160
@@ -437,6 +439,7 @@ snapshot_profiles:               # per-snapshot profiles (runs with 'snapshots')
   fields: density
 
 transient_profiles:              # time-resolved profiles (runs with 'transient')
+  compress: true                 # the committed reduced data: deflated
   stattype: Z
   w: 0.5
   n: 80
@@ -444,12 +447,14 @@ transient_profiles:              # time-resolved profiles (runs with 'transient'
   fields: density,volume_fraction,velocity,kinetic_stress,contact_stress,drag,body_force_density,boundary_traction
 
 wscan:                           # width scans at chosen heights (runs with 'wscan')
+  compress: true                 # the committed reduced data: deflated
   stattype: Z
   n: 10
   fields: volume_fraction,density,stress
   w: "0.005,0.0075,0.01,0.015,0.02,0.03,0.05,0.075,0.1,0.15,0.2,0.3,0.5,0.75,1.0,1.25,1.5,2.0,2.5,3.0,3.5,4.0,5.0"
 
 wtscan:                          # time half-width scans (runs with 'wtscan')
+  compress: true                 # the committed reduced data: deflated
   stattype: Z
   w: 0.4
   n: 80
