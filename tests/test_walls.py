@@ -59,3 +59,42 @@ def test_stress_at_the_floor_is_the_weight_per_area(column, tmp_path):
         area = 4.0 * 4.0
         near = float(s.sel(z=0.25, method="nearest"))
         assert near == pytest.approx(_weight(column) / area, rel=0.1)
+
+
+@pytest.fixture(scope="module")
+def liggghts_column(tmp_path_factory):
+    from granular_cg.dem import liggghts
+
+    if not Path(liggghts.DEFAULT_BINARY).is_file():
+        pytest.skip("LIGGGHTS is not installed (CI installs it)")
+    return run_deck(tmp_path_factory, "liggghts_wall_column.in", engine="liggghts")
+
+
+LIGGGHTS = ["--wall-fix", "floor:zplane=0.0", "--contact-columns", "liggghts:pos,id,force",
+            "--species-types", "1:1,2:2", "--boundary-types", "none", "--dt", "0.001",
+            "--tmin", "6.5", "-q"]
+
+
+def test_liggghts_store_force_walls_carry_the_weight(liggghts_column, tmp_path):
+    """LIGGGHTS primitive wall, store_force yes: the per-atom wall forces with the contact
+    points at the atoms' feet on the plane close the weight balance and give the floor's
+    lithostatic stress; a malformed wall spelling is refused, naming the forms."""
+    out, prof = tmp_path / "o.nc", tmp_path / "z.nc"
+    assert invoke("coarse-grain", str(liggghts_column / "dump.*"), "--stattype", "O",
+                  *LIGGGHTS, "-o", str(out)).exit_code == 0
+    assert invoke("coarse-grain", str(liggghts_column / "dump.*"), "--stattype", "Z",
+                  "--n", "60", "--z", "-1", "5", "--w", "0.25", *LIGGGHTS,
+                  "-o", str(prof)).exit_code == 0
+    weight = _weight(liggghts_column)
+    with xr.open_dataset(out) as ds:
+        f = ds.isel(time=0)
+        volume = np.prod(np.array(ds.attrs["range_hi"]) - np.array(ds.attrs["range_lo"]))
+        carried = float(f.boundary_traction.sel(species="bulk", i="z")) * volume
+        assert carried == pytest.approx(weight, rel=1e-2)
+        assert abs(float(f.boundary_traction.sel(species="bulk", i="x"))) * volume < 1e-2
+    with xr.open_dataset(prof) as ds:
+        s = ds.stress.isel(time=0).sel(species="bulk", i="z", j="z")
+        assert float(s.sel(z=0.25, method="nearest")) == pytest.approx(weight / 16.0, rel=0.1)
+    res = invoke("coarse-grain", str(liggghts_column / "dump.*"), "--stattype", "O",
+                 "--wall-fix", "floor:plane=0", *LIGGGHTS[2:], "-o", str(tmp_path / "b.nc"))
+    assert res.exit_code == 2 and "ID:zplane=POS" in res.output

@@ -16,12 +16,58 @@ Virtual particles are boundary: they add nothing to the particle sums.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import WALL_TYPE, Contacts, Snapshot
+
+_PLANES = {"xplane": 0, "yplane": 1, "zplane": 2}
+
+
+@dataclass(frozen=True)
+class WallFix:
+    """Where a dump holds the wall contacts of one wall fix.
+
+    ``ID`` (LAMMPS ``fix ID ... wall/gran ... contacts``): the 7 columns ``f_ID[1..7]``
+    (flag, force on the atom, contact point). ``ID:zplane=POS`` (LIGGGHTS ``fix ID ...
+    wall/gran ... primitive type T zplane POS store_force yes``, likewise ``xplane``,
+    ``yplane``): the wall's force on each atom, ``f_force_ID[1..3]``; a plane touches an
+    atom at the atom's foot on the plane, so that is the contact point, and atoms with a
+    nonzero force are the ones touching.
+    """
+
+    fix: str
+    axis: int | None = None  # the plane's normal axis (LIGGGHTS store_force), else None
+    position: float = 0.0
+
+    @classmethod
+    def parse(cls, spec: str) -> WallFix:
+        fix, _, plane = spec.partition(":")
+        if not plane:
+            return cls(fix)
+        kind, _, pos = plane.partition("=")
+        try:
+            return cls(fix, _PLANES[kind], float(pos))
+        except (KeyError, ValueError):
+            raise InputError(f"--wall-fix {spec!r}: expected ID (LAMMPS 'contacts') or "
+                             "ID:xplane=POS, ID:yplane=POS, ID:zplane=POS (LIGGGHTS "
+                             "'store_force yes' on a primitive plane)") from None
+
+    def columns(self) -> list[str]:
+        if self.axis is None:
+            return wall_columns(self.fix)
+        return [f"f_force_{self.fix}[{k}]" for k in range(1, 4)]
+
+    def rows(self, table: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """(N, 7) flag, force, contact point of every atom from its ``columns()`` values."""
+        if self.axis is None:
+            return table
+        point = x.copy()
+        point[:, self.axis] = self.position
+        touching = np.any(table != 0.0, axis=1).astype(float)
+        return np.column_stack([touching, table, point])
 
 
 def wall_columns(fix: str) -> list[str]:

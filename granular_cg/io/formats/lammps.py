@@ -36,7 +36,7 @@ from granular_cg.io.lammps_dump import (
 )
 from granular_cg.io.snapshot import WALL_TYPE, Contacts, Snapshot, TypeMap
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths
-from granular_cg.io.walls import wall_columns, with_walls
+from granular_cg.io.walls import WallFix, with_walls
 
 POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
 VELOCITY = ("vx", "vy", "vz")
@@ -54,7 +54,7 @@ class LammpsDumpSource(SnapshotSource):
     format = "lammps"
 
     def __init__(self, refs: list[SnapshotRef], *, layout: ContactLayout | None = None,
-                 wall_fixes: tuple[str, ...] = (), boundary_ids: str | None = None,
+                 wall_fixes: tuple[WallFix, ...] = (), boundary_ids: str | None = None,
                  **kwargs) -> None:
         super().__init__(refs, **kwargs)
         self.layout = layout
@@ -108,7 +108,7 @@ class LammpsDumpSource(SnapshotSource):
         massc = "mass" if "mass" in cols else "density" if "density" in cols else None
         if massc is None and not self._density:
             missing.append("mass or density (or per-type densities in the manifest)")
-        wall_names = [c for fix in self.wall_fixes for c in wall_columns(fix)]
+        wall_names = [c for fix in self.wall_fixes for c in fix.columns()]
         missing += [c for c in wall_names if c not in cols]
         if missing:
             raise InputError(f"missing column(s) {', '.join(missing)} in 'ITEM: ATOMS "
@@ -122,8 +122,11 @@ class LammpsDumpSource(SnapshotSource):
         names += wall_names
         table = parse_table(block, header, {n: k for k, n in enumerate(names)},
                             path=ref.path, index=ref.index)
-        walls = [table[:, first_wall + 7 * k: first_wall + 7 * (k + 1)]
-                 for k in range(len(self.wall_fixes))]
+        walls, k = [], first_wall
+        for fix in self.wall_fixes:
+            n = len(fix.columns())
+            walls.append(fix.rows(table[:, k:k + n], table[:, 2:5]))
+            k += n
         ids = _integer_column(table[:, 0], "id", ref.path, where)
         types = _integer_column(table[:, 1], "type", ref.path, where)
         x = table[:, 2:5].copy()
@@ -374,14 +377,17 @@ def boundary_id_set(spec: str, snap: Snapshot, path: str) -> np.ndarray:
     return np.asarray(out, dtype=np.int64)
 
 
-def _wall_fixes(given: tuple[str, ...] | str | None, man: dict | None) -> tuple[str, ...]:
-    """Fix IDs of wall contacts: the option (comma-separated or repeated), else the
-    manifest's ``dumps.wall_fixes``, else none; 'none' switches the manifest's off."""
+def _wall_fixes(given: tuple[str, ...] | str | None, man: dict | None
+                ) -> tuple[WallFix, ...]:
+    """Wall fixes whose contacts the dumps hold: the option (comma-separated or repeated;
+    :class:`~granular_cg.io.walls.WallFix` spellings), else the manifest's
+    ``dumps.wall_fixes``, else none; 'none' switches the manifest's off."""
     if given is None:
-        return tuple((man or {}).get("dumps", {}).get("wall_fixes") or ())
-    names = [given] if isinstance(given, str) else list(given)
-    out = tuple(n.strip() for item in names for n in item.split(",") if n.strip())
-    return () if out == ("none",) else out
+        names = tuple((man or {}).get("dumps", {}).get("wall_fixes") or ())
+    else:
+        items = [given] if isinstance(given, str) else list(given)
+        names = tuple(n.strip() for item in items for n in item.split(",") if n.strip())
+    return () if names in ((), ("none",)) else tuple(WallFix.parse(n) for n in names)
 
 
 def _time_source(has_time: bool, dt: float | None) -> str:
@@ -412,10 +418,12 @@ FORMAT = DumpFormat(
     can_open=can_open,
     open=open_lammps,
     options=(
-        ReaderOption("wall_fix", "LAMMPS: ID(s) of 'fix wall/gran ... contacts' whose per-atom "
-                     "columns f_ID[1..7] are dumped: wall contacts enter the boundary traction "
-                     "and the stress (default: the manifest's; 'none': ignore them).",
-                     metavar="ID[,ID...]|none"),
+        ReaderOption("wall_fix", "Wall fixes whose per-atom wall contacts are dumped: LAMMPS "
+                     "'fix ID ... wall/gran ... contacts' as ID (columns f_ID[1..7]); LIGGGHTS "
+                     "'fix ID ... wall/gran ... primitive ... zplane POS store_force yes' as "
+                     "ID:zplane=POS (columns f_force_ID[1..3]; xplane, yplane likewise). They "
+                     "enter the boundary traction and the stress (default: the manifest's; "
+                     "'none': ignore them).", metavar="ID[:zplane=POS][,...]|none"),
         ReaderOption("boundary_ids", "LAMMPS: particles that are boundary by id, not by type "
                      "(a frozen group): a list '1-400,512', a file of ids, or 'static' (at "
                      "rest in the first snapshot).", metavar="LIST|FILE|static"),
