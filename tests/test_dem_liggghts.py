@@ -280,3 +280,19 @@ def test_profile_comparison_detects_a_different_chute(ensembles):
                      z=(0.0, 6.0), n=24)
     assert not c.agree(k=3.0)
     assert c.max_z_score["velocity_x"] > 5
+
+
+def test_floor_wall_forces_are_dumped_and_read(chute, manifest, tmp_path):
+    """The floor wall keeps its force on each atom (store_force yes): the particle dumps
+    carry f_force_floor[1..3], the manifest names the wall as floor:zplane=POS, and
+    coarse-grain reads the run with it (the manifest's default)."""
+    from test_cli_manners import invoke
+
+    (fix,) = manifest["dumps"]["wall_fixes"]
+    assert fix == f"floor:zplane={manifest['boundary']['floor_wall_z']!r}"
+    head = (chute / "dump.500").read_text().splitlines()
+    atoms = next(ln for ln in head if ln.startswith("ITEM: ATOMS")).split()[2:]
+    assert [f"f_force_floor[{k}]" for k in (1, 2, 3)] == atoms[-3:]
+    res = invoke("coarse-grain", str(chute / "dump.*"), "--stattype", "O", "-q",
+                 "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 0, res.output

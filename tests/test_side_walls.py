@@ -4,6 +4,7 @@ coarse-grained; the walls hold part of the flow's weight and slow it down near t
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ import xarray as xr
 from dem_helpers import cli_run
 from test_cli_manners import invoke
 
+from granular_cg.dem import liggghts
 from granular_cg.dem.chute import prepare
 from granular_cg.dem.params import ChuteParams
 
@@ -18,11 +20,24 @@ pytestmark = pytest.mark.lammps
 WIDTH = 5.0
 
 
-@pytest.fixture(scope="module", params=["flat", "rough"])
+@pytest.fixture(scope="module", params=["flat", "rough", "liggghts-flat"])
 def walled(request, tmp_path_factory):
+    engine, _, kind = request.param.rpartition("-")
+    if engine == "liggghts" and not Path(liggghts.DEFAULT_BINARY).is_file():
+        pytest.skip("LIGGGHTS is not installed (CI installs it)")
     return cli_run(tmp_path_factory, f"walled_{request.param}", "run-chute", "--side-walls",
-                   request.param, "--length", "6", "--width", f"{WIDTH:g}", "--height", "4",
-                   "--tc", "0.05", "--t-end", "30", "--dump-every", "1")
+                   kind, "--engine", engine or "lammps", "--length", "6", "--width",
+                   f"{WIDTH:g}", "--height", "4", "--tc", "0.05", "--t-end", "30",
+                   "--dump-every", "1")
+
+
+def _wall_fixes(manifest: dict) -> list[str]:
+    """The wall fixes each engine's deck dumps: LAMMPS's 'contacts' columns, LIGGGHTS's
+    per-atom forces on planes (store_force yes)."""
+    if manifest["engine"]["name"] == "lammps":
+        return ["floor", "side"]
+    floor = manifest["boundary"]["floor_wall_z"]
+    return [f"floor:zplane={floor!r}", "side_lo:yplane=0.0", f"side_hi:yplane={WIDTH!r}"]
 
 
 def _downslope(walled, tmp_path, *extra):
@@ -41,7 +56,7 @@ def _downslope(walled, tmp_path, *extra):
 def test_base_and_walls_carry_the_weight(walled, tmp_path):
     """Base and walls together hold the nearly steady flow up and back (within 15 %)."""
     manifest = json.loads((walled / "manifest.json").read_text())
-    assert manifest["dumps"]["wall_fixes"] == ["floor", "side"]
+    assert manifest["dumps"]["wall_fixes"] == _wall_fixes(manifest)
     assert manifest["box"]["periodic"] == [True, False, False]
     weight, with_walls = _downslope(walled, tmp_path)
     assert with_walls[0] == pytest.approx(-weight[0], rel=0.15)
@@ -82,14 +97,19 @@ def test_rough_walls_are_the_base_turned_upright(walled):
     assert np.all((flow[:, 5] > -1.0) & (flow[:, 5] < WIDTH + 1.0))
 
 
-def test_liggghts_refuses_side_walls(tmp_path):
-    for kind in ("flat", "rough"):
-        res = invoke("run-chute", "-o", str(tmp_path / kind), "--engine", "liggghts",
-                     "--side-walls", kind, "--dry-run", "-q")
+def test_liggghts_refuses_rough_walls_and_a_wall_friction_of_their_own(tmp_path):
+    for name, args in (("--side-walls rough", ["--side-walls", "rough"]),
+                       ("--wall-friction", ["--side-walls", "flat", "--wall-friction", "0.3"])):
+        out = tmp_path / name.strip("-").replace(" ", "_")
+        res = invoke("run-chute", "-o", str(out), "--engine", "liggghts", *args, "--dry-run",
+                     "-q")
         assert res.exit_code == 2
-        assert f"--side-walls {kind} needs --engine lammps" in res.output
+        assert f"{name} needs --engine lammps" in res.output
         assert "LIGGGHTS-PUBLIC 3.8" in res.output
-        assert not (tmp_path / kind / "in.chute").exists()
+        assert not (out / "in.chute").exists()
+    res = invoke("run-chute", "-o", str(tmp_path / "ok"), "--engine", "liggghts",
+                 "--side-walls", "flat", "--wall-friction", "0.5", "--dry-run", "-q")
+    assert res.exit_code == 0, res.output  # the particles' own friction: nothing to refuse
 
 
 def test_rough_walls_deck_copies_the_base(tmp_path):

@@ -63,7 +63,7 @@ def prepare(p: ChuteParams, out: Path, command_line: list[str]) -> tuple[Engine,
     # no ITEM: TIME in either engine's dumps (times are step x dt): MDAnalysis and OVITO
     # read them as they are
     manifest["dumps"]["time_item"] = False
-    add_boundary_entries(manifest, p, layout, engine.wall_fixes(p))
+    add_boundary_entries(manifest, p, layout, engine.wall_fixes(p, layout))
     manifest["deck"] = DECK
     manifest["log"] = engine.log_name
     manifest["status"] = "prepared"

@@ -19,7 +19,7 @@ class Engine:
     log_name: str
     chute_deck: Callable  # (params, layout, species) -> str
     resume_deck: Callable  # (params, layout, species, restart_file, restart_step) -> str
-    wall_fixes: Callable  # (params) -> list[str]: wall fixes whose contacts are dumped
+    wall_fixes: Callable  # (params, layout) -> list[str]: wall fixes whose contacts are dumped
     command: Callable  # (deck, *, np, omp, log) -> list[str]
     environment: Callable  # (omp) -> dict[str, str]
     version: Callable  # () -> str

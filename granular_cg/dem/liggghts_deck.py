@@ -7,11 +7,14 @@ what differs is engine syntax: material constants as ``fix property/global`` mat
 ``label``/``jump`` loop instead of ``fix halt``, and seeds that are primes above 10000.
 
 A vibrated bed on a rough base (thesis Sec. 6.3.1) is the same deck: the bed settles at rest,
-then ``fix move wiggle`` moves the base (LIGGGHTS has LAMMPS's fix move). What LIGGGHTS 3.8
-lacks is refused (:func:`refuse_missing_features`): its ``fix wall/gran`` writes no per-atom
-wall contacts (LAMMPS's ``contacts`` keyword, the columns coarse-grain takes into the
-boundary traction) and its primitive walls cannot wiggle; its ``read_data`` has no ``add``
-to copy the base into rough walls. Its floor wall's forces are therefore not dumped.
+then ``fix move wiggle`` moves the base (LIGGGHTS has LAMMPS's fix move). The flat walls
+(the floor, ``--side-walls flat`` at y = 0 and y = W) keep their force on every atom
+(``store_force yes``), dumped as ``f_force_ID[1..3]``: a plane touches an atom at its foot on
+the plane, so coarse-grain has the wall contacts (``dumps.wall_fixes`` = ``ID:zplane=POS``).
+What LIGGGHTS 3.8 lacks is refused (:func:`refuse_missing_features`): its primitive walls
+cannot wiggle (``--base flat``), take the friction of their material type (``--wall-friction``
+other than the particles'), and its ``read_data`` has no ``add`` to copy the base into rough
+walls.
 """
 
 from __future__ import annotations
@@ -24,7 +27,12 @@ from granular_cg.dem.params import ChuteParams, SpeciesSpec, derived_seeds
 from granular_cg.errors import GranflowError
 
 ENGINE = "liggghts"
+#: the particle dump's columns; the walls' forces on each atom follow (store_force yes)
 PARTICLE_COLUMNS = "id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz".split()
+#: a primitive wall of the particles' contact model, with a material type
+WALL = ("fix             {fix} {group} wall/gran model hooke/stiffness tangential history "
+        "primitive type {type} {plane} {where!r}{store} absolute_damping off "
+        "tangential_damping on")
 #: compute pair/gran/local pos id force delta: 6 + 3 + 3 + 1 columns
 CONTACT_COLUMN_COUNT = 13
 SETTLE_CHUNK_STEPS = 100
@@ -67,34 +75,72 @@ def species_block(species: list[SpeciesSpec], seeds: list[int]) -> str:
     return "\n".join(lines)
 
 
-def formats(ntypes: int) -> dict[str, str]:
-    """Full-precision line formats for the particle and contact dumps."""
+def side_planes(p: ChuteParams) -> list[tuple[str, float]]:
+    """(fix ID, y) of the flat side walls (none when periodic in y)."""
+    return [("side_lo", 0.0), ("side_hi", float(p.width))] if p.side_walls == "flat" else []
+
+
+def wall_line(fix: str, group: str, wall_type: int, plane: str, where: float,
+              store: bool = True) -> str:
+    return WALL.format(fix=fix, group=group, type=wall_type, plane=plane, where=where,
+                       store=" store_force yes" if store else "")
+
+
+def wall_blocks(p: ChuteParams, base_type: int) -> dict[str, str]:
+    """The side walls' placeholders: y boundary, the walls the base settles between (and
+    their removal), the walls of the flow (each keeping its force on the atoms)."""
+    planes = side_planes(p)
+    if not planes:
+        return {"y_boundary": "p", "settle_side": "# periodic in y while the base settles",
+                "unsettle_side": "# (no settling walls)",
+                "side_walls": "# periodic in y: no side walls"}
+    return {"y_boundary": "f",
+            "settle_side": "\n".join(wall_line(f"settle_{fix}", "base", 1, "yplane", y, False)
+                                     for fix, y in planes),
+            "unsettle_side": "\n".join(f"unfix           settle_{fix}" for fix, _ in planes),
+            "side_walls": "\n".join(wall_line(fix, "flow", base_type, "yplane", y)
+                                    for fix, y in planes)}
+
+
+def particle_columns(p: ChuteParams) -> list[str]:
+    """The particle dump's columns, with f_force_ID[1..3] of every wall."""
+    walls = ["floor", *(fix for fix, _ in side_planes(p))]
+    return PARTICLE_COLUMNS + [f"f_force_{w}[{k}]" for w in walls for k in (1, 2, 3)]
+
+
+def formats(p: ChuteParams) -> dict[str, str]:
+    """Full-precision line formats for the particle and contact dumps, and the columns."""
     ints = {"id", "type"}
-    particle = " ".join("%d" if c in ints else "%.12g" for c in PARTICLE_COLUMNS)
+    columns = particle_columns(p)
+    particle = " ".join("%d" if c in ints else "%.12g" for c in columns)
     contact = " ".join(["%.12g"] * 6 + ["%.0f"] * 3 + ["%.12g"] * 4)  # local values are doubles
-    return {"particle_format": particle, "contact_format": contact}
+    return {"particle_format": particle, "contact_format": contact,
+            "particle_columns": " ".join(columns)}
 
 
 #: what LIGGGHTS-PUBLIC 3.8 lacks, by option
 MISSING = {
-    "--side-walls flat": "its fix wall/gran writes no per-atom wall contacts (LAMMPS's "
-                         "'contacts' keyword: flag, force and contact point), so the walls' "
-                         "forces could not enter the boundary traction",
+    "--wall-friction": "its walls take the friction of their material type's pairs, here "
+                       "the base's (the particles' friction); a wall friction of its own "
+                       "would need a material type for the walls",
     "--side-walls rough": "its read_data has no 'add' keyword, with which the LAMMPS deck "
                           "copies the frozen base into the walls",
-    "--base flat": "its primitive fix wall/gran has no 'wiggle' keyword, and it writes no "
-                   "per-atom wall contacts for the boundary traction",
+    "--base flat": "its primitive fix wall/gran has no 'wiggle' keyword",
 }
 
 
-def wall_fixes(p: ChuteParams) -> list[str]:
-    """No wall contacts are dumped: LIGGGHTS 3.8 has no per-atom wall-contact output."""
-    return []
+def wall_fixes(p: ChuteParams, layout: Layout) -> list[str]:
+    """The walls' per-atom forces (``store_force yes``, ``f_force_ID[1..3]``), read as wall
+    contacts at the atoms' feet on the planes (:class:`granular_cg.io.walls.WallFix`)."""
+    return [f"floor:zplane={layout.floor_z!r}",
+            *(f"{fix}:yplane={y!r}" for fix, y in side_planes(p))]
 
 
 def refuse_missing_features(p: ChuteParams) -> None:
     """Exit 2, naming the option and what LIGGGHTS 3.8 lacks for it."""
-    for option, given in (("--side-walls flat", p.side_walls == "flat"),
+    for option, given in (("--wall-friction", p.side_walls == "flat"
+                           and p.wall_friction is not None
+                           and float(p.wall_friction) != float(p.friction)),
                           ("--side-walls rough", p.side_walls == "rough"),
                           ("--base flat", p.base == "flat")):
         if given:
@@ -126,7 +172,8 @@ def liggghts_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec])
                settle_chunk_steps=SETTLE_CHUNK_STEPS,
                settle_chunks=max(1, layout.settle_steps // SETTLE_CHUNK_STEPS),
                bed_settle_chunks=max(1, layout.bed_settle_steps // SETTLE_CHUNK_STEPS))
-    ctx.update(formats(n))
+    ctx.update(formats(p))
+    ctx.update(wall_blocks(p, int(ctx['base_type'])))
     ctx["seeds"] = seeds
     ctx.update(drive_blocks(p, ctx))
     return ctx

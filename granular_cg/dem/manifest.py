@@ -21,8 +21,10 @@ FORCE_NOTE = (
     "positions and velocities of that step; the damping part differs from the force "
     "integrated during the step by O(dt) (about 0.3% in a two-particle test). Only "
     "particle-particle contacts are listed there, including contacts with base and "
-    "rough-wall particles; the flat walls' contacts are the per-atom columns "
-    "f_ID[1..7] of the particle dumps, for each fix ID in dumps.wall_fixes.")
+    "rough-wall particles; the flat walls' contacts are per-atom columns of the particle "
+    "dumps, for each entry of dumps.wall_fixes: ID (LAMMPS 'contacts': f_ID[1..7]) or "
+    "ID:zplane=POS (LIGGGHTS 'store_force yes': f_force_ID[1..3], contact point at the "
+    "atom's foot on the plane).")
 
 FLAT_BASE = (
     "Flat base: no base particles; the floor wall (fix wall/gran, ID 'floor', friction of "

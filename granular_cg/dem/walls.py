@@ -30,8 +30,9 @@ WALL_COLUMNS = 7
 ROUGH_WALL_BOTTOM = 0.0
 
 
-def wall_fixes(p: ChuteParams) -> list[str]:
-    """IDs of the wall/gran fixes whose contacts are dumped (floor first)."""
+def wall_fixes(p: ChuteParams, layout: Layout | None = None) -> list[str]:
+    """IDs of the wall/gran fixes whose contacts are dumped (floor first); the layout is
+    not needed (the LAMMPS fixes dump their own contact points)."""
     return [FLOOR] + ([SIDE] if p.side_walls != "none" else [])
 
 
