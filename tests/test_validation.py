@@ -178,3 +178,38 @@ def test_w_and_wt_plateaus_found_on_closed_form_scans(tmp_path):
     entries = {**w, **wt}
     assert F.w_plateaus(c, tmp_path / "w.png") and F.wt_plateau(c, entries, tmp_path / "t.png")
     assert (tmp_path / "t.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_closure_rate_parts_on_closed_forms():
+    """D_com of the exact plug-flow solution follows u - u^2/2 (u = S_r t / D, Eq.
+    4.16-4.19 with psi = z), and the percolation coefficient of profiles built from
+    w^1 - w = k (f^1 - 1) is k."""
+    import xarray as xr
+
+    from granular_cg.continuum.segregation_solve import (
+        SegregationProblem,
+        solve_segregation_steady,
+    )
+
+    p = SegregationProblem(size_ratio=1.4, sr=0.002, alpha=1.0, phi0=0.5, length=400.0,
+                           nx=40, nz=2000)
+    ds = solve_segregation_steady(p, method="analytic")
+    u = p.S_r * ds["x"].values / (0.5 + 0.5 * 1.4**3)
+    np.testing.assert_allclose(M.dcom_of_solution(ds["phi"].values, ds["z"].values),
+                               u - u**2 / 2, atol=2e-6)
+    z = np.linspace(0.0, 10.0, 41)
+    t = np.array([10.0, 30.0, 50.0, 70.0])
+    c1 = np.full((t.size, z.size), 0.5)
+    c1[3] = 0.4  # the middle no longer mixed: left out
+    d1, d2, k = 1.0, 1.4, 0.02
+    f1 = d1**3 / (c1 * d1**3 + (1 - c1) * d2**3)
+    w = np.zeros((t.size, 3, z.size, 3))
+    w[:, 1, :, 2] = k * (f1 - 1.0)
+    w[0, 1, :, 2] = 5.0  # the first frame (the flow starting): left out
+    vf = np.stack([np.full_like(c1, 0.6), 0.6 * c1, 0.6 * (1 - c1)], axis=1)
+    ds = xr.Dataset({"volume_fraction": (("time", "species", "z"), vf),
+                     "velocity": (("time", "species", "z", "i"), w)},
+                    coords={"time": t, "species": ["bulk", "1", "2"], "z": z,
+                            "i": ["x", "y", "z"], "diameter": ("species", [1.2, d1, d2])})
+    m = M.percolation_coefficient(ds, 0.0, 10.0)
+    assert m.value == pytest.approx(k, rel=1e-12) and m.n == 2

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -191,6 +192,52 @@ def half_time_entry(run: Run) -> dict[str, Entry]:
         "time for D_com to reach half its steady value from the mixed start", None, t, unc,
         "sqrt(d/g)", run.tc, f"run {run.name}: running mean of 20 over the COM series; "
         "uncertainty from the steady value +- 2 standard errors", None)}
+
+
+def closure_rate(c: Campaign) -> dict[str, Entry]:
+    """The rate the shipped closure predicts (pressure scaling, a = 3, Eq. 4.6-4.9): from
+    the mixed start of the reference run, the time for D_com to reach half its final value
+    in the continuum solution whose only coefficient, k = (g_n/c) gamma-dot, is measured on
+    the DEM's transient profiles (the percolation velocity while the middle is mixed), not
+    fitted to D_com. The flow is a plug of depth H moving with the chute (the continuum
+    solution's x is time), the inflow the DEM's initial mix."""
+    from granular_cg.continuum.segregation_solve import (
+        SegregationProblem,
+        solve_segregation_steady,
+    )
+
+    runs = [r for r in reference_runs(c) if r.has("transient")]
+    if not runs:
+        return {}
+    run = runs[0]
+    steady = run.open("steady").isel(time=0)
+    zb, zs = M.base_top(steady), M.surface(steady)
+    k = M.percolation_coefficient(run.open("transient"), zb, zs)
+    if k.n == 0:  # no frame with a mixed middle: nothing to measure the closure on
+        return {}
+    H = zs - zb
+
+    def t_half(coef: float) -> float:
+        p = SegregationProblem(size_ratio=run.size_ratio, density_ratio=run.density_ratio,
+                               a=3.0, sr=coef / H, alpha=1.0, phi0=0.5, nx=2000, nz=400)
+        p = replace(p, length=1.2 * p.analytic().x_triple)
+        ds = solve_segregation_steady(p, method="analytic")
+        d = M.dcom_of_solution(ds["phi"].values, ds["z"].values)
+        x = ds["x"].values
+        return float(np.interp(0.5 * d[-1], d, x))
+
+    t = t_half(k.value)
+    u = k.uncertainty or 0.0
+    unc = 0.5 * abs(t_half(k.value - u) - t_half(k.value + u)) if u else None
+    return {"closure_t_half_s1.4_r1": Entry(
+        "time for D_com to reach half its final value from the mixed start, continuum "
+        "solution of the shipped closure with its coefficient measured on the DEM", None, t,
+        unc, "sqrt(d/g)", run.tc,
+        f"run {run.name}: k = (g_n/c) gamma-dot = {k.value:.4f} +- {u:.4f} from {k.n} frames "
+        f"of the transient profiles (median of (w^1 - w)/(f^1 - 1) over the middle half of the "
+        f"flow, frames while its concentration stays within 0.01 of the start), flow depth "
+        f"H = {H:.2f}, S_r = k (s^3 - r)/H per unit time; exact shock solution (Eq. 4.16-4.19) "
+        f"with a plug flow; compare dem_t_half_s1.4_r1", None)}
 
 
 def table_5_1(c: Campaign) -> dict[str, Entry]:
@@ -463,7 +510,7 @@ def wt_plateau(c: Campaign) -> dict[str, Entry]:
 
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
                                        table_5_1, closure_direction, segregation_map,
-                                       friction_law, w_plateaus, wt_plateau)
+                                       friction_law, w_plateaus, wt_plateau, closure_rate)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

@@ -284,3 +284,40 @@ def wt_sensitivity(scan: xr.Dataset, species: str) -> np.ndarray:
     e-fold of the time half-width w_t, between successive w_t of the scan (Eq. 3.46)."""
     return w_sensitivity(scan, "volume_fraction", species, dim="wt").values
 
+
+
+def percolation_coefficient(transient: xr.Dataset, z_base: float, z_surface: float,
+                            a: float = 3.0, mixed_within: float = 0.01) -> Measure:
+    """The coefficient k = (g_n/c) gamma-dot of the percolation velocity of the pressure
+    scaling closure, w^1 - w = k (f^1 - 1) for equal densities (Eq. 4.6, docs/science.md
+    sec. 4), measured from the time-resolved profiles: per frame the median over the middle
+    half of the flow of (w^1 - w)/(f^1 - 1), with f^1 = d_1^a / sum_k c^k d_k^a from the
+    local concentrations c^k. Only frames while the middle is still mixed (its mean
+    concentration of species 1 within ``mixed_within`` of the first frame's; the first frame,
+    the flow starting, is left out): there the concentration gradient, and with it the
+    diffusive flux the closure leaves out, vanishes, and the net velocity is the
+    percolation alone. The frames' scatter gives the uncertainty."""
+    phib = transient["volume_fraction"].sel(species="bulk")
+    labels = [str(v) for v in transient["species"].values][1:]
+    d = transient["diameter"].values[1:]
+    c1 = transient["volume_fraction"].sel(species=labels[0]) / phib
+    f1 = d[0] ** a / (c1 * d[0] ** a + (1.0 - c1) * d[1] ** a)
+    w1 = transient["velocity"].sel(species=labels[0], i="z")
+    wb = transient["velocity"].sel(species="bulk", i="z")
+    k = ((w1 - wb) / (f1 - 1.0)).values
+    z = transient["z"].values
+    mid = (z > z_base + 0.25 * (z_surface - z_base)) & (z < z_base + 0.75 * (z_surface - z_base))
+    c_mid = c1.values[:, mid].mean(axis=1)
+    keep = np.abs(c_mid - c_mid[0]) < mixed_within
+    keep[0] = False
+    stop = np.flatnonzero(~keep[1:])
+    frames = np.arange(1, 1 + (stop[0] if stop.size else len(keep) - 1))
+    return Measure.of([float(np.median(k[f, mid])) for f in frames])
+
+
+def dcom_of_solution(phi: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """D_com = (COM2 - COMB)/COMB of continuum profiles phi(x or t, z) of species 1 on a
+    uniform bulk over 0 <= z <= 1 (heights from the base, Sec. 4.3.2)."""
+    c2 = 1.0 - phi
+    com2 = (c2 * z).sum(axis=1) / c2.sum(axis=1)
+    return (com2 - 0.5) / 0.5
