@@ -281,12 +281,16 @@ def friction_collapse(c: Campaign, path: Path) -> bool:
         ax2.plot([b["theta_deg"] for b in lower], [b["h_stop_above"] for b in lower], "C0^",
                  ms=6, label=r"arrested only: $h_{stop}$ above")
     ax2.set_yscale("log")
-    ax2.set_xlabel(r"$\theta$ (degrees)")
-    ax2.set_ylabel(r"$h_{stop}$ ($d$)")
-    ax2.set_title("arrest thickness (Eq. 2.6)")
-    ax2.legend(fontsize=6)
+    _labels(ax2, r"$\theta$ (degrees)", r"$h_{stop}$ ($d$)", "arrest thickness (Eq. 2.6)", 6)
     _save(fig, path)
     return True
+
+
+def _labels(ax: Any, xlabel: str, ylabel: str, title: str, legend_size: int = 7) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(fontsize=legend_size)
 
 
 def _shade(ax: Any, intervals: list[tuple[float, float]], color: str, label: str) -> None:
@@ -319,15 +323,10 @@ def w_plateaus(c: Campaign, path: Path) -> bool:
         ax.axvline(lo, color="0.4", ls=":", lw=1)
         ax.axvline(hi, color="0.4", ls=":", lw=1)
     ax.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
-    ax.set_xlabel(r"kernel width $w$ ($d$)")
-    ax.set_ylabel(r"bulk volume fraction $\phi$")
-    ax.set_title(f"width scan, s = {run.size_ratio:g} (Fig. 3.4)")
-    ax.legend(fontsize=7)
+    _labels(ax, r"kernel width $w$ ($d$)", r"bulk volume fraction $\phi$",
+            f"width scan, s = {run.size_ratio:g} (Fig. 3.4)")
     ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label="plateau criterion")
-    ax2.set_xlabel(r"$w$ ($d$)")
-    ax2.set_ylabel(r"$|d \ln\phi / d \ln w|$")
-    ax2.set_title("change per e-fold of w")
-    ax2.legend(fontsize=7)
+    _labels(ax2, r"$w$ ($d$)", r"$|d \ln\phi / d \ln w|$", "change per e-fold of w")
     _save(fig, path)
     return True
 
