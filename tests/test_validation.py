@@ -150,11 +150,14 @@ def _wtscan():
     import xarray as xr
 
     t = np.arange(100.0, 251.0, 10.0)
-    z = np.linspace(0.0, 10.0, 20)
-    base = 0.25 + 0.2 * np.tanh((z[None, :] - 5.0) / 2.0) * (t[:, None] / 250.0)
+    z = np.linspace(0.0, 12.0, 25)
     g = _piecewise_log(WTSCAN, [0.5, 30.0, 85.0, 200.0], [-0.2, 0.0, 0.1])
-    vals = np.stack([np.stack([base * gk] * 3, axis=1) for gk in g])  # wt, time, species, z
-    return xr.Dataset({"volume_fraction": (("wt", "time", "species", "z"), vals)},
+    rho = (1.0 + 0.1 * z[None, :]) * (t[:, None] / 250.0)  # species 2 rising with time
+    vf = np.full((len(WTSCAN), t.size, 3, z.size), 0.3)
+    vf[:, :, 0] = 0.6  # the bulk: the base top at z = 0
+    dens = np.stack([np.stack([rho * gk] * 3, axis=1) for gk in g])  # wt, time, species, z
+    return xr.Dataset({"volume_fraction": (("wt", "time", "species", "z"), vf),
+                       "density": (("wt", "time", "species", "z"), dens)},
                       coords={"wt": WTSCAN, "time": t, "species": ["bulk", "1", "2"], "z": z,
                               "diameter": ("species", [1.5, 1.0, 2.0])}, attrs={"w": 0.4})
 

@@ -76,22 +76,23 @@ def plateau(ds: xr.Dataset, variable: str = "density", species: str = "bulk",
 
 
 def sensitivity_at(ds: xr.Dataset, variable: str = "volume_fraction", species: str = "bulk",
-                   **at: float) -> xr.DataArray:
+                   dim: str = "w", **at: float) -> xr.DataArray:
     """|d ln f / d ln w| between successive widths, of a field at one point (e.g. ``z=5``,
-    interpolated; other dimensions such as time averaged): the relative change per e-fold
-    of the width. Labelled by the geometric mean of each pair of widths."""
-    f = ds[variable].sel(species=species).sortby("w")
+    or ``z=7, time=250`` in a w_t scan, ``dim="wt"``; interpolated; other dimensions such as
+    time averaged): the relative change per e-fold of the width. Labelled by the geometric
+    mean of each pair of widths."""
+    f = ds[variable].sel(species=species).sortby(dim)
     if at:
         f = f.interp(**at)
-    other = [d for d in f.dims if d != "w"]
+    other = [d for d in f.dims if d != dim]
     if other:
         f = f.mean(other)
-    w, v = f.w.values, f.values
+    w, v = f[dim].values, f.values
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.abs(np.log(v[1:] / v[:-1])) / np.log(w[1:] / w[:-1])
-    return xr.DataArray(s, dims="w_mid", coords={"w_mid": np.sqrt(w[1:] * w[:-1])},
+    return xr.DataArray(s, dims=f"{dim}_mid", coords={f"{dim}_mid": np.sqrt(w[1:] * w[:-1])},
                         name=f"{variable}_sensitivity",
-                        attrs={"long_name": f"|d ln {variable} / d ln w|", "units": "1"})
+                        attrs={"long_name": f"|d ln {variable} / d ln {dim}|", "units": "1"})
 
 
 def plateaus(ds: xr.Dataset, variable: str = "volume_fraction", species: str = "bulk",

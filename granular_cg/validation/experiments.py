@@ -11,10 +11,11 @@ import math
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from granular_cg.cg.scan import runs_below
+from granular_cg.cg.scan import runs_below, sensitivity_at
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.validation import measures as M
 from granular_cg.validation.campaign import Campaign, Run
@@ -426,6 +427,8 @@ W_PLATEAUS = {2.0: ((0.01, 0.2), (0.75, 1.5)), 3.5: ((0.03, 0.2), (2.3, 3.5))}
 PLATEAU_TOL = 0.02
 #: Fig. 3.6 (Sec. 3.3.4): the w_t plateau of an unsteady s = 2 mixture at w = 0.4
 WT_PLATEAU = (30.0, 85.0)
+#: the instant of Fig. 3.6(b)-(d)
+WT_TIME = 250.0
 
 
 def wscan_files(c: Campaign) -> dict[str, list[tuple[float, Path]]]:
@@ -475,37 +478,56 @@ def w_plateaus(c: Campaign) -> dict[str, Entry]:
     return out
 
 
+def wt_scan(c: Campaign) -> tuple[Run, Path] | None:
+    """The run and file of the committed w_t scan (wtscan/<run>.nc), if any."""
+    files = [p for p in sorted((c.data / "wtscan").glob("*.nc")) if p.stem in c.runs]
+    return (c.runs[files[0].stem], files[0]) if files else None
+
+
+def wt_reading(ds: Any) -> tuple[str, float, np.ndarray]:
+    """Where Fig. 3.6(d) reads the w_t scan: the large species, at the frame nearest the
+    thesis's t = 250, at the heights 3 to 8 above the base top (the thesis's z = 7 among
+    them)."""
+    t = float(ds["time"].values[np.argmin(np.abs(ds["time"].values - WT_TIME))])
+    base = M.base_top(ds.isel(wt=0).sel(time=t))
+    return M.large_species(ds), t, base + np.arange(3.0, 8.01, 0.5)
+
+
 def wt_plateau(c: Campaign) -> dict[str, Entry]:
-    """Fig. 3.6: the plateau in the time half-width w_t of the large species' volume
-    fraction profiles during segregation from the mixed start (Eq. 3.46)."""
-    out: dict[str, Entry] = {}
-    for path in sorted((c.data / "wtscan").glob("*.nc")):
-        run = c.runs.get(path.stem)
-        if run is None:
-            continue
-        ds = M.load(path)
-        large = M.large_species(ds)
-        s = M.wt_sensitivity(ds, large)
-        grid = np.sort(ds["wt"].values)
-        found = runs_below(s, grid, PLATEAU_TOL)
-        rule = f"< {PLATEAU_TOL:g} per e-fold of w_t"
-        if not found:  # the flattest stretch: twice the smallest change
-            tol = 2.0 * float(np.nanmin(s))
-            found = runs_below(s, grid, tol)
-            rule = f"<= {tol:.3g} per e-fold (twice the smallest; none below {PLATEAU_TOL:g})"
-        lo, hi = max(found, key=lambda run_: np.log(run_[1] / run_[0]))
-        t = ds["time"].values
-        note = (f"run {run.name}: dumps every {run.parameters.get('dump_every', 1):g}, "
-                f"w = {ds.attrs.get('w', 0.4)}, frames t = {t.min():g} .. {t.max():g} during "
-                f"segregation from the mixed start; relative L2 change of the species-"
-                f"{large} volume fraction profiles (z, all frames) {rule}; w_t scanned "
-                f"{', '.join(f'{v:g}' for v in grid)}; thesis Fig. 3.6 (s = 2, w = 0.4)")
-        for end, value, ref in (("lo", lo, WT_PLATEAU[0]), ("hi", hi, WT_PLATEAU[1])):
-            out[f"wt_plateau_{end}"] = Entry(
-                f"w_t plateau of the volume fraction profiles: "
-                f"{'lower' if end == 'lo' else 'upper'} end", ref, value,
-                grid_step(grid, value), "sqrt(d/g)", run.tc, note)
-    return out
+    """Fig. 3.6: the plateau in the time half-width w_t of the large species' density during
+    segregation from the mixed start (Eq. 3.46): the runs of at least two successive w_t
+    pairs over which it changes by less than 2 % per e-fold (median over the bulk heights)."""
+    found_scan = wt_scan(c)
+    if found_scan is None:
+        return {}
+    run, path = found_scan
+    ds = M.load(path)
+    large, t, heights = wt_reading(ds)
+    grid = np.sort(ds["wt"].values)
+    s = M.wt_sensitivity(ds, large, t, heights)
+    found = runs_below(s, grid, PLATEAU_TOL, 2)
+    lo, hi = (max(found, key=lambda r: np.log(r[1] / r[0])) if found
+              else (math.nan, math.nan))
+    at7 = runs_below(np.asarray(sensitivity_at(ds, "density", large, dim="wt", z=7.0,
+                                                 time=t)), grid, PLATEAU_TOL, 2)
+    l2 = M.wt_profile_change(ds, large)
+    note = (f"run {run.name}: dumps every {run.parameters.get('dump_every', 1):g}, w = "
+            f"{ds.attrs.get('w', 0.4)}; density of species {large} at t = {t:g}, median over "
+            f"z = {heights[0]:.2f} .. {heights[-1]:.2f} of |d ln rho / d ln w_t| between the "
+            f"scanned w_t ({', '.join(f'{v:g}' for v in grid)}); plateau: at least two "
+            f"successive pairs below {PLATEAU_TOL:g}: the medians are "
+            f"{', '.join(f'{v:.3f}' for v in s)}; found {M.describe_plateaus(found)}. "
+            f"At the single point z = 7: {M.describe_plateaus(at7)}; the relative L2 change "
+            f"of the profiles over all frames rises from {l2[0]:.3f} to {l2[-1]:.3f} per e-fold "
+            "with w_t (no plateau below 2 %: the profiles' own evolution over the frames is "
+            "smoothed). The fluctuations the thesis sees below w_t = 30 (dumps every 2 tc) are "
+            "weak here, with dumps every 0.5; thesis Fig. 3.6(d) (s = 2, w = 0.4, z = 7, "
+            "t = 250)")
+    return {f"wt_plateau_{end}": Entry(
+        f"w_t plateau of the large species' density at t = {t:g}: "
+        f"{'lower' if end == 'lo' else 'upper'} end", ref, value,
+        grid_step(grid, value) if math.isfinite(value) else None, "sqrt(d/g)", run.tc, note)
+        for end, value, ref in (("lo", lo, WT_PLATEAU[0]), ("hi", hi, WT_PLATEAU[1]))}
 
 
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,

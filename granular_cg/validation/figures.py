@@ -332,36 +332,36 @@ def w_plateaus(c: Campaign, path: Path) -> bool:
 
 
 def wt_plateau(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
-    """Fig. 3.6: the large species' volume fraction at mid-height against time for several
-    w_t, and the profiles' change per e-fold of w_t with the plateau."""
-    files = [p for p in sorted((c.data / "wtscan").glob("*.nc")) if p.stem in c.runs]
-    if not files or "wt_plateau_lo" not in entries:
+    """Fig. 3.6: the large species' density at z = 7 against time for every w_t, and its
+    change per e-fold of w_t at t = 250 (median over the bulk heights) with the plateau."""
+    found = E.wt_scan(c)
+    if found is None or "wt_plateau_lo" not in entries:
         return False
-    ds = M.load(files[0])
-    large = M.large_species(ds)
-    phi = ds["volume_fraction"].sel(species=large)
-    z_mid = float(ds["z"].values[len(ds["z"]) // 2])
+    ds = M.load(found[1])
+    large, t, heights = E.wt_reading(ds)
+    rho = ds["density"].sel(species=large)
     fig, axes = _figure(2, width=3.6, height=3.0)
     ax, ax2 = axes[0]
     wts = np.sort(ds["wt"].values)
     for k, wt in enumerate(wts):
-        ax.plot(ds["time"], phi.sel(wt=wt).interp(z=z_mid), lw=1,
+        ax.plot(ds["time"], rho.sel(wt=wt).interp(z=7.0), lw=1,
                 color=plt_color(k, len(wts)), label=rf"$w_t$ = {wt:g}")
+    ax.axvline(t, color="0.4", ls=":", lw=1)
     ax.set_xlabel(r"time ($\sqrt{d/g}$)")
-    ax.set_ylabel(rf"$\phi$ of species {large} at z = {z_mid:.3g}")
+    ax.set_ylabel(rf"density of species {large} at z = 7")
     ax.set_title("segregation from the mixed start")
     ax.legend(fontsize=6, ncol=2)
-    sens = M.wt_sensitivity(ds, large)
-    ax2.loglog(np.sqrt(wts[1:] * wts[:-1]), sens, "ko-", ms=3, lw=1, label="this campaign")
-    lo, hi = entries["wt_plateau_lo"].value, entries["wt_plateau_hi"].value
-    ax2.axvspan(lo, hi, color="C0", alpha=0.18, lw=0, label="plateau found")
+    sens = M.wt_sensitivity(ds, large, t, heights)
+    ax2.loglog(np.sqrt(wts[1:] * wts[:-1]), sens, "ko-", ms=3, lw=1,
+               label=f"t = {t:g}, median over z = {heights[0]:.1f}..{heights[-1]:.1f}")
+    _shade(ax2, [(entries["wt_plateau_lo"].value, entries["wt_plateau_hi"].value)], "C0",
+           "plateau found")
     for v in E.WT_PLATEAU:
         ax2.axvline(v, color="0.4", ls=":", lw=1)
     ax2.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
-    ax2.set_xlabel(r"time half-width $w_t$ ($\sqrt{d/g}$)")
-    ax2.set_ylabel("relative change per e-fold of $w_t$")
-    ax2.set_title("Fig. 3.6")
-    ax2.legend(fontsize=7)
+    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label="plateau criterion")
+    _labels(ax2, r"time half-width $w_t$ ($\sqrt{d/g}$)",
+            r"$|d \ln\rho / d \ln w_t|$", "Fig. 3.6(d)")
     _save(fig, path)
     return True
 

@@ -279,11 +279,21 @@ def large_species(ds: xr.Dataset) -> str:
     return labels[int(np.nanargmax(d))] if np.isfinite(d).any() else labels[-1]
 
 
-def wt_sensitivity(scan: xr.Dataset, species: str) -> np.ndarray:
-    """Relative L2 change of a species' volume fraction profiles (z and every frame) per
-    e-fold of the time half-width w_t, between successive w_t of the scan (Eq. 3.46)."""
-    return w_sensitivity(scan, "volume_fraction", species, dim="wt").values
+def wt_sensitivity(scan: xr.Dataset, species: str, time: float,
+                   heights: np.ndarray) -> np.ndarray:
+    """|d ln rho / d ln w_t| of a species' density between successive time half-widths of a
+    w_t scan (Eq. 3.46), at one instant, the median over ``heights`` of the pointwise values
+    (the thesis tracks one point, Fig. 3.6(d); several points, as Fig. 3.4 tracks them,
+    keep one point's noise out)."""
+    per_point = [sensitivity_at(scan, "density", species, dim="wt", z=float(z), time=time).values
+                 for z in heights]
+    return np.median(np.array(per_point), axis=0)
 
+
+def wt_profile_change(scan: xr.Dataset, species: str) -> np.ndarray:
+    """The relative L2 change of a species' volume fraction profiles (z and every frame) per
+    e-fold of w_t (:func:`~granular_cg.cg.scan.w_sensitivity`)."""
+    return w_sensitivity(scan, "volume_fraction", species, dim="wt").values
 
 
 def percolation_coefficient(transient: xr.Dataset, z_base: float, z_surface: float,
