@@ -179,13 +179,12 @@ def main() -> None:
             print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s whole process "
                   f"({sec:.1f} s, peak {peak:.0f} MB); {steady:12,.0f}/s after the "
                   f"{startup[name]:.1f} s start-up")
-    # the same Z run without the read-ahead thread (the serial engine alone), this run
+    # the same Z run without the pipeline's read and sums threads (the serial engine alone)
     sec, _ = run_cli(run, configs["Z"] + ["--jobs", "1"], env={"GRANFLOW_READ_AHEAD": "0"})
     rate = opts.particles * opts.snapshots / sec
-    report["Z_jobs1_no_read_ahead"] = {"seconds": round(sec, 2),
-                                       "particle_snapshots_per_s": round(rate)}
-    print(f"Z    jobs=1 without read-ahead: {rate:12,.0f} particle-snapshots/s ({sec:.1f} s); "
-          f"read-ahead gains {sec / report['Z_jobs1']['seconds']:.2f}x")
+    report["Z_jobs1_serial"] = {"seconds": round(sec, 2), "particle_snapshots_per_s": round(rate)}
+    print(f"Z    jobs=1 serial (no pipeline threads): {rate:12,.0f} particle-snapshots/s "
+          f"({sec:.1f} s); the pipeline gains {sec / report['Z_jobs1']['seconds']:.2f}x")
     # memory against the number of snapshots (fresh processes, serial)
     peaks = {}
     for k in (10, opts.snapshots):
