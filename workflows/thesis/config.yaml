@@ -124,6 +124,15 @@ runs:
     steady: [600, 1000]
     wscan: [1.0, 5.0]
     minutes: null
+  s3.5_r1:
+    purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2.3 h on 2 ranks here (estimated from the s = 1.4 and s = 2 runs), so a batch of its own across sessions, resumed from validation/restarts/"
+    size_ratio: 3.5
+    density_ratio: 1.0
+    t_end: 1000.0
+    seed: 1
+    steady: [600, 1000]
+    wscan: [1.0, 5.0]
+    minutes: null
   unsteady_s2_r1:
     purpose: Fig. 3.6 w_t plateau during segregation from the mixed start (s = 2)
     size_ratio: 2.0
