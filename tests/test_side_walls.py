@@ -78,13 +78,13 @@ def test_velocity_falls_towards_the_walls(walled, tmp_path):
         assert 0.5 * (u[0] + u[-1]) < u[2]
 
 
+@pytest.mark.parametrize("walled", ["rough"], indirect=True)
 def test_rough_walls_are_the_base_turned_upright(walled):
     """Frozen particles at y in [-1.7, 0] and [W, W + 1.7] from z = 0 up, counted in the
     manifest; the flowing particles stay in the channel between them (small ones nest in
     the walls' hollows, less than a diameter deep)."""
     manifest = json.loads((walled / "manifest.json").read_text())
-    if manifest["side_walls"]["kind"] != "rough":
-        pytest.skip("flat walls")
+    assert manifest["side_walls"]["kind"] == "rough"
     last = sorted(walled.glob("dump.*"), key=lambda p: int(p.suffix[1:]))[-1]
     d = np.loadtxt(last, skiprows=9)
     frozen = d[d[:, 1] == manifest["boundary"]["types"][0]]
