@@ -114,7 +114,7 @@ runs:
     width: 5.0
     seed: 2
     steady: [800, 1500]
-    minutes: null
+    minutes: 22.4
   s2_r1:
     purpose: Fig. 3.4 w-plateaus (s = 2), at a bulk and a near-base height
     size_ratio: 2.0
@@ -142,7 +142,7 @@ runs:
     seed: 2
     steady: [300, 400]
     wtscan: [100, 250, 10]
-    minutes: null
+    minutes: 20.3
   map_s1.2_r1:
     purpose: the segregation map (Fig. 4.4) and a_exponent
     size_ratio: 1.2
@@ -252,7 +252,7 @@ runs:
     t_end: 1000.0
     seed: 1
     steady: [700, 1000]
-    minutes: null
+    minutes: 23.9
   mono_t22_H8:
     purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 22, H = 8
     friction: true
