@@ -337,6 +337,7 @@ class FrameWriter:
             else:  # cache no more than the one chunk being written
                 out.set_var_chunk_cache(size=max(1 << 16, 2 * values.nbytes), nelems=7,
                                         preemption=1.0)
+                out.set_auto_maskandscale(False)  # plain arrays in: no masking work per frame
         out.setncatts(variable_attrs(name, var.attrs, is_dim))
 
     def write(self, k: int, frame: Frame) -> None:
