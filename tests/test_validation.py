@@ -216,3 +216,35 @@ def test_closure_rate_parts_on_closed_forms():
                             "i": ["x", "y", "z"], "diameter": ("species", [1.2, d1, d2])})
     m = M.percolation_coefficient(ds, 0.0, 10.0)
     assert m.value == pytest.approx(k, rel=1e-12) and m.n == 2
+
+
+def test_table_profiles_average_the_seeds_and_are_not_rewritten(tmp_path):
+    """data/s1.4_r1.nc is the mean of the mixture's steady profiles (the small box when the
+    reference box has none), rewritten only when the values change."""
+    import json
+
+    import xarray as xr
+
+    from granular_cg.validation.campaign import Campaign
+    from granular_cg.validation.profiles import write_table_profiles
+
+    c = _campaign(tmp_path, {})
+    data = tmp_path / "data"
+    (data / "steady").mkdir()
+    for k, level in ((1, 0.5), (2, 0.7)):
+        name = f"box_seed{k}"
+        params = {"tc": 0.005, "size_ratio": 1.4, "density_ratio": 1.0, "length": 10.0,
+                  "width": 5.0, "seed": k}
+        (data / "manifests" / f"{name}.json").write_text(json.dumps(
+            {"parameters": params, "theta_deg": 26.0}))
+        xr.Dataset({"volume_fraction": (("time", "z"), np.full((1, 4), level))},
+                   coords={"time": [1.0], "z": np.arange(4.0)}).to_netcdf(
+            data / "steady" / f"{name}.nc")
+    c = Campaign(tmp_path)
+    table = {(1.4, 1.0): None, (1.0, 1.4): None}
+    (path,) = write_table_profiles(c, table)
+    assert path == data / "s1.4_r1.nc"
+    with xr.open_dataset(path) as ds:
+        np.testing.assert_allclose(ds["volume_fraction"].values, 0.6, rtol=1e-15)
+        assert ds.attrs["averaged_runs"] == "box_seed1, box_seed2"
+    assert write_table_profiles(c, table) == []  # the same values: left as committed

@@ -31,8 +31,9 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
     from granular_cg.io.output import write_text
     from granular_cg.validation import results
     from granular_cg.validation.campaign import Campaign
-    from granular_cg.validation.experiments import run_all
+    from granular_cg.validation.experiments import TABLE_5_1, run_all
     from granular_cg.validation.figures import draw_all
+    from granular_cg.validation.profiles import write_table_profiles
 
     root = Path(directory)
     campaign = Campaign(root)
@@ -48,6 +49,7 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
             sys.exit(1)
     results.write(entries, target)
     write_text(root / "results.md", results.markdown(entries, campaign))
+    write_table_profiles(campaign, TABLE_5_1)
     figures = draw_all(campaign, entries, root / "figures")
     if not quiet:
         counts = {v: sum(e.verdict == v for e in entries.values())

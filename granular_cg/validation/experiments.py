@@ -19,6 +19,7 @@ from granular_cg.cg.scan import runs_below, sensitivity_at
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.validation import measures as M
 from granular_cg.validation.campaign import Campaign, Run
+from granular_cg.validation.profiles import table_runs
 from granular_cg.validation.results import Entry
 
 THESIS_TC = 0.005
@@ -245,12 +246,10 @@ def table_5_1(c: Campaign) -> dict[str, Entry]:
     """B^1 of the contact and the kinetic stress for the three mixtures of Table 5.1."""
     out = {}
     for (s, r), (bcon, bkin) in TABLE_5_1.items():
-        runs = c.select(size_ratio=s, density_ratio=r, tc=c.tc)
+        runs = table_runs(c, s, r)
         if not runs:
             continue
-        boxes = {run.box for run in runs}
-        box = c.reference_box if c.reference_box in boxes else c.small_box
-        runs = [run for run in runs if run.box == box]
+        box = runs[0].box
         for part, key, thesis in (("contact", "bcon", bcon), ("kinetic", "bkin", bkin)):
             m = b_measure(runs, part)
             out[f"{key}_s{s:g}_r{r:g}"] = Entry(
