@@ -260,12 +260,16 @@ def sensitivity_at_height(scan: xr.Dataset, height: float) -> xr.DataArray:
 
 def split_plateaus(found: list[tuple[float, float]], sub_particle: float = 0.5
                    ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """(first, last): the sub-particle plateau (the first, ending below ``sub_particle``)
-    and the particle-scale one (the last, starting above it); NaNs where there is none."""
+    """(sub-particle, particle-scale) plateaus as the thesis reads Fig. 3.4: the first and
+    the last of the scan; a single plateau is the one or the other as its geometric centre
+    lies below or above ``sub_particle``; NaNs where there is none."""
     none = (math.nan, math.nan)
-    first = found[0] if found and found[0][1] <= sub_particle else none
-    last = found[-1] if found and found[-1][0] >= sub_particle else none
-    return first, last
+    if len(found) >= 2:
+        return found[0], found[-1]
+    if not found:
+        return none, none
+    (lo, hi), = found
+    return ((lo, hi), none) if math.sqrt(lo * hi) < sub_particle else (none, (lo, hi))
 
 
 def describe_plateaus(found: list[tuple[float, float]]) -> str:

@@ -123,7 +123,7 @@ runs:
     seed: 1
     steady: [600, 1000]
     wscan: [1.0, 5.0]
-    minutes: null
+    minutes: 31.8
   s3.5_r1:
     purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2.3 h on 2 ranks here (estimated from the s = 1.4 and s = 2 runs), so a batch of its own across sessions, resumed from validation/restarts/"
     size_ratio: 3.5
