@@ -505,6 +505,12 @@ def wt_plateau(c: Campaign) -> dict[str, Entry]:
     grid = np.sort(ds["wt"].values)
     s = M.wt_sensitivity(ds, large, t, heights)
     found = runs_below(s, grid, PLATEAU_TOL, 2)
+    rule = f"below {PLATEAU_TOL:g}"
+    if not found:  # scan.plateau's default criterion: within twice the smallest change
+        tol = 2.0 * float(np.nanmin(s))
+        found = runs_below(s, grid, tol, 2)
+        rule = (f"below {tol:.3g}, twice the smallest change (scan.plateau's default; none "
+                f"below {PLATEAU_TOL:g})")
     lo, hi = (max(found, key=lambda r: np.log(r[1] / r[0])) if found
               else (math.nan, math.nan))
     at7 = runs_below(np.asarray(sensitivity_at(ds, "density", large, dim="wt", z=7.0,
@@ -514,7 +520,7 @@ def wt_plateau(c: Campaign) -> dict[str, Entry]:
             f"{ds.attrs.get('w', 0.4)}; density of species {large} at t = {t:g}, median over "
             f"z = {heights[0]:.2f} .. {heights[-1]:.2f} of |d ln rho / d ln w_t| between the "
             f"scanned w_t ({', '.join(f'{v:g}' for v in grid)}); plateau: at least two "
-            f"successive pairs below {PLATEAU_TOL:g}: the medians are "
+            f"successive pairs {rule}: the medians are "
             f"{', '.join(f'{v:.3f}' for v in s)}; found {M.describe_plateaus(found)}. "
             f"At the single point z = 7: {M.describe_plateaus(at7)}; the relative L2 change "
             f"of the profiles over all frames rises from {l2[0]:.3f} to {l2[-1]:.3f} per e-fold "
