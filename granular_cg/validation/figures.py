@@ -325,7 +325,7 @@ def w_plateaus(c: Campaign, path: Path) -> bool:
     ax.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
     _labels(ax, r"kernel width $w$ ($d$)", r"bulk volume fraction $\phi$",
             f"width scan, s = {run.size_ratio:g} (Fig. 3.4)")
-    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label="plateau criterion")
+    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label=f"{E.PLATEAU_TOL:.0%} criterion")
     _labels(ax2, r"$w$ ($d$)", r"$|d \ln\phi / d \ln w|$", "change per e-fold of w")
     _save(fig, path)
     return True
@@ -359,7 +359,7 @@ def wt_plateau(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
     for v in E.WT_PLATEAU:
         ax2.axvline(v, color="0.4", ls=":", lw=1)
     ax2.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
-    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label="plateau criterion")
+    ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label=f"{E.PLATEAU_TOL:.0%} criterion")
     _labels(ax2, r"time half-width $w_t$ ($\sqrt{d/g}$)",
             r"$|d \ln\rho / d \ln w_t|$", "Fig. 3.6(d)")
     _save(fig, path)
