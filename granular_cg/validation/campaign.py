@@ -77,13 +77,26 @@ class Run:
     def has(self, kind: str, suffix: str = ".nc") -> bool:
         return self.path(kind, suffix).is_file()
 
+    @cached_property
+    def _loaded(self) -> dict[str, xr.Dataset]:
+        return {}
+
+    @cached_property
+    def memo(self) -> dict[Any, Any]:
+        """Measures computed once per run and shared by the experiments that need them."""
+        return {}
+
     def open(self, kind: str) -> xr.Dataset:
-        path = self.path(kind)
-        try:
-            with xr.open_dataset(path) as ds:
-                return ds.load()
-        except (OSError, ValueError) as exc:
-            raise InputError(f"cannot read reduced data ({exc})", path=str(path)) from exc
+        """The run's reduced file of ``kind``, read once (the experiments and figures ask
+        for the same files many times); each caller gets its own shallow copy."""
+        if kind not in self._loaded:
+            path = self.path(kind)
+            try:
+                with xr.open_dataset(path) as ds:
+                    self._loaded[kind] = ds.load()
+            except (OSError, ValueError) as exc:
+                raise InputError(f"cannot read reduced data ({exc})", path=str(path)) from exc
+        return self._loaded[kind].copy(deep=False)
 
     def segregation(self) -> dict[str, Any]:
         return json.loads(self.path("segregation", ".json").read_text())

@@ -176,11 +176,17 @@ def segregation(c: Campaign) -> dict[str, Entry]:
 
 def b_measure(runs: list[Run], part: str) -> M.Measure:
     """B^1 of a stress part from every block of every run (seeds combined)."""
-    per_run = []
-    for run in runs:
+    return M.Measure.combine([run_b_measure(run, part) for run in runs])
+
+
+def run_b_measure(run: Run, part: str) -> M.Measure:
+    """B^1 of a stress part from every block of one run, fitted once per run (Table 5.1 and
+    the closure direction ask for the same runs)."""
+    key = ("b_measure", part)
+    if key not in run.memo:
         zb = base_top_of(run)  # once per run, not once per block
-        per_run.append(M.per_block(run.open("blocks"), lambda b, zb=zb: M.b_values(b, part, zb)))
-    return M.Measure.combine(per_run)
+        run.memo[key] = M.per_block(run.open("blocks"), lambda b: M.b_values(b, part, zb))
+    return run.memo[key]
 
 
 def half_time_entry(run: Run) -> dict[str, Entry]:
