@@ -59,6 +59,16 @@ def runs_below(s: np.ndarray, grid: np.ndarray, tol: float,
     return out
 
 
+def default_tol(s: np.ndarray) -> float:
+    """:func:`plateau`'s tolerance when none is given: twice the smallest change."""
+    return 2.0 * float(np.nan_to_num(s, nan=np.inf).min())
+
+
+def widest(found: list[tuple[float, float]]) -> tuple[float, float]:
+    """The run of :func:`runs_below` spanning the most e-folds of the scanned width."""
+    return max(found, key=lambda run: np.log(run[1] / run[0]))
+
+
 def plateau(ds: xr.Dataset, variable: str = "density", species: str = "bulk",
             tol: float | None = None, dim: str = "w", **sel: str) -> tuple[float, float]:
     """The widest interval of w (or of ``dim``) over which :func:`w_sensitivity` stays below
@@ -68,11 +78,11 @@ def plateau(ds: xr.Dataset, variable: str = "density", species: str = "bulk",
     the first and last width of the run of consecutive pairs below the tolerance.
     """
     s = w_sensitivity(ds, variable, species, dim, **sel).values
-    tol = 2.0 * float(np.nan_to_num(s, nan=np.inf).min()) if tol is None else tol
+    tol = default_tol(s) if tol is None else tol
     found = runs_below(s, np.sort(ds[dim].values), tol)
     if not found:
         raise ValueError(f"no pair of {dim} values changes {variable} by less than {tol}")
-    return max(found, key=lambda run: np.log(run[1] / run[0]))
+    return widest(found)
 
 
 def sensitivity_at(ds: xr.Dataset, variable: str = "volume_fraction", species: str = "bulk",

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from granular_cg.cg.scan import runs_below, sensitivity_at
+from granular_cg.cg.scan import default_tol, runs_below, sensitivity_at, widest
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.validation import measures as M
 from granular_cg.validation.campaign import Campaign, Run
@@ -513,12 +513,11 @@ def wt_plateau(c: Campaign) -> dict[str, Entry]:
     found = runs_below(s, grid, PLATEAU_TOL, 2)
     rule = f"below {PLATEAU_TOL:g}"
     if not found:  # scan.plateau's default criterion: within twice the smallest change
-        tol = 2.0 * float(np.nanmin(s))
+        tol = default_tol(s)
         found = runs_below(s, grid, tol, 2)
         rule = (f"below {tol:.3g}, twice the smallest change (scan.plateau's default; none "
                 f"below {PLATEAU_TOL:g})")
-    lo, hi = (max(found, key=lambda r: np.log(r[1] / r[0])) if found
-              else (math.nan, math.nan))
+    lo, hi = widest(found) if found else (math.nan, math.nan)
     at7 = runs_below(np.asarray(sensitivity_at(ds, "density", large, dim="wt", z=7.0,
                                                  time=t)), grid, PLATEAU_TOL, 2)
     l2 = M.wt_profile_change(ds, large)
