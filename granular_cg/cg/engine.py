@@ -275,7 +275,7 @@ def run_chunk(setups: Sequence[Setup], source: Any, refs: Sequence[Any], weights
     ``weights`` is the (frames x len(refs)) sparse slice of the plan's weights; every
     snapshot is read once and summed for each setup (kernel width).
     """
-    W = weights
+    W = weights  # frames x refs, by column
     rows = W.indices
     first = int(rows.min()) if len(rows) else 0
     nloc = int(rows.max()) - first + 1 if len(rows) else 0
@@ -380,14 +380,16 @@ def _iter_rows(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = N
     serial = jobs <= 1 and mapper is None
     size = 1 if serial else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
-    if serial and read_ahead_enabled():
+    pipelined = serial and read_ahead_enabled()
+    if pipelined:
         source = ReadAhead(source, p.refs, skip_first=p.first_snapshot is not None,
                            setup=p.setups[0])
     tasks = ((p.setups, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
               else None) for a, b in bounds)
     pending: dict[int, np.ndarray] = {}
     try:
-        yield from _emit(p, bounds, _map(tasks, jobs, mapper), pending, progress)
+        yield from _emit(p, bounds, _map(tasks, jobs, mapper, pipelined), pending,
+                         progress)
     finally:
         if isinstance(source, ReadAhead):
             source.close()
@@ -413,11 +415,12 @@ def _emit(p: Plan, bounds: list[tuple[int, int]], parts: Iterator[Partial],
             next_frame += 1
 
 
-def _map(tasks: Iterator[tuple], jobs: int, mapper: Mapper | None) -> Iterator[Partial]:
+def _map(tasks: Iterator[tuple], jobs: int, mapper: Mapper | None,
+         pipelined: bool = False) -> Iterator[Partial]:
     if mapper is not None:
         yield from mapper(run_chunk, *zip(*tasks, strict=True))
         return
-    if jobs <= 1 and read_ahead_enabled():
+    if pipelined:
         yield from _pipelined(tasks)
         return
     if jobs <= 1:
