@@ -75,9 +75,14 @@ def species_block(species: list[SpeciesSpec], seeds: list[int]) -> str:
     return "\n".join(lines)
 
 
-def side_planes(p: ChuteParams) -> list[tuple[str, float]]:
-    """(fix ID, y) of the flat side walls (none when periodic in y)."""
-    return [("side_lo", 0.0), ("side_hi", float(p.width))] if p.side_walls == "flat" else []
+def flow_walls(p: ChuteParams, layout: Layout) -> list[tuple[str, str, float]]:
+    """(fix ID, plane, position) of the flat walls on the flow: the floor, and the side
+    walls at y = 0 and y = W with ``--side-walls flat``. One list feeds the deck's fixes,
+    the dump's columns and the manifest's ``dumps.wall_fixes``."""
+    sides = ([("side_lo", 0.0), ("side_hi", float(p.width))] if p.side_walls == "flat"
+             else [])
+    return [("floor", "zplane", float(layout.floor_z)),
+            *((fix, "yplane", y) for fix, y in sides)]
 
 
 def wall_line(fix: str, group: str, wall_type: int, plane: str, where: float,
@@ -86,32 +91,29 @@ def wall_line(fix: str, group: str, wall_type: int, plane: str, where: float,
                        store=" store_force yes" if store else "")
 
 
-def wall_blocks(p: ChuteParams, base_type: int) -> dict[str, str]:
-    """The side walls' placeholders: y boundary, the walls the base settles between (and
+def wall_blocks(p: ChuteParams, layout: Layout, base_type: int) -> dict[str, str]:
+    """The walls' placeholders: y boundary, the side walls the base settles between (and
     their removal), the walls of the flow (each keeping its force on the atoms)."""
-    planes = side_planes(p)
-    if not planes:
-        return {"y_boundary": "p", "settle_side": "# periodic in y while the base settles",
-                "unsettle_side": "# (no settling walls)",
-                "side_walls": "# periodic in y: no side walls"}
-    return {"y_boundary": "f",
+    walls = flow_walls(p, layout)
+    sides = [(fix, y) for fix, plane, y in walls if plane == "yplane"]
+    out = {"y_boundary": "f" if sides else "p",
+           "flow_walls": "\n".join(wall_line(fix, "flow", base_type, plane, where)
+                                   for fix, plane, where in walls)}
+    if not sides:
+        return {**out, "settle_side": "# periodic in y while the base settles",
+                "unsettle_side": "# (no settling walls)"}
+    return {**out,
             "settle_side": "\n".join(wall_line(f"settle_{fix}", "base", 1, "yplane", y, False)
-                                     for fix, y in planes),
-            "unsettle_side": "\n".join(f"unfix           settle_{fix}" for fix, _ in planes),
-            "side_walls": "\n".join(wall_line(fix, "flow", base_type, "yplane", y)
-                                    for fix, y in planes)}
+                                     for fix, y in sides),
+            "unsettle_side": "\n".join(f"unfix           settle_{fix}" for fix, _ in sides)}
 
 
-def particle_columns(p: ChuteParams) -> list[str]:
-    """The particle dump's columns, with f_force_ID[1..3] of every wall."""
-    walls = ["floor", *(fix for fix, _ in side_planes(p))]
-    return PARTICLE_COLUMNS + [f"f_force_{w}[{k}]" for w in walls for k in (1, 2, 3)]
-
-
-def formats(p: ChuteParams) -> dict[str, str]:
-    """Full-precision line formats for the particle and contact dumps, and the columns."""
+def formats(p: ChuteParams, layout: Layout) -> dict[str, str]:
+    """Full-precision line formats for the particle and contact dumps, and the particle
+    columns (f_force_ID[1..3] of every wall after the particles' own)."""
     ints = {"id", "type"}
-    columns = particle_columns(p)
+    columns = PARTICLE_COLUMNS + [f"f_force_{fix}[{k}]" for fix, _, _ in flow_walls(p, layout)
+                                  for k in (1, 2, 3)]
     particle = " ".join("%d" if c in ints else "%.12g" for c in columns)
     contact = " ".join(["%.12g"] * 6 + ["%.0f"] * 3 + ["%.12g"] * 4)  # local values are doubles
     return {"particle_format": particle, "contact_format": contact,
@@ -132,8 +134,7 @@ MISSING = {
 def wall_fixes(p: ChuteParams, layout: Layout) -> list[str]:
     """The walls' per-atom forces (``store_force yes``, ``f_force_ID[1..3]``), read as wall
     contacts at the atoms' feet on the planes (:class:`granular_cg.io.walls.WallFix`)."""
-    return [f"floor:zplane={layout.floor_z!r}",
-            *(f"{fix}:yplane={y!r}" for fix, y in side_planes(p))]
+    return [f"{fix}:{plane}={where!r}" for fix, plane, where in flow_walls(p, layout)]
 
 
 def refuse_missing_features(p: ChuteParams) -> None:
@@ -172,8 +173,8 @@ def liggghts_context(p: ChuteParams, layout: Layout, species: list[SpeciesSpec])
                settle_chunk_steps=SETTLE_CHUNK_STEPS,
                settle_chunks=max(1, layout.settle_steps // SETTLE_CHUNK_STEPS),
                bed_settle_chunks=max(1, layout.bed_settle_steps // SETTLE_CHUNK_STEPS))
-    ctx.update(formats(p))
-    ctx.update(wall_blocks(p, int(ctx['base_type'])))
+    ctx.update(formats(p, layout))
+    ctx.update(wall_blocks(p, layout, int(ctx['base_type'])))
     ctx["seeds"] = seeds
     ctx.update(drive_blocks(p, ctx))
     return ctx
