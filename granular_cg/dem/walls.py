@@ -22,10 +22,9 @@ import math
 
 from granular_cg.dem.layout import Layout
 from granular_cg.dem.params import ChuteParams, ContactConstants
+from granular_cg.io.walls import wall_columns
 
 FLOOR, SIDE = "floor", "side"
-#: columns of fix wall/gran ... contacts: flag, force on the particle, contact point
-WALL_COLUMNS = 7
 #: the rough walls start at the base's top
 ROUGH_WALL_BOTTOM = 0.0
 
@@ -38,8 +37,7 @@ def wall_fixes(p: ChuteParams, layout: Layout | None = None) -> list[str]:
 
 def dump_columns(p: ChuteParams) -> str:
     """The per-atom wall-contact columns of the particle dump."""
-    return " ".join(f"f_{fix}[{k}]" for fix in wall_fixes(p)
-                    for k in range(1, WALL_COLUMNS + 1))
+    return " ".join(c for fix in wall_fixes(p) for c in wall_columns(fix))
 
 
 def wall_gran(fix_id: str, group: str, c: ContactConstants, mu: float, plane: str,
