@@ -22,18 +22,20 @@ import numpy as np
 from granular_cg.errors import GranflowError
 
 
-@numba.vectorize(["float64(float64, float64, float64, float64, float64, float64, float64, "
-                  "float64, boolean)"], cache=True)
-def _width_kernel(x, W0, x_m, wc, slope, x_arc, x_end, R, derivative):  # pragma: no cover
-    """W(x) (or W'(x) when ``derivative``) of the rounded linear contraction, elementwise."""
+@numba.guvectorize(["void(float64, float64, float64, float64, float64, float64, float64, "
+                     "float64, float64[:], float64[:])"], "(),(),(),(),(),(),(),()->(),()",
+                    cache=True)
+def _width_kernel(x, W0, x_m, wc, slope, x_arc, x_end, R, W, Wp):  # pragma: no cover
+    """W(x) and W'(x) of the rounded linear contraction, elementwise, in one pass."""
     if x < x_m:
-        return 0.0 if derivative else W0
-    if x < x_arc:
-        return slope if derivative else W0 + slope * (x - x_m)
-    if x <= x_end:
+        W[0], Wp[0] = W0, 0.0
+    elif x < x_arc:
+        W[0], Wp[0] = W0 + slope * (x - x_m), slope
+    elif x <= x_end:
         d = max(R * R - (x - x_end) ** 2, 1e-30 * R * R)
-        return (x - x_end) / math.sqrt(d) if derivative else wc + R - math.sqrt(d)
-    return 0.0 if derivative else wc
+        W[0], Wp[0] = wc + R - math.sqrt(d), (x - x_end) / math.sqrt(d)
+    else:
+        W[0], Wp[0] = wc, 0.0
 
 
 @dataclass(frozen=True)
@@ -91,9 +93,8 @@ class Channel:
 
     def width_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(W, W') at x, by a compiled elementwise kernel (the Runge-Kutta hot path)."""
-        args = (np.asarray(x, dtype=float), self.W0, self.x_m, self._wc, self._slope,
-                self._x_arc, self._x_end, self.R)
-        return _width_kernel(*args, False), _width_kernel(*args, True)
+        return _width_kernel(np.asarray(x, dtype=float), self.W0, self.x_m, self._wc,
+                             self._slope, self._x_arc, self._x_end, self.R)
 
     def width(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(W, W', W'') at x (broadcast against Bc)."""
