@@ -317,7 +317,7 @@ def w_plateaus(c: Campaign, path: Path) -> bool:
         sens = M.sensitivity_at_height(ds, h)
         ax2.loglog(sens["w_mid"], sens, "o-", color=f"C{k}", ms=3, lw=1, label=f"z = {h:g}")
         if k == len(files) - 1:
-            _shade(ax, M.w_plateaus(ds, h, E.PLATEAU_TOL), f"C{k}", "plateaus found")
+            _shade(ax, M.w_plateaus(ds, h, E.PLATEAU_TOL), f"C{k}", f"plateaus at z = {h:g}")
     thesis = E.W_PLATEAUS.get(run.size_ratio, ())
     for lo, hi in thesis:
         ax.axvline(lo, color="0.4", ls=":", lw=1)
@@ -355,7 +355,7 @@ def wt_plateau(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
     ax2.loglog(np.sqrt(wts[1:] * wts[:-1]), sens, "ko-", ms=3, lw=1,
                label=f"t = {t:g}, median over z = {heights[0]:.1f}..{heights[-1]:.1f}")
     _shade(ax2, [(entries["wt_plateau_lo"].value, entries["wt_plateau_hi"].value)], "C0",
-           "plateau found")
+           "plateau reported")
     for v in E.WT_PLATEAU:
         ax2.axvline(v, color="0.4", ls=":", lw=1)
     ax2.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
