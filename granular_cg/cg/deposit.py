@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from granular_cg.cg.kernels import LUCY, cdf1, icdf1, psi1, psi2, psi3
+from granular_cg.jitstart import njit
 
 #: Gauss-Legendre nodes on [0, 1] for branch-line integrals with two or three resolved axes
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(3)

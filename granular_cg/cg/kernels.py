@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from numba import njit
+from granular_cg.jitstart import njit
 
 LUCY, GAUSS, HEAVISIDE, LUCY1D, GAUSS1D, HEAVISIDE1D = 0, 1, 2, 3, 4, 5
 SQRT2 = math.sqrt(2.0)

@@ -30,11 +30,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 from numpy.polynomial import polynomial as npoly
 
 from granular_cg.cg.deposit import contact_geometry
-from granular_cg.cg.kernels import HEAVISIDE, HEAVISIDE1D, LUCY, LUCY1D, cdf1, psi1
+from granular_cg.cg.kernels import HEAVISIDE, HEAVISIDE1D, LUCY, LUCY1D, cdf1
+from granular_cg.jitstart import njit
 
 #: psi1(z) = P(|z|/R) / R on |z| < R: coefficients of P in ascending powers, per kernel id
 #: (the exact marginal of the 3D kernel, or MercuryCG's 1D kernel; kernels.psi1 in closed form)
@@ -59,11 +59,15 @@ class Stencil(NamedTuple):
     R: float
     psi_lo: int  # K of the first row of ``psi``
     psi: np.ndarray  # (rows, degree + 1): Taylor coefficients in delta/R
-    psi_straddle: np.ndarray  # offsets evaluated directly
+    psi_straddle: np.ndarray  # offsets where the cutoff falls inside the cell
     cdf_lo: int
     cdf: np.ndarray
     cdf_straddle: np.ndarray
     ksat: int  # first offset where cdf1 = 1 throughout
+    psi_straddle_rows: np.ndarray  # the polynomial of each straddling offset inside |z - p| < R
+    cdf_straddle_rows: np.ndarray
+    cdf_straddle_out: np.ndarray  # cdf1 outside the support there: 0 below -R, 1 above R
+    h_over_R: float
 
 
 def stencil(kid: int, R: float, h: float) -> Stencil | None:
@@ -75,7 +79,7 @@ def stencil(kid: int, R: float, h: float) -> Stencil | None:
     Q = npoly.polyint(P)  # cdf1(z) = 1/2 + sign(z) Q(|z|/R)
     kmin = int(math.floor(-R / h)) - 1
     kmax = int(math.ceil(R / h)) + 2
-    psi_rows, cdf_rows, psi_k, cdf_k, psi_st, cdf_st = [], [], [], [], [], []
+    psi_rows, cdf_rows, psi_k, st_k, st_psi, st_cdf = [], [], [], [], [], []
     ksat = kmax + 1
     for K in range(kmin, kmax + 1):
         left, right = (K - 1) * h, K * h  # z - p ranges over (left, right]
@@ -84,23 +88,40 @@ def stencil(kid: int, R: float, h: float) -> Stencil | None:
             continue
         if right <= -R:
             continue
-        if left < -R or right >= R:
-            psi_st.append(K)
-            cdf_st.append(K)
+        psi_row, cdf_row = _rows(P, Q, K, h, R)
+        if left < -R or right >= R:  # the cutoff inside the cell: the row holds on one side
+            st_k.append(K)
+            st_psi.append(psi_row)
+            st_cdf.append(cdf_row)
             continue
-        sign = 1.0 if K >= 1 else -1.0
-        # |z - p| / R = sign (K h/R - eps): compose with the linear map in eps
-        t = np.array([sign * K * h / R, -sign])
-        psi_rows.append(_compose(P, t) / R)
-        c = sign * _compose(Q, t)
-        c[0] += 0.5
-        cdf_rows.append(c)
+        psi_rows.append(psi_row)
+        cdf_rows.append(cdf_row)
         psi_k.append(K)
-        cdf_k.append(K)
-    if len(psi_k) < 2:  # cells as wide as the kernel: nothing to gain
+    if len(psi_k) < 2 or _crosses_zero(st_k, h):  # cells as wide as the kernel
         return None
-    return Stencil(kid, float(R), psi_k[0], np.array(psi_rows), np.array(psi_st, np.int64),
-                   cdf_k[0], np.array(cdf_rows), np.array(cdf_st, np.int64), int(ksat))
+    straddle = np.array(st_k, np.int64)
+    width = len(P) + 1
+    return Stencil(kid, float(R), psi_k[0], np.array(psi_rows), straddle,
+                   psi_k[0], np.array(cdf_rows), straddle.copy(), int(ksat),
+                   np.array(st_psi).reshape(-1, len(P)),
+                   np.array(st_cdf).reshape(-1, width),
+                   (straddle >= 1).astype(np.float64), float(h / R))
+
+
+def _rows(P: np.ndarray, Q: np.ndarray, K: int, h: float, R: float) -> tuple[np.ndarray, ...]:
+    """psi1 and cdf1 at offset K as polynomials in eps = delta/R, where |z - p| < R."""
+    sign = 1.0 if K >= 1 else -1.0
+    # |z - p| / R = sign (K h/R - eps): compose with the linear map in eps
+    t = np.array([sign * K * h / R, -sign])
+    c = sign * _compose(Q, t)
+    c[0] += 0.5
+    return _compose(P, t) / R, c
+
+
+def _crosses_zero(offsets: list[int], h: float) -> bool:
+    """True when a straddling cell also holds z = p (K = 0 or 1 straddling): the sign of
+    z - p, and so the polynomial, changes inside it."""
+    return any(K in (0, 1) for K in offsets)
 
 
 def _compose(P: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -133,10 +154,16 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
     ``line`` = (axis, lo, h, n, period); ``st`` = the fields of a :class:`Stencil`;
     ``offsets`` = slots of the contact stress, drag and traction. Returns -1, or the index
     of the first contact whose particles coincide (nothing is added then).
+
+    Each contact becomes up to three cdf1 end points (the branch integrals of Eq. 3.37,
+    +amount at one end and -amount at the other; the contact point of two species ends both
+    branches) and up to three psi1 points (flat branches, drag, traction), deposited by
+    :func:`_deposit` with no array passed to an inlined helper (each such pass costs numba
+    an atomic reference count).
     """
     ii, jj, f, si, sj = contacts
     axis, lo, h, n, L = line
-    kid, R, psi_lo, Spsi, psi_st, cdf_lo, Scdf, cdf_st, ksat = st
+    kid, R, psi_lo, Spsi, psi_st, cdf_lo, Scdf, cdf_st, ksat, psi_sr, cdf_sr, cdf_so, hR = st
     per = L > 0.0
     S, ncomp = sums.shape[0], sums.shape[2]
     xj, cpt, nrm, li, lj, bad = contact_geometry(x, radius, ii, jj, box, periodic)
@@ -144,17 +171,20 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
         return bad
     span_psi = Spsi.shape[0] + psi_lo - 1  # last polynomial offset
     span_cdf = Scdf.shape[0] + cdf_lo - 1
-    Ep = n if per else n + span_psi - psi_lo + 1
-    Ec = n if per else n + span_cdf - cdf_lo + 1
-    Mp = np.zeros((S, Ep, Spsi.shape[1], ncomp))
-    Mc = np.zeros((S, Ec, Scdf.shape[1], 9))
-    D = np.zeros((S, 2 * n + 2, 9))  # steps of cdf1's saturated side
+    Mp = np.zeros((S, n if per else n + span_psi - psi_lo + 1, Spsi.shape[1], ncomp))
+    Mc = np.zeros((S, n if per else n + span_cdf - cdf_lo + 1, Scdf.shape[1], 9))
+    D = np.zeros((S, n + 1, 9))  # steps of cdf1's saturated side, by first cell
+    C = np.zeros((S, 9))  # on a periodic axis: whole windings, a constant on every cell
     grid = (lo, h, n, per)
-    psi_tab = (psi_lo, span_psi, Spsi, psi_st)
-    cdf_tab = (cdf_lo, span_cdf, Scdf, cdf_st)
     off_cs, off_drag, off_trac = offsets
+    # the end points of one contact: species, species taking -amount (or -1), position,
+    # weight; cdf1 ends carry f (x) n, psi1 points their own amount and slot
+    ce = np.empty((3, 4))
+    pe = np.empty((3, 5))
+    pa = np.zeros((3, 9))
+    pm = np.zeros(3, np.int64)
     fn = np.empty(9)
-    a3 = np.empty(3)
+    tiny = 1e-7 * h
     for k in range(ii.shape[0]):
         s_i, s_j = si[k], sj[k]
         if s_i < 0 and s_j < 0:
@@ -162,51 +192,177 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
         nz = nrm[k, axis]
         zc = cpt[k, axis]
         zi, zjk = x[ii[k], axis], xj[k, axis]
-        bi, bj = zi - zc, zjk - zc
-        tiny = 1e-7 * h
-        flat_i, flat_j = abs(bi) <= tiny, abs(bj) <= tiny
+        flat_i, flat_j = abs(zi - zc) <= tiny, abs(zjk - zc) <= tiny
         inv = 1.0 / nz if nz != 0.0 else 0.0
+        steep = abs(inv) > 1.0 / _STEEP  # nearly normal to the axis: cell by cell
         for a in range(3):
             for b in range(3):
                 fn[3 * a + b] = f[k, a] * nrm[k, b]
-        if s_i == s_j and not (flat_i or flat_j):  # one species: the contact point cancels
-            _pair(Mc, D, s_i, zjk, zi, fn, inv, grid, cdf_tab, ksat, kid, R, sums, off_cs)
-            continue
-        if s_i >= 0:
-            if flat_i:  # (near) zero length along the axis: the midpoint limit
-                _point(Mp, s_i, zc + 0.5 * bi, fn, li[k], off_cs, grid, psi_tab, kid, R, sums)
-            else:
-                _pair(Mc, D, s_i, zc, zi, fn, inv, grid, cdf_tab, ksat, kid, R, sums, off_cs)
-        if s_j >= 0:
-            if flat_j:
-                _point(Mp, s_j, zc + 0.5 * bj, fn, lj[k], off_cs, grid, psi_tab, kid, R, sums)
-            else:
-                _pair(Mc, D, s_j, zjk, zc, fn, inv, grid, cdf_tab, ksat, kid, R, sums, off_cs)
-        for a in range(3):
-            a3[a] = f[k, a]
-        if s_i >= 0 and s_j >= 0:
-            if s_i != s_j:  # drag between species (Eq. 5.7)
-                _point(Mp, s_i, zc, a3, 1.0, off_drag, grid, psi_tab, kid, R, sums)
-                _point(Mp, s_j, zc, a3, -1.0, off_drag, grid, psi_tab, kid, R, sums)
-        elif s_i >= 0:  # boundary traction on the flowing species
-            _point(Mp, s_i, zc, a3, 1.0, off_trac, grid, psi_tab, kid, R, sums)
+        nc = 0
+        npt = 0
+        if s_i >= 0 and s_j >= 0 and not (flat_i or flat_j or steep):
+            if s_i == s_j:  # one species: the contact point cancels
+                nc = _put(ce, nc, s_i, -1, zjk, inv)
+            else:  # the contact point ends both branches: +i, -j
+                nc = _put(ce, nc, s_i, s_j, zc, inv)
+                nc = _put(ce, nc, s_j, -1, zjk, inv)
+            nc = _put(ce, nc, s_i, -1, zi, -inv)
         else:
-            _point(Mp, s_j, zc, a3, -1.0, off_trac, grid, psi_tab, kid, R, sums)
-    for p in range(x.shape[0]):
-        if spec[p] >= 0:
-            _point(Mp, spec[p], x[p, axis], vals[p], 1.0, 0, grid, psi_tab, kid, R, sums)
+            for side in range(2):
+                s_b = s_i if side == 0 else s_j
+                if s_b < 0:
+                    continue
+                top, bottom = (zc, zi) if side == 0 else (zjk, zc)
+                if flat_i if side == 0 else flat_j:  # zero length along the axis: midpoint
+                    for r in range(9):
+                        pa[npt, r] = fn[r]
+                    pm[npt] = 9
+                    npt = _put5(pe, npt, s_b, -1, 0.5 * (top + bottom),
+                                li[k] if side == 0 else lj[k], off_cs)
+                elif steep:
+                    _pair_direct(s_b, top, bottom, fn, inv, grid, kid, R, sums, off_cs)
+                else:
+                    nc = _put(ce, nc, s_b, -1, top, inv)
+                    nc = _put(ce, nc, s_b, -1, bottom, -inv)
+        if s_i != s_j:  # drag between species (Eq. 5.7), or traction on the flowing one
+            for r in range(3):
+                pa[npt, r] = f[k, r]
+            pm[npt] = 3
+            if s_i >= 0 and s_j >= 0:
+                npt = _put5(pe, npt, s_i, s_j, zc, 1.0, off_drag)
+            elif s_i >= 0:
+                npt = _put5(pe, npt, s_i, -1, zc, 1.0, off_trac)
+            else:
+                npt = _put5(pe, npt, s_j, -1, zc, -1.0, off_trac)
+        for e in range(nc):  # cdf1 ends of f (x) n (the body of a helper, written out)
+            s, sm, w = int(ce[e, 0]), int(ce[e, 1]), ce[e, 3]
+            c, delta = _locate(ce[e, 2], lo, h)
+            row = _slot(c, span_cdf, Mc.shape[1], n, per)
+            eps = delta / R
+            if row >= 0:  # moments
+                v = w
+                for j in range(Mc.shape[2]):
+                    for r in range(9):
+                        Mc[s, row, j, r] += v * fn[r]
+                    if sm >= 0:
+                        for r in range(9):
+                            Mc[sm, row, j, r] -= v * fn[r]
+                    v *= eps
+            for t in range(cdf_st.shape[0]):  # cells the cutoff falls in
+                q = c + cdf_st[t]
+                q = q % n if per else q
+                if not 0 <= q < n:
+                    continue
+                a = cdf_st[t] * hR - eps  # (z_q - p) / R
+                if abs(a) < 1.0:
+                    val = cdf_sr[t, cdf_sr.shape[1] - 1]
+                    for j in range(cdf_sr.shape[1] - 2, -1, -1):
+                        val = val * eps + cdf_sr[t, j]
+                else:
+                    val = cdf_so[t] if a > 0.0 else 0.0
+                val *= w
+                for r in range(9):
+                    sums[s, q, off_cs + r] += val * fn[r]
+                if sm >= 0:
+                    for r in range(9):
+                        sums[sm, q, off_cs + r] -= val * fn[r]
+            # the saturated side, cdf1 = 1 from cell c + ksat on; on a periodic axis with
+            # windings: t = a n + b adds -w (a + 1) everywhere and w from cell b on, so a
+            # pair (+w, -w) covers the cells between its ends exactly once
+            t_sat = c + ksat
+            wind = t_sat // n if per else -1
+            b = t_sat - wind * n if per else min(max(t_sat, 0), n)
+            for r in range(9):
+                D[s, b, r] += w * fn[r]
+                C[s, r] -= w * fn[r] * (wind + 1)
+            if sm >= 0:
+                for r in range(9):
+                    D[sm, b, r] -= w * fn[r]
+                    C[sm, r] += w * fn[r] * (wind + 1)
+        for e in range(npt):  # psi1 points of pa[e, :m] at slot off (the same, written out)
+            s, sm, w, off, m = int(pe[e, 0]), int(pe[e, 1]), pe[e, 3], int(pe[e, 4]), pm[e]
+            c, delta = _locate(pe[e, 2], lo, h)
+            row = _slot(c, span_psi, Mp.shape[1], n, per)
+            eps = delta / R
+            if row >= 0:
+                v = w
+                for j in range(Mp.shape[2]):
+                    for r in range(m):
+                        Mp[s, row, j, off + r] += v * pa[e, r]
+                    if sm >= 0:
+                        for r in range(m):
+                            Mp[sm, row, j, off + r] -= v * pa[e, r]
+                    v *= eps
+            for t in range(psi_st.shape[0]):
+                q = c + psi_st[t]
+                q = q % n if per else q
+                a = psi_st[t] * hR - eps
+                if not 0 <= q < n or abs(a) >= 1.0:
+                    continue
+                val = psi_sr[t, psi_sr.shape[1] - 1]
+                for j in range(psi_sr.shape[1] - 2, -1, -1):
+                    val = val * eps + psi_sr[t, j]
+                val *= w
+                for r in range(m):
+                    sums[s, q, off + r] += val * pa[e, r]
+                if sm >= 0:
+                    for r in range(m):
+                        sums[sm, q, off + r] -= val * pa[e, r]
+    for p in range(x.shape[0]):  # particles (the body of _point, written out)
+        s = spec[p]
+        if s < 0:
+            continue
+        c, delta = _locate(x[p, axis], lo, h)
+        row = _slot(c, span_psi, Mp.shape[1], n, per)
+        eps = delta / R
+        if row >= 0:
+            v = 1.0
+            for j in range(Mp.shape[2]):
+                for r in range(vals.shape[1]):
+                    Mp[s, row, j, r] += v * vals[p, r]
+                v *= eps
+        for t in range(psi_st.shape[0]):
+            q = c + psi_st[t]
+            q = q % n if per else q
+            a = psi_st[t] * hR - eps
+            if not 0 <= q < n or abs(a) >= 1.0:
+                continue
+            val = psi_sr[t, psi_sr.shape[1] - 1]
+            for j in range(psi_sr.shape[1] - 2, -1, -1):
+                val = val * eps + psi_sr[t, j]
+            for r in range(vals.shape[1]):
+                sums[s, q, r] += val * vals[p, r]
     _convolve(Mp, Spsi, psi_lo, span_psi, per, sums, 0)
     _convolve(Mc, Scdf, cdf_lo, span_cdf, per, sums, off_cs)
-    for s in range(S):
-        run = np.zeros(9)
-        for t in range(2 * n + 2):
-            for r in range(9):
-                run[r] += D[s, t, r]
-            q = t % n if per else t
-            if q < n and (per or t < n):
-                for r in range(9):
-                    sums[s, q, off_cs + r] += run[r]
+    _saturated(D, C, sums, off_cs)
     return -1
+
+
+@njit(cache=True, inline="always")
+def _put(ce: np.ndarray, e: int, s: int, s_minus: int, p: float, w: float) -> int:
+    ce[e, 0] = s
+    ce[e, 1] = s_minus
+    ce[e, 2] = p
+    ce[e, 3] = w
+    return e + 1
+
+
+@njit(cache=True, inline="always")
+def _put5(pe: np.ndarray, e: int, s: int, s_minus: int, p: float, w: float, off: int) -> int:
+    pe[e, 4] = off
+    return _put(pe, e, s, s_minus, p, w)
+
+
+@njit(cache=True)
+def _saturated(D: np.ndarray, C: np.ndarray, sums: np.ndarray, off: int) -> None:
+    """The running sums of the steps ``D``, plus the constant ``C``, into the stress slots."""
+    run = np.empty(9)
+    for s in range(D.shape[0]):
+        run[:] = C[s]
+        for q in range(sums.shape[1]):
+            for r in range(9):
+                run[r] += D[s, q, r]
+                sums[s, q, off + r] += run[r]
 
 
 @njit(cache=True, inline="always")
@@ -223,67 +379,6 @@ def _slot(c: int, k_hi: int, E: int, n: int, per: bool) -> int:
         return c % n
     e = c + k_hi
     return e if 0 <= e < E else -1
-
-
-@njit(cache=True, inline="always")
-def _source(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, off_m: int,
-            off: int, grid: tuple, tab: tuple, kid: int, R: float, sums: np.ndarray,
-            cdf: bool) -> int:
-    """One source at p (psi1, or cdf1 when ``cdf``): the moments of scale * amount into
-    ``M[s, row, :, off_m:]``, straddling cells directly into ``sums[s, :, off:]``; returns
-    the midpoint index below p."""
-    lo, h, n, per = grid
-    k_lo, k_hi, coef, straddle = tab
-    c, delta = _locate(p, lo, h)
-    m = amount.shape[0]
-    e = _slot(c, k_hi, M.shape[1], n, per)
-    if e >= 0:
-        eps = delta / R
-        v = scale
-        for j in range(coef.shape[1]):
-            for r in range(m):
-                M[s, e, j, off_m + r] += v * amount[r]
-            v *= eps
-    for t in range(straddle.shape[0]):
-        q = c + straddle[t]
-        u = lo + (q + 0.5) * h - p
-        w = scale * (cdf1(u, kid, R) if cdf else psi1(u, kid, R))
-        q = q % n if per else q
-        if w != 0.0 and 0 <= q < n:
-            for r in range(m):
-                sums[s, q, off + r] += w * amount[r]
-    return c
-
-
-@njit(cache=True, inline="always")
-def _point(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, off: int,
-           grid: tuple, tab: tuple, kid: int, R: float, sums: np.ndarray) -> None:
-    """A psi1 source at p."""
-    _source(M, s, p, amount, scale, off, off, grid, tab, kid, R, sums, False)
-
-
-@njit(cache=True, inline="always")
-def _pair(M: np.ndarray, D: np.ndarray, s: int, p_plus: float, p_minus: float,
-          amount: np.ndarray, scale: float, grid: tuple, tab: tuple, ksat: int, kid: int,
-          R: float, sums: np.ndarray, off: int) -> None:
-    """scale * amount * (cdf1(z - p_plus) - cdf1(z - p_minus)): moments, straddling cells
-    directly, and the saturated side as a step between the two end points."""
-    n, per = grid[2], grid[3]
-    if abs(scale) > 1.0 / _STEEP:  # scale = 1/n_z: nearly normal to the axis, direct sum
-        _pair_direct(s, p_plus, p_minus, amount, scale, grid, kid, R, sums, off)
-        return
-    t_plus = _end(M, s, p_plus, amount, scale, grid, tab, ksat, kid, R, sums, off)
-    t_minus = _end(M, s, p_minus, amount, -scale, grid, tab, ksat, kid, R, sums, off)
-    if per:  # a finite interval between the two steps, wrapped into [0, 2n)
-        shift = (min(t_plus, t_minus) // n) * n
-        t_plus = min(t_plus - shift, 2 * n + 1)
-        t_minus = min(t_minus - shift, 2 * n + 1)
-    else:
-        t_plus = min(max(t_plus, 0), n)
-        t_minus = min(max(t_minus, 0), n)
-    for r in range(amount.shape[0]):
-        D[s, t_plus, r] += scale * amount[r]
-        D[s, t_minus, r] -= scale * amount[r]
 
 
 @njit(cache=True)
@@ -305,13 +400,6 @@ def _pair_direct(s: int, p_plus: float, p_minus: float, amount: np.ndarray, scal
             qq = q % n if per else q
             for r in range(amount.shape[0]):
                 sums[s, qq, off + r] += w * amount[r]
-
-
-@njit(cache=True, inline="always")
-def _end(M: np.ndarray, s: int, p: float, amount: np.ndarray, scale: float, grid: tuple,
-         tab: tuple, ksat: int, kid: int, R: float, sums: np.ndarray, off: int) -> int:
-    """One end point of a cdf1 pair; returns the first cell of its saturated side."""
-    return _source(M, s, p, amount, scale, 0, off, grid, tab, kid, R, sums, True) + ksat
 
 
 @njit(cache=True)

@@ -16,10 +16,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from granular_cg.errors import GranflowError
+from granular_cg.jitstart import numba
 
 
 @numba.guvectorize(["void(float64, float64, float64, float64, float64, float64, float64, "

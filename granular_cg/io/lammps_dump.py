@@ -35,10 +35,10 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import BinaryIO
 
-import numba
 import numpy as np
 
 from granular_cg.errors import InputError
+from granular_cg.jitstart import numba
 
 MARK = b"ITEM: TIMESTEP"
 TIME_ITEM = b"ITEM: TIME\n"

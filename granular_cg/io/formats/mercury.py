@@ -32,7 +32,6 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from granular_cg.errors import InputError
@@ -41,6 +40,7 @@ from granular_cg.io.formats import DumpFormat, OpenRequest, ReaderOption, parse_
 from granular_cg.io.lammps_dump import BlockReader, Header, is_gzip, parse_table
 from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths, natural_key
+from granular_cg.jitstart import numba
 
 DATA_COLUMNS = ["x", "y", "z", "vx", "vy", "vz", "radius", "q1", "q2", "q3",
                 "omx", "omy", "omz", "xi"]
