@@ -35,6 +35,7 @@ from granular_cg.cg.layout import LAYOUT, SumsLayout
 from granular_cg.cg.moments import Line, Stencil, line_sums, stencil
 from granular_cg.errors import InputError
 from granular_cg.io.snapshot import Snapshot, TypeMap
+from granular_cg.jitstart import njit
 
 
 @dataclass(frozen=True)
@@ -143,6 +144,16 @@ def _contact_arrays(snap: Snapshot, spec: np.ndarray) -> tuple[np.ndarray, ...]:
     if c is None or not len(c):
         none = np.zeros(0, np.int64)
         return none, none, np.zeros((0, 3)), none, none, np.zeros(n)
+    ids = np.asarray(snap.ids, np.int64)
+    top = int(ids.max(initial=-1))
+    if n and 0 <= int(ids.min()) and top <= 4 * n + 1024:  # ids index a table: one pass
+        bad, i, j, f, si, sj, ncontact = _contact_rows(
+            ids, top, np.asarray(c.id1, np.int64), np.asarray(c.id2, np.int64),
+            np.asarray(spec, np.int64), np.ascontiguousarray(c.force, dtype=np.float64))
+        if bad >= 0:
+            index_of(snap, c.id1[bad:bad + 1])
+            index_of(snap, c.id2[bad:bad + 1])  # one of the two raises
+        return i, j, f, si, sj, ncontact
     i, j = index_of(snap, c.id1), index_of(snap, c.id2)
     f = np.ascontiguousarray(c.force, dtype=np.float64)
     si, sj = spec[i], spec[j]
@@ -153,6 +164,41 @@ def _contact_arrays(snap: Snapshot, spec: np.ndarray) -> tuple[np.ndarray, ...]:
                 + np.bincount(j[sj >= 0], minlength=n)).astype(np.float64)
     return (i.astype(np.int64), j.astype(np.int64), f, si.astype(np.int64),
             sj.astype(np.int64), ncontact)
+
+
+@njit(cache=True, nogil=True)
+def _contact_rows(ids: np.ndarray, top: int, id1: np.ndarray, id2: np.ndarray,
+                  spec: np.ndarray, force: np.ndarray) -> tuple:
+    """:func:`_contact_arrays` in one pass when the particle ids index a table (0 <= id <=
+    top): (first contact with an unknown id or -1, i, j, f, si, sj, contacts per particle)."""
+    lut = np.full(top + 1, -1, np.int64)
+    for p in range(ids.shape[0]):
+        lut[ids[p]] = p
+    m = id1.shape[0]
+    i = np.empty(m, np.int64)
+    j = np.empty(m, np.int64)
+    f = np.empty((m, 3))
+    si = np.empty(m, np.int64)
+    sj = np.empty(m, np.int64)
+    ncontact = np.zeros(ids.shape[0])
+    kept = 0
+    for k in range(m):
+        a, b = id1[k], id2[k]
+        if a < 0 or a > top or b < 0 or b > top or lut[a] < 0 or lut[b] < 0:
+            return k, i[:0], j[:0], f[:0], si[:0], sj[:0], ncontact
+        pa, pb = lut[a], lut[b]
+        sa, sb = spec[pa], spec[pb]
+        if sa < 0 and sb < 0:  # boundary-boundary contacts carry nothing
+            continue
+        i[kept], j[kept], si[kept], sj[kept] = pa, pb, sa, sb
+        for r in range(3):
+            f[kept, r] = force[k, r]
+        if sa >= 0:
+            ncontact[pa] += 1.0
+        if sb >= 0:
+            ncontact[pb] += 1.0
+        kept += 1
+    return -1, i[:kept], j[:kept], f[:kept], si[:kept], sj[:kept], ncontact
 
 
 def _coincident(snap: Snapshot, i: np.ndarray, j: np.ndarray, bad: int) -> None:
