@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 import pytest
-
 from cg_helpers import TWO_SPECIES, contacts, make_snapshot
+
 from granular_cg.cg import accumulate as acc
 from granular_cg.errors import InputError
 from granular_cg.io import lammps_dump as ld
