@@ -99,3 +99,17 @@ def test_marks_only_at_line_starts_whatever_capital_I_the_rows_hold():
     assert list(ld._marks_in(text, 0, len(text))) == [0, second]
     assert list(ld._marks_in(text, 1, len(text))) == [second]
     assert list(ld._marks_in(text, 0, second + 5)) == [0]  # a mark must end before stop
+
+
+@pytest.mark.parametrize("stattype", ["Z", "XYZ"])  # the moments' loop and the direct loops
+def test_coincident_particles_in_contact_are_an_input_error(stattype):
+    from granular_cg.cg.grid import Grid
+    from granular_cg.cg.kernels import Kernel
+
+    snap = make_snapshot([[1.0, 1.0, 2.0], [2.0, 1.0, 2.0], [2.0, 1.0, 2.0]],
+                         contacts=contacts([[1, 2], [2, 3]], np.ones((2, 3))))
+    grid = Grid.make(stattype, snap.box_lo, snap.box_hi, snap.periodic, n=40)
+    setup = acc.Setup(grid, Kernel.make("lucy", w=0.5), TWO_SPECIES)
+    assert (setup.stencil is not None) == (stattype == "Z")
+    with pytest.raises(InputError, match=r"particles 2 and 3 are in contact at the same"):
+        acc.snapshot_sums(snap, setup)

@@ -32,7 +32,6 @@ from typing import NamedTuple
 import numpy as np
 from numpy.polynomial import polynomial as npoly
 
-from granular_cg.cg.deposit import contact_geometry
 from granular_cg.cg.kernels import HEAVISIDE, HEAVISIDE1D, LUCY, LUCY1D, cdf1
 from granular_cg.jitstart import njit
 
@@ -153,22 +152,22 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
     ``contacts`` = (ii, jj, f, si, sj): particle indices, forces on i, species of i and j;
     ``line`` = (axis, lo, h, n, period); ``st`` = the fields of a :class:`Stencil`;
     ``offsets`` = slots of the contact stress, drag and traction. Returns -1, or the index
-    of the first contact whose particles coincide (nothing is added then).
+    of the first contact whose particles coincide (the sums are then incomplete: discard
+    them).
 
-    Each contact becomes up to three cdf1 end points (the branch integrals of Eq. 3.37,
-    +amount at one end and -amount at the other; the contact point of two species ends both
-    branches) and up to three psi1 points (flat branches, drag, traction), deposited by
-    :func:`_deposit` with no array passed to an inlined helper (each such pass costs numba
-    an atomic reference count).
+    Each contact's geometry (:func:`~granular_cg.cg.deposit.contact_geometry`, the same
+    operations) is computed where it is used, and the contact becomes up to three cdf1 end
+    points (the branch integrals of Eq. 3.37, +amount at one end and -amount at the other;
+    the contact point of two species ends both branches) and up to three psi1 points (flat
+    branches, drag, traction), deposited in place: the hot loops pass no array to an inlined
+    helper (numba counts a reference, an atomic operation, for each array an inlined call
+    binds; a call that is not inlined passes every array as seven arguments).
     """
     ii, jj, f, si, sj = contacts
     axis, lo, h, n, L = line
     kid, R, psi_lo, Spsi, psi_st, cdf_lo, Scdf, cdf_st, ksat, psi_sr, cdf_sr, cdf_so, hR = st
     per = L > 0.0
     S, ncomp = sums.shape[0], sums.shape[2]
-    xj, cpt, nrm, li, lj, bad = contact_geometry(x, radius, ii, jj, box, periodic)
-    if bad >= 0:
-        return bad
     span_psi = Spsi.shape[0] + psi_lo - 1  # last polynomial offset
     span_cdf = Scdf.shape[0] + cdf_lo - 1
     Mp = np.zeros((S, n if per else n + span_psi - psi_lo + 1, Spsi.shape[1], ncomp))
@@ -184,20 +183,38 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
     pa = np.zeros((3, 9))
     pm = np.zeros(3, np.int64)
     fn = np.empty(9)
+    nrm = np.empty(3)
     tiny = 1e-7 * h
     for k in range(ii.shape[0]):
         s_i, s_j = si[k], sj[k]
         if s_i < 0 and s_j < 0:
             continue
-        nz = nrm[k, axis]
-        zc = cpt[k, axis]
-        zi, zjk = x[ii[k], axis], xj[k, axis]
+        i_k, j_k = ii[k], jj[k]
+        d2 = 0.0
+        for a in range(3):  # minimum image from j to i
+            ra = x[i_k, a] - x[j_k, a]
+            if periodic[a]:
+                ra -= box[a] * np.round(ra / box[a])
+            nrm[a] = ra
+            d2 += ra * ra
+        d = math.sqrt(d2)
+        if d == 0.0:
+            return k
+        r_axis = nrm[axis]
+        for a in range(3):
+            nrm[a] /= d
+        delta = radius[i_k] + radius[j_k] - d  # overlap; branch lengths a - delta/2
+        l_i, l_j = radius[i_k] - 0.5 * delta, radius[j_k] - 0.5 * delta
+        nz = nrm[axis]
+        zi = x[i_k, axis]
+        zjk = zi - r_axis  # the image of j nearest to i
+        zc = zi - l_i * nz  # the contact point
         flat_i, flat_j = abs(zi - zc) <= tiny, abs(zjk - zc) <= tiny
         inv = 1.0 / nz if nz != 0.0 else 0.0
         steep = abs(inv) > 1.0 / _STEEP  # nearly normal to the axis: cell by cell
         for a in range(3):
             for b in range(3):
-                fn[3 * a + b] = f[k, a] * nrm[k, b]
+                fn[3 * a + b] = f[k, a] * nrm[b]
         nc = 0
         npt = 0
         if s_i >= 0 and s_j >= 0 and not (flat_i or flat_j or steep):
@@ -218,7 +235,7 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
                         pa[npt, r] = fn[r]
                     pm[npt] = 9
                     npt = _put5(pe, npt, s_b, -1, 0.5 * (top + bottom),
-                                li[k] if side == 0 else lj[k], off_cs)
+                                l_i if side == 0 else l_j, off_cs)
                 elif steep:
                     _pair_direct(s_b, top, bottom, fn, inv, grid, kid, R, sums, off_cs)
                 else:
