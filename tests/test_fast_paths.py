@@ -113,3 +113,14 @@ def test_coincident_particles_in_contact_are_an_input_error(stattype):
     assert (setup.stencil is not None) == (stattype == "Z")
     with pytest.raises(InputError, match=r"particles 2 and 3 are in contact at the same"):
         acc.snapshot_sums(snap, setup)
+
+
+def test_a_reused_block_buffer_reads_what_a_fresh_one_reads(tmp_path):
+    path = tmp_path / "dump.txt"
+    path.write_bytes(b"long snapshot " * 50 + b"\n" + b"short\n" + b"a middle one\n" * 3)
+    sizes = [(0, 701), (701, 707), (707, 746), (0, 746)]
+    fresh, reused = ld.BlockReader(), ld.BlockReader(reuse=True)
+    for a, b in sizes:
+        want = bytes(fresh.read(str(path), a, b))
+        got = reused.read(str(path), a, b)
+        assert bytes(got) == want and got[-1] == 0 and len(got) == b - a + 1

@@ -219,12 +219,29 @@ def _scan_gzip(path: str) -> list[RawRef]:
 
 
 class BlockReader:
-    """Reads snapshot byte ranges, keeping the last file open (sequential gzip is cheap)."""
+    """Reads snapshot byte ranges, keeping the last file open (sequential gzip is cheap).
 
-    def __init__(self) -> None:
+    With ``reuse=True`` every read returns the same buffer, resized: a block is then valid
+    until the next read (a reader that parses each block before reading the next saves a
+    zero-filled allocation of the snapshot's size, and its page faults, per read).
+    """
+
+    def __init__(self, reuse: bool = False) -> None:
         self._path: str | None = None
         self._f: BinaryIO | None = None
         self._gz = False
+        self._reuse = reuse
+        self._buf = bytearray()
+
+    def _buffer(self, size: int) -> bytearray:
+        if not self._reuse:
+            return bytearray(size)
+        buf = self._buf
+        if len(buf) > size:
+            del buf[size:]
+        elif len(buf) < size:
+            buf.extend(bytes(size - len(buf)))
+        return buf
 
     def read(self, path: str, offset: int, end: int) -> bytearray:
         """Bytes ``[offset, end)`` followed by one NUL (the sentinel :func:`parse_table`
@@ -237,7 +254,8 @@ class BlockReader:
         elif self._gz and self._f.tell() > offset:  # backwards in a gzip stream: restart
             self._f.close()
             self._f = open_binary(path)
-        data = bytearray(end - offset + 1)
+        data = self._buffer(end - offset + 1)
+        data[-1] = 0
         with gzip_errors(path):
             self._f.seek(offset)
             got = self._f.readinto(memoryview(data)[:-1])
@@ -253,10 +271,10 @@ class BlockReader:
         self._path = None
 
     def __getstate__(self) -> dict:
-        return {}
+        return {"reuse": self._reuse}
 
     def __setstate__(self, state: dict) -> None:
-        self.__init__()
+        self.__init__(state.get("reuse", False))
 
 
 @dataclass

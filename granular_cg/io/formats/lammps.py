@@ -11,6 +11,7 @@ from __future__ import annotations
 import gzip
 import math
 import os
+import threading
 import warnings
 import zlib
 from dataclasses import replace
@@ -63,10 +64,24 @@ class LammpsDumpSource(SnapshotSource):
         self._boundary_set: np.ndarray | None = None
         self._diameter = mf.per_type_property(self.manifest, "diameter")
         self._density = mf.per_type_property(self.manifest, "density")
-        self._particles = BlockReader()
-        self._contacts = BlockReader()
+        self._particles = BlockReader(reuse=True)  # each block is parsed before the next
+        self._contacts = BlockReader(reuse=True)
+        self._reading = threading.Lock()
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_reading"]  # a lock does not pickle: each process has its own
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._reading = threading.Lock()
 
     def read(self, ref: SnapshotRef) -> Snapshot:
+        with self._reading:  # one read at a time: the block buffers are reused
+            return self._read(ref)
+
+    def _read(self, ref: SnapshotRef) -> Snapshot:
         block = self._particles.read(ref.path, ref.offset, ref.end)
         header = parse_header(block, path=ref.path, index=ref.index)
         snap, walls = self._snapshot(block, header, ref)
