@@ -1,22 +1,33 @@
-"""A lighter start for the compiled kernels: numba's BLAS probe without scipy.linalg.
+"""The compiled kernels: numba functions compiled on first use, or built ahead of time.
 
-The first call of any compiled kernel sets up numba's CPU target, and that imports
-``numba.np.arraymath``, whose module body asks whether BLAS is available by importing
-``scipy.linalg.cython_blas``. Importing that Cython module the usual way runs
-``scipy.linalg``'s package ``__init__`` first (its array-API shims, ``numpy.f2py``): 0.15 to
-0.2 s of a ``granflow coarse-grain`` start of about 1 s, for a package granflow's kernels never
-call. :func:`preload_blas_probe` loads the extension module ``scipy.linalg.cython_blas`` from its
-file on its own and registers it under its full name, so that numba's probe (and numba's own
-BLAS bindings, should a kernel use ``np.dot``) find it in ``sys.modules``. A later
-``import scipy.linalg`` runs the package normally and finds the same module object.
+Every kernel of granflow is declared with :func:`njit` (numba's options, unchanged). The
+decorator returns a :class:`CompiledFunction`, which imports numba only when a kernel is
+first called: a ``granflow`` command whose kernels were built ahead of time
+(:mod:`granular_cg.aot`: an extension module compiled by ``numba.pycc``) calls that build and
+never imports numba, whose import and CPU-target set-up take about 0.35 s of a 0.85 s start.
+Any other call (an argument of another type, a kernel not built ahead, no build) goes to
+numba's dispatcher, compiled or loaded from numba's cache as before. A compiled caller sees
+the dispatcher itself (numba's ``typeof`` of a CompiledFunction is its dispatcher's type), so
+kernels call kernels, inlined or not, exactly as numba functions do.
+
+numba's CPU-target set-up asks whether BLAS is available by importing
+``scipy.linalg.cython_blas``; imported the usual way, that runs ``scipy.linalg``'s package
+``__init__`` (its array-API shims, ``numpy.f2py``: 0.15 to 0.2 s) for a package no kernel
+calls. :func:`preload_blas_probe`, run before numba is imported, loads that extension module
+from its file on its own and registers it under its full name, where numba's probe (and its
+BLAS bindings, should a kernel use ``np.dot``) find it; a later ``import scipy.linalg`` runs
+the package normally and finds the same module object.
 """
 
 from __future__ import annotations
 
+import importlib
 import importlib.machinery
 import importlib.util
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 BLAS_MODULE = "scipy.linalg.cython_blas"
 
@@ -59,10 +70,89 @@ def preload_blas_probe() -> bool:
     return True
 
 
-preload_blas_probe()
+_numba_module: Any = None
 
-import numba  # noqa: E402  (after the probe's module is registered)
 
-njit = numba.njit
+def _numba() -> Any:
+    """numba, imported once (after the BLAS probe's module), with CompiledFunction typed."""
+    global _numba_module
+    if _numba_module is None:
+        preload_blas_probe()
+        import numba
+        from numba.extending import typeof_impl
 
-__all__ = ["numba", "njit", "preload_blas_probe"]
+        @typeof_impl.register(CompiledFunction)
+        def _typeof(value: CompiledFunction, context: Any) -> Any:
+            return numba.typeof(value.dispatcher(), context)
+
+        _numba_module = numba
+    return _numba_module
+
+
+class CompiledFunction:
+    """A kernel: its ahead-of-time build when one is loaded and takes the arguments, else
+    numba's dispatcher (created, and compiled or loaded from cache, on first use)."""
+
+    def __init__(self, py_func: Callable, options: dict[str, Any]) -> None:
+        self.py_func = py_func
+        self.options = options
+        self.__name__ = py_func.__name__
+        self.__qualname__ = py_func.__qualname__
+        self.__module__ = py_func.__module__
+        self.__doc__ = py_func.__doc__
+        self.__wrapped__ = py_func
+        self._dispatcher: Any = None
+        self._ahead: Any = None  # (function, accepts) of the build; False: none
+
+    @property
+    def qualified_name(self) -> str:
+        return f"{self.__module__}.{self.__name__}"
+
+    def dispatcher(self) -> Any:
+        """numba's dispatcher of this kernel (numba is imported here)."""
+        if self._dispatcher is None:
+            self._dispatcher = _numba().njit(**self.options)(self.py_func)
+        return self._dispatcher
+
+    def __call__(self, *args: Any) -> Any:
+        ahead = self._ahead
+        if ahead is None:
+            from granular_cg import aot
+
+            ahead = self._ahead = aot.lookup(self.qualified_name) or False
+        if ahead and ahead[1](args):
+            return ahead[0](*args)
+        return self.dispatcher()(*args)
+
+    def __getattr__(self, name: str) -> Any:
+        """Anything else (signatures, overloads, inspect_llvm, ...) is the dispatcher's."""
+        if name.startswith("__") or name in ("_dispatcher", "_ahead", "py_func", "options"):
+            raise AttributeError(name)
+        return getattr(self.dispatcher(), name)
+
+    def __reduce__(self) -> tuple:
+        return (_kernel, (self.__module__, self.__name__))
+
+    def __repr__(self) -> str:
+        return f"<compiled kernel {self.qualified_name}>"
+
+
+def _kernel(module: str, name: str) -> CompiledFunction:
+    return getattr(importlib.import_module(module), name)
+
+
+def njit(*args: Any, **options: Any) -> Any:
+    """numba's ``njit``, as a :class:`CompiledFunction` (``@njit`` or ``@njit(...)``)."""
+    if args and callable(args[0]) and not options:
+        return CompiledFunction(args[0], {})
+    return lambda func: CompiledFunction(func, options)
+
+
+def __getattr__(name: str) -> Any:
+    """``numba`` itself, imported on first use (for what is not a kernel: gufuncs)."""
+    if name == "numba":
+        return _numba()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["CompiledFunction", "njit", "preload_blas_probe"]

@@ -17,6 +17,8 @@ from granular_cg.io import lammps_dump as ld
 PROBE = """
 import sys
 import granular_cg.jitstart as js
+assert "numba" not in sys.modules, "numba imported with the kernels' declarations"
+js.numba  # imports numba, the BLAS probe's module first
 assert "scipy.linalg" not in sys.modules, "scipy.linalg imported"
 blas = sys.modules["scipy.linalg.cython_blas"]
 import numpy as np

@@ -131,6 +131,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     body_force_density, drag, boundary_traction, granular_temperature, pressure,
     coordination_number. Stress is compression-positive.
     """
+    from granular_cg import aot
     from granular_cg.cg.api import config
     from granular_cg.cg.engine import coarse_grain_to_netcdf as run
     from granular_cg.cg.engine import environment_jobs
@@ -155,6 +156,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
                          format=fmt, **_reader_options(fmt, files, reader_opts))
+    aot.ensure(None if quiet else lambda line: click.echo(line, err=True))  # once per machine
     dim, dim_source = detect_dimension(dimension, getattr(source, "manifest", None),
                                        list(getattr(source, "inputs", files)))
     try:

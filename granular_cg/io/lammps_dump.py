@@ -38,7 +38,7 @@ from typing import BinaryIO
 import numpy as np
 
 from granular_cg.errors import InputError
-from granular_cg.jitstart import numba
+from granular_cg.jitstart import njit
 
 MARK = b"ITEM: TIMESTEP"
 TIME_ITEM = b"ITEM: TIME\n"
@@ -376,7 +376,7 @@ _OK, _TRUNCATED, _NCOLS, _BADNUM, _NONFINITE, _FALLBACK = 0, 1, 2, 3, 4, 5
 _POW10 = np.array([10.0 ** k for k in range(23)])
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  # noqa: C901
     """Parse ``nrows`` rows of ``ncols`` whitespace-separated numbers from ``buf[start:]``.
 

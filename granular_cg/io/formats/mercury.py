@@ -40,7 +40,7 @@ from granular_cg.io.formats import DumpFormat, OpenRequest, ReaderOption, parse_
 from granular_cg.io.lammps_dump import BlockReader, Header, is_gzip, parse_table
 from granular_cg.io.snapshot import Contacts, Snapshot, TypeMap
 from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths, natural_key
-from granular_cg.jitstart import numba
+from granular_cg.jitstart import njit
 
 DATA_COLUMNS = ["x", "y", "z", "vx", "vy", "vz", "radius", "q1", "q2", "q3",
                 "omx", "omy", "omz", "xi"]
@@ -119,7 +119,7 @@ def read_restart(path: str | os.PathLike) -> RestartInfo:
     return info
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _skip_lines(buf, start, nlines):
     """Position after ``nlines`` newlines from ``start`` (-1 - lines found if EOF first)."""
     p = start

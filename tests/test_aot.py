@@ -1,0 +1,121 @@
+"""The ahead-of-time build of the hot kernels: built, used without numba, equal to numba's
+results, refused for arguments of other types, and left alone after a failed build."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granular_cg import aot
+from granular_cg.io import lammps_dump as ld
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from synthetic import write_synthetic_run  # noqa: E402
+
+RUN = """
+import sys, json
+from granular_cg.cli.main import cli
+try:
+    cli.main(sys.argv[1:], standalone_mode=False)
+except SystemExit:
+    pass
+print(json.dumps({"numba": "numba" in sys.modules}))
+"""
+
+
+def _coarse_grain(run: Path, out: Path, env: dict[str, str]) -> bool:
+    """Coarse-grain ``run`` in a fresh process; True when that process imported numba."""
+    files = sorted(str(p) for p in run.glob("dump.*"))
+    args = ["coarse-grain", *files, "-o", str(out), "-q", "--stattype", "Z", "--n", "50"]
+    done = subprocess.run([sys.executable, "-c", RUN, *args], env=env, capture_output=True,
+                          text=True, check=True)
+    return '"numba": true' in done.stdout.splitlines()[-1]
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("cache")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "GRANFLOW_AOT": "1"}
+    subprocess.run([sys.executable, "-m", "granular_cg.aot"], env=env, check=True,
+                   capture_output=True)
+    return cache, env
+
+
+def test_a_built_engine_runs_without_numba_and_matches_it(built, tmp_path):
+    import xarray as xr
+
+    cache, env = built
+    assert list(cache.glob("aot/*/granflow_kernels*"))
+    run = write_synthetic_run(tmp_path / "run", n_particles=400, n_snapshots=3)
+    assert not _coarse_grain(run, tmp_path / "aot.nc", env), "numba imported with a build"
+    assert _coarse_grain(run, tmp_path / "jit.nc", {**env, "GRANFLOW_AOT": "0"})
+    with xr.open_dataset(tmp_path / "aot.nc") as a, xr.open_dataset(tmp_path / "jit.nc") as b:
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
+def test_the_argument_test_takes_only_the_declared_types():
+    ok = aot.accepts("granular_cg.io.lammps_dump._parse_rows")
+    buf = np.zeros(8, np.uint8)
+    i1 = np.zeros(3, np.int64)
+    out = np.zeros((2, 3))
+    good = (buf, 0, 1, 3, i1, out, i1, i1, i1)
+    assert ok(good)
+    assert ok((buf, np.int64(0), 1, 3, i1, out, i1, i1, i1))  # numpy integers are integers
+    for k, bad in ((0, buf.astype(np.int8)), (1, 0.5), (1, True), (5, out.T),
+                   (5, out.astype(np.float32)), (4, i1.astype(np.int32)), (0, buf[::2]),
+                   (5, out[None])):
+        assert not ok(good[:k] + (bad,) + good[k + 1:]), (k, bad)
+    readonly = buf.copy()
+    readonly.flags.writeable = False
+    assert not ok((readonly, *good[1:]))
+    assert not ok(good[:-1])
+    ls = aot.accepts("granular_cg.cg.moments.line_sums")
+    assert not ls((None,) * 11)
+
+
+def test_numba_takes_the_calls_the_build_does_not():
+    """A read-only buffer (np.frombuffer of bytes) is not the build's type: numba parses it."""
+    block = b"1 2.5\n3 4\n\0"
+    out = np.empty((2, 2))
+    fb = np.empty(4, np.int64)
+    status = ld._parse_rows(np.frombuffer(block, np.uint8), 0, 2, 2,
+                            np.array([0, 1], np.int64), out, fb, fb.copy(), fb.copy())
+    assert status[0] == 0
+    np.testing.assert_array_equal(out, [[1, 2.5], [3, 4]])
+
+
+def test_a_failed_build_is_noted_and_not_retried(tmp_path, monkeypatch):
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("GRANFLOW_AOT", "1")
+    calls = []
+
+    def failing(*args, **kwargs):
+        calls.append(args)
+        return subprocess.CompletedProcess(args, 1, "", "error: no C compiler found\n")
+
+    monkeypatch.setattr(aot.subprocess, "run", failing)
+    lines: list[str] = []
+    assert aot.ensure(lines.append) is False
+    assert "no C compiler" in (aot.build_dir() / aot.FAILED).read_text()
+    assert len(lines) == 2 and "numba compiles the kernels" in lines[1]
+    assert aot.ensure(lines.append) is False and len(calls) == 1  # not retried
+    monkeypatch.setenv("GRANFLOW_AOT", "0")
+    assert aot.ensure() is False and aot.lookup("granular_cg.cg.moments.line_sums") is None
+
+
+def test_the_key_changes_with_a_kernel_source(tmp_path, monkeypatch):
+    before = aot.key()
+    real = Path.read_bytes
+
+    def edited(self):
+        data = real(self)
+        return data + b"# edited\n" if self.name == "moments.py" else data
+
+    monkeypatch.setattr(Path, "read_bytes", edited)
+    assert aot.key() != before
