@@ -20,6 +20,7 @@ dispatchers then do everything, as they always could.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import importlib.machinery
@@ -30,7 +31,7 @@ import re
 import subprocess
 import sys
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -200,7 +201,7 @@ def build(folder: Path | None = None) -> Path:
     jitstart._numba()  # CompiledFunction typed for numba
     folder = build_dir() if folder is None else folder
     folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
+    with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp, _releasing_gil():
         cc = CC(MODULE)
         cc.output_dir = tmp
         cc.target_cpu = "host"
@@ -208,6 +209,8 @@ def build(folder: Path | None = None) -> Path:
         for name in EXPORTS:
             module, func = name.rsplit(".", 1)
             kernel = getattr(importlib.import_module(module), func)
+            if not kernel.options.get("nogil"):
+                raise ValueError(f"{name} is not nogil=True: its build would release the GIL")
             cc.export(func, signature(name))(kernel.py_func)
         cc.compile()
         made = _module_file(Path(tmp))
@@ -216,6 +219,27 @@ def build(folder: Path | None = None) -> Path:
         target = folder / made.name
         os.replace(made, target)
     return target
+
+
+@contextlib.contextmanager
+def _releasing_gil() -> Iterator[None]:
+    """pycc compiles its exports with default flags, whose Python wrappers hold the GIL; the
+    exported kernels are ``nogil=True`` (the engine's pipeline runs them on threads), so
+    their wrappers are built to release it, as numba's dispatchers do."""
+    import numba.pycc.compiler as pycc_compiler
+
+    base = pycc_compiler.Flags
+
+    class Flags(base):  # type: ignore[misc, valid-type]
+        def __init__(self, *args: Any, **kwargs: Any) -> None:
+            super().__init__(*args, **kwargs)
+            self.release_gil = True
+
+    pycc_compiler.Flags = Flags
+    try:
+        yield
+    finally:
+        pycc_compiler.Flags = base
 
 
 FAILED = "build-failed.txt"

@@ -119,3 +119,36 @@ def test_the_key_changes_with_a_kernel_source(tmp_path, monkeypatch):
 
     monkeypatch.setattr(Path, "read_bytes", edited)
     assert aot.key() != before
+
+
+GIL = """
+import threading, time
+import numpy as np
+from granular_cg import aot
+parse, accepts = aot.lookup("granular_cg.io.lammps_dump._parse_rows")
+n = 1_500_000
+buf = np.frombuffer(bytearray(b"1.5 2.25 3.125 4.0625\\n" * n + b"\\0"), np.uint8)
+out = np.empty((n, 4))
+fb = [np.empty(16, np.int64) for _ in range(3)]
+args = (buf, 0, n, 4, np.arange(4, dtype=np.int64), out, *fb)
+assert accepts(args)
+parse(*args)
+t0 = time.perf_counter(); parse(*args); alone = time.perf_counter() - t0
+worker = threading.Thread(target=parse, args=args)
+stamps = [time.perf_counter()]
+worker.start()
+while worker.is_alive():
+    stamps.append(time.perf_counter())
+print(alone, max(np.diff(stamps)))
+"""
+
+
+def test_a_built_kernel_releases_the_gil(built):
+    """The pipeline's threads parse and sum at once: a built kernel running on one thread
+    must leave the interpreter to the others (the main thread keeps looping meanwhile)."""
+    _, env = built
+    done = subprocess.run([sys.executable, "-c", GIL], env=env, capture_output=True,
+                          text=True, check=True)
+    alone, gap = map(float, done.stdout.split())
+    assert alone > 0.02
+    assert gap < 0.25 * alone, f"the main thread stalled {gap:.3f} s of a {alone:.3f} s call"
