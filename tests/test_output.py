@@ -267,3 +267,28 @@ def test_frame_streams_are_raw_unless_compress_is_given(tmp_path):
         assert packed["density"].filters()["zlib"] and packed["density"].filters()["shuffle"]
         for name in ("density", "stress", "velocity"):
             np.testing.assert_array_equal(raw[name][:], packed[name][:])
+
+
+@pytest.mark.parametrize("order", ["sequential", "gaps"])
+def test_frames_held_in_batches_land_where_they_belong(tmp_path, monkeypatch, order):
+    """FrameWriter stores consecutive frames together (BATCH_FRAMES, BATCH_BYTES); every
+    frame still lands at its own index, across batch ends and gaps in k."""
+    from granular_cg.cg.frame import Frame, Var
+    from granular_cg.io import output
+
+    monkeypatch.setattr(output, "BATCH_FRAMES", 4)
+    n = 11
+    ks = list(range(n)) if order == "sequential" else [0, 1, 2, 5, 6, 3, 4, 7, 8, 9, 10]
+
+    def frame(k: int) -> Frame:
+        z = np.arange(5.0)
+        return Frame({"density": Var(("time", "z"), (z + 10 * k)[None])},
+                     {"z": Var(("z",), z), "time": Var(("time",), np.array([float(k)]))})
+
+    with output.FrameWriter(tmp_path / "f.nc") as w:
+        w.start(frame(0), n)
+        for k in ks:
+            w.write(k, frame(k))
+    with netCDF4.Dataset(tmp_path / "f.nc") as nc:
+        want = np.arange(5.0)[None] + 10 * np.arange(n)[:, None]
+        np.testing.assert_array_equal(nc["density"][:], want)

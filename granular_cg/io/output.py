@@ -244,6 +244,11 @@ def write_text(path: str | os.PathLike, text: str) -> None:
         tmp.write_text(text)
 
 
+#: frames a FrameWriter holds before storing them together, and the bytes it holds at most
+BATCH_FRAMES = 16
+BATCH_BYTES = 32 << 20
+
+
 class FrameWriter:
     """Write a time series of frames to NetCDF one frame at a time (memory bounded).
 
@@ -259,6 +264,9 @@ class FrameWriter:
         self.nc = None
         self.dims: dict[str, int] = {}
         self.variables: list[str] = []
+        self._pending: list[dict[str, np.ndarray]] = []
+        self._pending_bytes = 0
+        self._first = 0
 
     def __enter__(self) -> FrameWriter:
         self._guard = writing(self.path)
@@ -270,6 +278,11 @@ class FrameWriter:
     def __exit__(self, *exc: Any) -> bool | None:
         error = exc[1]
         if self.nc is not None:
+            try:
+                if error is None:
+                    self.flush()
+            except (OSError, RuntimeError) as err:
+                error = err
             nc, self.nc = self.nc, None
             try:
                 nc.close()  # the data reach the disk here: a full disk fails here
@@ -341,7 +354,28 @@ class FrameWriter:
         out.setncatts(variable_attrs(name, var.attrs, is_dim))
 
     def write(self, k: int, frame: Frame) -> None:
-        """Store frame ``k`` (a frame with time of length one)."""
-        for name, var in frame.variables.items():
-            if "time" in var.dims:
-                self.nc[name][k] = np.asarray(var.values)[0]
+        """Store frame ``k`` (a frame with time of length one).
+
+        Consecutive frames are held (at most :data:`BATCH_FRAMES` of them, and no more than
+        :data:`BATCH_BYTES`) and stored in one call per variable: netCDF4's per-call work
+        (about 0.15 ms a variable) is then paid once per batch, not per frame.
+        """
+        if self._pending and k != self._first + len(self._pending):
+            self.flush()
+        if not self._pending:
+            self._first = k
+        values = {name: np.asarray(var.values)[0] for name, var in frame.variables.items()
+                  if "time" in var.dims}
+        self._pending.append(values)
+        self._pending_bytes += sum(v.nbytes for v in values.values())
+        if len(self._pending) >= BATCH_FRAMES or self._pending_bytes >= BATCH_BYTES:
+            self.flush()
+
+    def flush(self) -> None:
+        """Store the frames held by :meth:`write`."""
+        if not self._pending:
+            return
+        k0, k1 = self._first, self._first + len(self._pending)
+        for name in self._pending[0]:
+            self.nc[name][k0:k1] = np.stack([v[name] for v in self._pending])
+        self._pending, self._pending_bytes = [], 0
