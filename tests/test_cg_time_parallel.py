@@ -278,3 +278,57 @@ def test_read_ahead_gives_the_same_frames(tmp_path, monkeypatch):
     res = CliRunner().invoke(cli, ["coarse-grain", str(run[0].parent / "dump.*"), *CG, "-o",
                                    str(tmp_path / "bad.nc")])
     assert res.exit_code == 2 and run[3].name in res.output
+
+
+@pytest.mark.parametrize("threads", ["1", "0"])
+def test_a_source_without_forks_reads_ahead_on_one_thread(monkeypatch, threads):
+    """A source that cannot be read from two threads (no fork) is read ahead on one: the
+    frames equal the serial engine's."""
+    rng = np.random.default_rng(11)
+    src = ListSource([random_snapshot(rng, time=float(t), timestep=t) for t in range(6)])
+    assert not hasattr(src, "fork")
+    cg = CoarseGrain(Kernel.make("lucy", w=0.5), "Z", n=12)
+    monkeypatch.setenv("GRANFLOW_READ_AHEAD", threads)
+    got = coarse_grain(src, cg)
+    monkeypatch.setenv("GRANFLOW_READ_AHEAD", "0")
+    want = coarse_grain(src, cg)
+    for name in want.data_vars:
+        np.testing.assert_array_equal(got[name].values, want[name].values)
+
+
+def _moving_run(directory, n):
+    """Four particles; particle 1 at rest in the first snapshot only, particle 2 after it."""
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for k in range(n):
+        v1, v2 = ("0 0 0", "0.5 0 0") if k == 0 else ("0.5 0 0", "0 0 0")
+        rows = (f"1 1 0.5 1 1 1 1 {v1}\n2 1 0.5 1 2 1 2 {v2}\n3 1 0.5 1 3 2 3 0.2 0 0\n"
+                "4 1 0.5 1 1 2 4 0.1 0 0\n")
+        path = directory / f"dump.{10 * k}"
+        path.write_text(f"ITEM: TIMESTEP\n{10 * k}\nITEM: NUMBER OF ATOMS\n4\n"
+                        "ITEM: BOX BOUNDS pp pp fm\n0 4\n0 3\n0 5\n"
+                        f"ITEM: ATOMS id type radius mass x y z vx vy vz\n{rows}")
+        paths.append(str(path))
+    return paths
+
+
+def test_forked_readers_keep_the_first_snapshots_static_boundary(tmp_path, monkeypatch):
+    """Worker threads read with forks of the source; the boundary found at rest in the
+    first snapshot ('static') is the one every fork uses."""
+    from granular_cg.io.stream import open_source
+
+    files = _moving_run(tmp_path / "run", 6)
+    opts = {"dt": 0.001, "boundary_ids": "static", "species_types": "1",
+            "boundary_types": "none", "contacts": None}
+    src = open_source(files, **opts)
+    fork = src.fork()
+    assert fork is not src and fork._particles is not src._particles
+    cg = CoarseGrain(Kernel.make("lucy", w=0.5), "Z", n=12)
+    outs = {}
+    for flag in ("1", "0"):
+        monkeypatch.setenv("GRANFLOW_READ_AHEAD", flag)
+        outs[flag] = coarse_grain(open_source(files, **opts), cg)
+    mass = outs["0"].density.sel(species="bulk").integrate("z").values
+    np.testing.assert_allclose(mass * 12, 3.0, rtol=0.01)  # one of four is boundary
+    for name in outs["0"].data_vars:
+        np.testing.assert_array_equal(outs["1"][name].values, outs["0"][name].values)

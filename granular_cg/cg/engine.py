@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import threading
 import warnings
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -381,15 +382,16 @@ def _iter_rows(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = N
     size = 1 if serial else max(1, chunk)
     bounds = [(s, min(s + size, n)) for s in range(0, n, size)]
     pipelined = serial and read_ahead_enabled()
-    if pipelined:
+    forks = pipelined and _forkable(source)
+    if pipelined and not forks:
         source = ReadAhead(source, p.refs, skip_first=p.first_snapshot is not None,
                            setup=p.setups[0])
     tasks = ((p.setups, source, p.refs[a:b], p.weights[:, a:b], p.first_snapshot if a == 0
               else None) for a, b in bounds)
     pending: dict[int, np.ndarray] = {}
     try:
-        yield from _emit(p, bounds, _map(tasks, jobs, mapper, pipelined), pending,
-                         progress)
+        parts = _threaded(tasks, source) if forks else _map(tasks, jobs, mapper, pipelined)
+        yield from _emit(p, bounds, parts, pending, progress)
     finally:
         if isinstance(source, ReadAhead):
             source.close()
@@ -429,6 +431,43 @@ def _map(tasks: Iterator[tuple], jobs: int, mapper: Mapper | None,
         return
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         yield from pool.map(run_chunk, *zip(*tasks, strict=True))
+
+
+def _forkable(source: Any) -> bool:
+    """True when ``source`` gives independent readers (``fork()``) for two threads."""
+    fork = getattr(source, "fork", None)
+    return callable(fork) and fork() is not None
+
+
+#: snapshots read and summed at once by the serial engine's worker threads
+WORKERS = 2
+
+
+def _threaded(tasks: Iterator[tuple], source: Any) -> Iterator[Partial]:
+    """The serial engine on :data:`WORKERS` threads, each reading, preparing and summing
+    whole snapshots with its own reader (``source.fork()``), while the caller derives and
+    writes the frames: a snapshot's arrays stay in the cache of the core that parsed them
+    (handing them from a parsing thread to a summing one cost the sums a third more time).
+    Results come back in order, so the frames are the serial engine's, bit for bit."""
+    local = threading.local()
+
+    def run(setups: Any, _: Any, refs: Any, weights: Any, first: Any) -> Partial:
+        reader = getattr(local, "source", None)
+        if reader is None:
+            reader = local.source = source.fork()
+        return run_chunk(setups, reader, refs, weights, first)
+
+    pool = ThreadPoolExecutor(max_workers=WORKERS, thread_name_prefix="granflow-worker")
+    ahead: deque = deque()
+    try:
+        for t in tasks:
+            ahead.append(pool.submit(run, *t))
+            if len(ahead) > WORKERS:
+                yield ahead.popleft().result()
+        while ahead:
+            yield ahead.popleft().result()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _pipelined(tasks: Iterator[tuple]) -> Iterator[Partial]:

@@ -114,6 +114,11 @@ class SnapshotSource:
         self.inputs = list(inputs)
         self.contact_inputs = list(contact_inputs)
 
+    def fork(self) -> SnapshotSource | None:
+        """A reader of the same snapshots that another thread may use while this one reads;
+        None (the default) when the format's readers cannot be read from two threads."""
+        return None
+
     def with_type_map(self, type_map: TypeMap | None) -> SnapshotSource:
         """The same source with another type map (a shallow copy)."""
         other = copy.copy(self)

@@ -8,6 +8,7 @@ built by a byte search; a compiled row parser reads each snapshot (docs/formats.
 
 from __future__ import annotations
 
+import copy
 import gzip
 import math
 import os
@@ -73,9 +74,15 @@ class LammpsDumpSource(SnapshotSource):
         del state["_reading"]  # a lock does not pickle: each process has its own
         return state
 
-    def __setstate__(self, state: dict) -> None:
+    def __setstate__(self, state: dict) -> None:  # copies and unpickled sources: own readers
         self.__dict__.update(state)
+        self._particles = BlockReader(reuse=True)
+        self._contacts = BlockReader(reuse=True)
         self._reading = threading.Lock()
+
+    def fork(self) -> LammpsDumpSource:
+        """An independent reader (its own files and buffers) for another thread."""
+        return copy.copy(self)
 
     def read(self, ref: SnapshotRef) -> Snapshot:
         with self._reading:  # one read at a time: the block buffers are reused
