@@ -59,6 +59,13 @@ def run_cli(run: Path, args: list[str], limit: int | None = None,
     return seconds, usage.ru_maxrss / 1024.0
 
 
+def _aot_build() -> Path | None:
+    """The ahead-of-time build the runs use (None: numba alone)."""
+    from granular_cg import aot
+
+    return aot._module_file(aot.build_dir()) if aot.enabled() else None
+
+
 def lucy_psi1(z: np.ndarray, R: float) -> np.ndarray:
     a = np.minimum(np.abs(z) / R, 1.0)
     return 105.0 / (8.0 * R) * (0.1 - a**2 / 2 + 1.5 * a**4 - 1.6 * a**5 + 0.5 * a**6)
@@ -164,8 +171,16 @@ def main() -> None:
     # run then measures the fixed start-up cost (imports, loading compiled kernels)
     startup = {}
     for name, args in configs.items():
-        run_cli(run, args, limit=1)
+        run_cli(run, args, limit=1)  # the first run also builds the kernels ahead of time
         startup[name] = min(run_cli(run, args, limit=1)[0] for _ in range(2))
+    numba_env = {"GRANFLOW_AOT": "0"}
+    run_cli(run, configs["Z"], limit=1, env=numba_env)
+    report["startup_numba_only"] = {"seconds": round(min(
+        run_cli(run, configs["Z"], limit=1, env=numba_env)[0] for _ in range(2)), 2)}
+    report["kernels"] = {"ahead_of_time_build": str(_aot_build() or "none")}
+    print(f"start-up (one snapshot, Z): {startup['Z']:.2f} s with the ahead-of-time build "
+          f"({report['kernels']['ahead_of_time_build']}), "
+          f"{report['startup_numba_only']['seconds']:.2f} s with numba alone (GRANFLOW_AOT=0)")
     for name, args in configs.items():
         for jobs in (1, 2):
             sec, peak = run_cli(run, [*args, "--jobs", str(jobs)])

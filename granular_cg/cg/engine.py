@@ -324,9 +324,10 @@ def iter_frames(p: Plan, source: Any, *, jobs: int = 1, mapper: Mapper | None = 
 
 
 def read_ahead_enabled() -> bool:
-    """Serial runs read the next snapshot on a second thread and sum the current one on a
-    third while the caller writes the frame before it (parsing and deposits release the
-    GIL); GRANFLOW_READ_AHEAD=0 turns both off."""
+    """Serial runs read and sum snapshots on worker threads while the caller writes the
+    frames (parsing and deposits release the GIL): two workers with their own readers
+    (:func:`_threaded`), or one reading ahead and one summing (:func:`_pipelined`) for a
+    source without forks. GRANFLOW_READ_AHEAD=0 turns them off."""
     return os.environ.get("GRANFLOW_READ_AHEAD", "1") != "0"
 
 
