@@ -198,7 +198,7 @@ def build(folder: Path | None = None) -> Path:
 
     from granular_cg import jitstart
 
-    jitstart._numba()  # CompiledFunction typed for numba
+    jitstart.numba_module()  # CompiledFunction typed for numba
     folder = build_dir() if folder is None else folder
     folder.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp, _releasing_gil():

@@ -73,7 +73,7 @@ def preload_blas_probe() -> bool:
 _numba_module: Any = None
 
 
-def _numba() -> Any:
+def numba_module() -> Any:
     """numba, imported once (after the BLAS probe's module), with CompiledFunction typed."""
     global _numba_module
     if _numba_module is None:
@@ -111,7 +111,7 @@ class CompiledFunction:
     def dispatcher(self) -> Any:
         """numba's dispatcher of this kernel (numba is imported here)."""
         if self._dispatcher is None:
-            self._dispatcher = _numba().njit(**self.options)(self.py_func)
+            self._dispatcher = numba_module().njit(**self.options)(self.py_func)
         return self._dispatcher
 
     def __call__(self, *args: Any) -> Any:
@@ -151,8 +151,8 @@ def njit(*args: Any, **options: Any) -> Any:
 def __getattr__(name: str) -> Any:
     """``numba`` itself, imported on first use (for what is not a kernel: gufuncs)."""
     if name == "numba":
-        return _numba()
+        return numba_module()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["CompiledFunction", "njit", "preload_blas_probe"]
+__all__ = ["CompiledFunction", "njit", "numba_module", "preload_blas_probe"]
