@@ -291,11 +291,15 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
             b = t_sat - wind * n if per else min(max(t_sat, 0), n)
             for r in range(9):
                 D[s, b, r] += w * fn[r]
-                C[s, r] -= w * fn[r] * (wind + 1)
             if sm >= 0:
                 for r in range(9):
                     D[sm, b, r] -= w * fn[r]
-                    C[sm, r] += w * fn[r] * (wind + 1)
+            if per:
+                for r in range(9):
+                    C[s, r] -= w * fn[r] * (wind + 1)
+                if sm >= 0:
+                    for r in range(9):
+                        C[sm, r] += w * fn[r] * (wind + 1)
         for e in range(npt):  # psi1 points of pa[e, :m] at slot off (the same, written out)
             s, sm, w, off, m = int(pe[e, 0]), int(pe[e, 1]), pe[e, 3], int(pe[e, 4]), pm[e]
             c, delta = _locate(pe[e, 2], lo, h)
