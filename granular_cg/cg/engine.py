@@ -462,8 +462,10 @@ def _threaded(tasks: Iterator[tuple], source: Any) -> Iterator[Partial]:
     ahead: deque = deque()
     try:
         for t in tasks:
+            # queued tasks hold no snapshot (a worker reads it when it starts one): a worker
+            # that finishes early finds the next task while the caller writes a frame
             ahead.append(pool.submit(run, *t))
-            if len(ahead) > WORKERS:
+            if len(ahead) > 2 * WORKERS:
                 yield ahead.popleft().result()
         while ahead:
             yield ahead.popleft().result()
