@@ -10,16 +10,10 @@ The data path, top to bottom:
 - :mod:`granular_cg.cli`: the ``granflow`` command line.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
 from granular_cg import jitcache
+from granular_cg._version import __version__
 
 jitcache.configure()  # compiled-kernel caches go to a user cache, never into the package
-
-try:
-    __version__ = version("granflow")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.1.0+unknown"
 
 #: the library's entry points, imported on first use (keeps ``import granular_cg`` light)
 _ENTRY_POINTS = {

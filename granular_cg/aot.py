@@ -112,29 +112,37 @@ def enabled() -> bool:
 
 
 def _cpu() -> str:
+    """The CPU's model and instruction-set features (a build for the host CPU runs only
+    there); not platform.processor(), which runs ``uname -p`` in a subprocess."""
     try:
         with open("/proc/cpuinfo", encoding="ascii", errors="replace") as fh:
-            flags = next((ln for ln in fh if ln.startswith(("flags", "Features"))), "")
+            lines = [ln for ln in fh.read(1 << 16).splitlines()
+                     if ln.startswith(("model name", "flags", "Features", "CPU part"))]
     except OSError:
-        flags = ""
-    return f"{platform.machine()} {platform.processor()} {flags}"
+        lines = []
+    return " ".join([platform.machine(), *dict.fromkeys(lines)])
 
 
 def key() -> str:
     """Everything the build depends on, hashed (a changed kernel source makes a new build)."""
-    import importlib.metadata
-
     h = hashlib.sha256()
-    try:
-        numba_version = importlib.metadata.version("numba")
-    except importlib.metadata.PackageNotFoundError:
-        numba_version = "none"
-    for part in (sys.version, np.__version__, numba_version, _cpu()):
+    for part in (sys.version, np.__version__, _cpu()):
         h.update(part.encode())
+    h.update(_numba_version_file())
     root = Path(__file__).parent
     for rel in SOURCES:
         h.update((root / rel).read_bytes())
     return h.hexdigest()[:20]
+
+
+def _numba_version_file() -> bytes:
+    """The bytes of numba's version module (found without importing numba or
+    importlib.metadata): a new numba makes a new build."""
+    spec = importlib.util.find_spec("numba")
+    if spec is None or spec.origin is None:
+        return b"no numba"
+    version = Path(spec.origin).parent / "_version.py"
+    return version.read_bytes() if version.is_file() else Path(spec.origin).read_bytes()
 
 
 def build_dir() -> Path:

@@ -89,3 +89,9 @@ def test_rendered_deck_and_manifest_cite_only_existing_documents(tmp_path):
         assert "SCIENCE" + ".md" not in text  # the digest kept outside the repository
         assert "docs/science.md" in text
         assert not _missing_docs(text, ROOT / name), name
+
+
+def test_the_package_version_is_the_projects():
+    import granular_cg
+
+    assert granular_cg.__version__ == PYPROJECT["version"]
