@@ -168,3 +168,29 @@ def test_fields_selects_the_written_fields():
     assert sorted(ds.data_vars) == ["density", "stress"]
     with pytest.raises(ValueError, match=r"unknown field\(s\) \['densty'\]"):
         config(fields=["densty"])
+
+
+def test_a_plugin_format_is_found_by_its_entry_point(tmp_path, monkeypatch):
+    """A distribution outside granflow registers a format under granflow.formats; the
+    registry finds it from the dist-info folders on sys.path, as importlib.metadata does."""
+    import importlib.metadata
+    import sys
+
+    (tmp_path / "myformat.py").write_text(
+        "from granular_cg.io.formats import DumpFormat\n"
+        "FMT = DumpFormat('my-format', 'a test format', lambda path: path.endswith('.my'),\n"
+        "                 lambda request, **options: None, priority=90)\n")
+    info = tmp_path / "my_format-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: my-format\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text("[console_scripts]\nmy = myformat:main\n\n"
+                                           "[granflow.formats]\nmy-format = myformat:FMT\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(formats, "_registry", None)
+    want = sorted((e.name, e.value) for e in
+                  importlib.metadata.entry_points(group=formats.ENTRY_POINT_GROUP))
+    assert sorted(formats.entry_points(formats.ENTRY_POINT_GROUP)) == want
+    assert want == [("my-format", "myformat:FMT")]
+    assert formats.get("my-format").summary == "a test format"
+    assert formats.detect(str(tmp_path / "x.my")).name == "my-format"
+    assert "importlib.metadata" in sys.modules  # (this test imported it, not the scan)

@@ -126,3 +126,18 @@ def test_a_reused_block_buffer_reads_what_a_fresh_one_reads(tmp_path):
         want = bytes(fresh.read(str(path), a, b))
         got = reused.read(str(path), a, b)
         assert bytes(got) == want and got[-1] == 0 and len(got) == b - a + 1
+
+
+def test_a_bar_that_is_not_drawn_needs_no_tqdm(monkeypatch):
+    from granular_cg import progress
+
+    with progress.progress_bar(10, quiet=True, unit="snap") as bar:
+        bar.update(3)
+        bar.n = 5
+        bar.set_postfix_str("x")
+        bar.refresh()
+    assert isinstance(bar, progress.SilentBar) and bar.n == 5
+    monkeypatch.setattr(progress.sys.stderr, "isatty", lambda: True, raising=False)
+    drawn = progress.progress_bar(10, unit="snap")
+    assert type(drawn).__name__ == "tqdm"
+    drawn.close()

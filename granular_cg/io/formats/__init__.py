@@ -16,10 +16,13 @@ so that its error names what was expected.
 from __future__ import annotations
 
 import importlib
-import importlib.metadata
+import os
 import pkgutil
+import re
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from granular_cg.errors import InputError
@@ -84,16 +87,69 @@ def _discover() -> dict[str, DumpFormat]:
         fmt = getattr(module, "FORMAT", None)
         if isinstance(fmt, DumpFormat):
             found.append(fmt)
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        fmt = ep.load()
+    for name, target in entry_points(ENTRY_POINT_GROUP):
+        module, _, attr = target.partition(":")
+        fmt = importlib.import_module(module.strip())
+        for part in attr.strip().split(".") if attr.strip() else []:
+            fmt = getattr(fmt, part)
         if not isinstance(fmt, DumpFormat):
-            raise TypeError(f"entry point {ep.name!r} of {ENTRY_POINT_GROUP} is not a DumpFormat")
+            raise TypeError(f"entry point {name!r} of {ENTRY_POINT_GROUP} is not a DumpFormat")
         found.append(fmt)
     out: dict[str, DumpFormat] = {}
     for fmt in sorted(found, key=lambda f: (f.priority, f.name)):
         if fmt.name in out or fmt.name == "auto":
             raise ValueError(f"two input formats are named {fmt.name!r}")
         out[fmt.name] = fmt
+    return out
+
+
+def entry_points(group: str) -> list[tuple[str, str]]:
+    """(name, 'module:attr') of the installed distributions' entry points in ``group``.
+
+    Read from the ``entry_points.txt`` of the ``*.dist-info``/``*.egg-info`` folders on
+    ``sys.path`` (the first distribution of a name wins, as in importlib.metadata), without
+    importing importlib.metadata, which costs about 50 ms of a command's start. A path entry
+    that is a file (a zip) is left to importlib.metadata.
+    """
+    if any(os.path.isfile(entry) for entry in sys.path if entry):
+        import importlib.metadata
+
+        return [(ep.name, ep.value)
+                for ep in importlib.metadata.entry_points(group=group)]
+    seen: set[str] = set()
+    out: list[tuple[str, str]] = []
+    for entry in sys.path:
+        folder = entry or os.getcwd()
+        try:
+            names = sorted(os.listdir(folder))
+        except OSError:
+            continue
+        for name in names:
+            if not name.endswith((".dist-info", ".egg-info")):
+                continue
+            stem = name.rsplit(".", 1)[0]  # without .dist-info / .egg-info
+            dist = re.sub(r"[-_.]+", "_", stem.split("-")[0]).lower()
+            if dist in seen:
+                continue
+            seen.add(dist)
+            try:
+                text = Path(folder, name, "entry_points.txt").read_text(errors="replace")
+            except OSError:
+                continue
+            out += _section(text, group)
+    return out
+
+
+def _section(text: str, group: str) -> list[tuple[str, str]]:
+    """The ``name = value`` lines of section ``[group]`` of an entry_points.txt."""
+    out, inside = [], False
+    for line in text.splitlines():
+        line = line.strip()
+        if line.startswith("[") and line.endswith("]"):
+            inside = line[1:-1].strip() == group
+        elif inside and "=" in line and not line.startswith(("#", ";")):
+            name, value = line.split("=", 1)
+            out.append((name.strip(), value.strip()))
     return out
 
 
