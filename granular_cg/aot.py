@@ -145,12 +145,19 @@ def _numba_version_file() -> bytes:
     return version.read_bytes() if version.is_file() else Path(spec.origin).read_bytes()
 
 
+_keys: dict[str, Path] = {}
+
+
 def build_dir() -> Path:
-    """Where this machine's build lives: beside numba's cache of granflow's kernels."""
+    """Where this machine's build lives: beside numba's cache of granflow's kernels (the key
+    is hashed once per process and cache folder: the CLI's check and the first kernel call
+    both ask)."""
     from granular_cg import jitcache
 
     base = os.environ.get(jitcache.ENV) or str(jitcache.default_cache_dir())
-    return Path(base) / "aot" / key()
+    if base not in _keys:
+        _keys[base] = Path(base) / "aot" / key()
+    return _keys[base]
 
 
 def _module_file(folder: Path) -> Path | None:

@@ -17,11 +17,13 @@ coefficient table S. The work per source drops from (2R/h) cells to (degree + 1)
 the result is the same sum rearranged (exact up to rounding, ~1e-15 relative).
 
 Cells where the cutoff |z - p| = R falls inside the cell's range of delta ("straddling"
-cells, at most one on each side) are evaluated directly, and cdf1's saturated side (cdf1 = 1
-for z - p >= R) is a step, added by a cumulative sum. Branch integrals always come in pairs
-of end points with opposite amounts (+a at one end, -a at the other), so on a periodic axis
-each pair's step is a finite interval that wraps around. Kernels without a polynomial here
-(Gauss) and exact cell averages use the direct loops of :mod:`granular_cg.cg.deposit`.
+cells, at most one on each side) take the polynomial of their offset where |z - p| < R and
+the kernel's value outside, and cdf1's saturated side (cdf1 = 1 for z - p >= R) is a step,
+added by a cumulative sum. Branch integrals always come in pairs of end points with opposite
+amounts (+a at one end, -a at the other); on a periodic axis each end also counts its whole
+windings of the period, so that a pair's step covers the cells between its ends once.
+Kernels without a polynomial here (Gauss) and exact cell averages use the direct loops of
+:mod:`granular_cg.cg.deposit`.
 """
 
 from __future__ import annotations
@@ -96,7 +98,7 @@ def stencil(kid: int, R: float, h: float) -> Stencil | None:
         psi_rows.append(psi_row)
         cdf_rows.append(cdf_row)
         psi_k.append(K)
-    if len(psi_k) < 2 or _crosses_zero(st_k, h):  # cells as wide as the kernel
+    if len(psi_k) < 2 or _crosses_zero(st_k):  # cells as wide as the kernel
         return None
     straddle = np.array(st_k, np.int64)
     width = len(P) + 1
@@ -117,7 +119,7 @@ def _rows(P: np.ndarray, Q: np.ndarray, K: int, h: float, R: float) -> tuple[np.
     return _compose(P, t) / R, c
 
 
-def _crosses_zero(offsets: list[int], h: float) -> bool:
+def _crosses_zero(offsets: list[int]) -> bool:
     """True when a straddling cell also holds z = p (K = 0 or 1 straddling): the sign of
     z - p, and so the polynomial, changes inside it."""
     return any(K in (0, 1) for K in offsets)
@@ -251,7 +253,7 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
                 npt = _put5(pe, npt, s_i, -1, zc, 1.0, off_trac)
             else:
                 npt = _put5(pe, npt, s_j, -1, zc, -1.0, off_trac)
-        for e in range(nc):  # cdf1 ends of f (x) n (the body of a helper, written out)
+        for e in range(nc):  # cdf1 ends of f (x) n, written out (see the docstring)
             s, sm, w = int(ce[e, 0]), int(ce[e, 1]), ce[e, 3]
             c, delta = _locate(ce[e, 2], lo, h)
             row = _slot(c, span_cdf, Mc.shape[1], n, per)
@@ -300,7 +302,7 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
                 if sm >= 0:
                     for r in range(9):
                         C[sm, r] += w * fn[r] * (wind + 1)
-        for e in range(npt):  # psi1 points of pa[e, :m] at slot off (the same, written out)
+        for e in range(npt):  # psi1 points of pa[e, :m] at slot off, written out likewise
             s, sm, w, off, m = int(pe[e, 0]), int(pe[e, 1]), pe[e, 3], int(pe[e, 4]), pm[e]
             c, delta = _locate(pe[e, 2], lo, h)
             row = _slot(c, span_psi, Mp.shape[1], n, per)
@@ -329,7 +331,7 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
                 if sm >= 0:
                     for r in range(m):
                         sums[sm, q, off + r] -= val * pa[e, r]
-    for p in range(x.shape[0]):  # particles (the body of _point, written out)
+    for p in range(x.shape[0]):  # particles: the psi1 points of their particle sums
         s = spec[p]
         if s < 0:
             continue
