@@ -4,7 +4,8 @@ Builds (once, in benchmarks/out/) a synthetic 20,000-particle bidisperse run of 
 with about 3 contacts per particle (benchmarks/synthetic.py), then reports, parsing included:
 
 - particle-snapshots per second for stattype Z (n = 200, w = 0.5) and XYZ (20 x 20 x 10),
-  with ``--jobs 1`` and ``--jobs 2`` (each run is a fresh ``granflow coarse-grain`` process);
+  with ``--jobs 1`` and ``--jobs 2`` (each run is a fresh ``granflow coarse-grain`` process;
+  the fastest of ``--repeat`` interleaved rounds, with the median beside it);
 - peak memory (max RSS of that process) for 10 and for 100 snapshots: flat means streaming;
 - the ratio against a plain numpy implementation of the same Z fields on a few snapshots
   (vectorised over particle-cell pairs), and the largest difference between the two.
@@ -108,7 +109,8 @@ def numpy_density_stress(snap, type_map, lo: float, hi: float, n: int, R: float)
 
 
 def numpy_baseline(run: Path, k: int) -> tuple[float, float]:
-    """Seconds per snapshot of the numpy version and its largest relative difference."""
+    """Seconds per snapshot of the numpy version (its fastest of ``k``) and its largest
+    relative difference."""
     from granular_cg.cg.engine import CoarseGrain, coarse_grain
     from granular_cg.cg.kernels import Kernel
     from granular_cg.io.stream import open_source
@@ -117,10 +119,12 @@ def numpy_baseline(run: Path, k: int) -> tuple[float, float]:
                                               key=lambda p: int(p.suffix[1:]))[:k]])
     first = src.first()
     lo, hi, n, R = float(first.box_lo[2]), float(first.box_hi[2]), 200, 1.0
-    t0 = time.perf_counter()
-    results = [numpy_density_stress(src.read(ref), src.type_map, lo, hi, n, R)
-               for ref in src.refs]
-    seconds = (time.perf_counter() - t0) / k
+    results, times = [], []
+    for ref in src.refs:  # the fastest snapshot counts, as the fastest round of the engine
+        t0 = time.perf_counter()
+        results.append(numpy_density_stress(src.read(ref), src.type_map, lo, hi, n, R))
+        times.append(time.perf_counter() - t0)
+    seconds = min(times)
     ds = coarse_grain(src, CoarseGrain(Kernel.make("lucy", w=0.5), "Z", n=n))
     diff = 0.0
     for t, (rho, szz) in enumerate(results):
@@ -158,6 +162,8 @@ def main() -> None:
     ap.add_argument("--particles", type=int, default=20000)
     ap.add_argument("--snapshots", type=int, default=100)
     ap.add_argument("--baseline-snapshots", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="rounds of the timed runs (the fastest counts; the median is shown)")
     opts = ap.parse_args()
     run = dataset(opts.particles, opts.snapshots)
     size_mb = sum(f.stat().st_size for f in run.iterdir()) / 1e6
@@ -181,25 +187,43 @@ def main() -> None:
     print(f"start-up (one snapshot, Z): {startup['Z']:.2f} s with the ahead-of-time build "
           f"({report['kernels']['ahead_of_time_build']}), "
           f"{report['startup_numba_only']['seconds']:.2f} s with numba alone (GRANFLOW_AOT=0)")
-    for name, args in configs.items():
-        for jobs in (1, 2):
-            sec, peak = run_cli(run, [*args, "--jobs", str(jobs)])
-            rate = opts.particles * opts.snapshots / sec
-            steady = opts.particles * (opts.snapshots - 1) / max(sec - startup[name], 1e-9)
-            report[f"{name}_jobs{jobs}"] = {"seconds": round(sec, 2),
-                                            "startup_seconds": round(startup[name], 2),
-                                            "particle_snapshots_per_s": round(rate),
-                                            "after_startup_per_s": round(steady),
-                                            "peak_MB": round(peak, 1)}
-            print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s whole process "
-                  f"({sec:.1f} s, peak {peak:.0f} MB); {steady:12,.0f}/s after the "
-                  f"{startup[name]:.1f} s start-up")
-    # the same Z run without the pipeline's read and sums threads (the serial engine alone)
-    sec, _ = run_cli(run, configs["Z"] + ["--jobs", "1"], env={"GRANFLOW_READ_AHEAD": "0"})
-    rate = opts.particles * opts.snapshots / sec
-    report["Z_jobs1_serial"] = {"seconds": round(sec, 2), "particle_snapshots_per_s": round(rate)}
-    print(f"Z    jobs=1 serial (no pipeline threads): {rate:12,.0f} particle-snapshots/s "
-          f"({sec:.1f} s); the pipeline gains {sec / report['Z_jobs1']['seconds']:.2f}x")
+    # the timed runs, interleaved over ``--repeat`` rounds so that a slow spell of a shared
+    # machine hits every configuration alike; each rate is the fastest round's (timeit's
+    # convention: slower rounds measure the machine's other load), the median is reported too
+    runs = [(name, jobs) for name in configs for jobs in (1, 2)] + [("Z", "serial")]
+    seconds: dict[tuple, list[float]] = {run_: [] for run_ in runs}
+    peak: dict[tuple, float] = {}
+    for _ in range(opts.repeat):
+        for name, jobs in runs:
+            if jobs == "serial":  # Z without the worker threads (the serial engine alone)
+                sec, pk = run_cli(run, configs[name] + ["--jobs", "1"],
+                                  env={"GRANFLOW_READ_AHEAD": "0"})
+            else:
+                sec, pk = run_cli(run, [*configs[name], "--jobs", str(jobs)])
+            seconds[name, jobs].append(sec)
+            peak[name, jobs] = max(peak.get((name, jobs), 0.0), pk)
+    total = opts.particles * opts.snapshots
+    for name, jobs in runs[:-1]:
+        sec, med = min(seconds[name, jobs]), float(np.median(seconds[name, jobs]))
+        rate = total / sec
+        steady = opts.particles * (opts.snapshots - 1) / max(sec - startup[name], 1e-9)
+        report[f"{name}_jobs{jobs}"] = {"seconds": round(sec, 2),
+                                        "seconds_all": [round(t, 2) for t in seconds[name, jobs]],
+                                        "startup_seconds": round(startup[name], 2),
+                                        "particle_snapshots_per_s": round(rate),
+                                        "median_particle_snapshots_per_s": round(total / med),
+                                        "after_startup_per_s": round(steady),
+                                        "peak_MB": round(peak[name, jobs], 1)}
+        print(f"{name:4s} jobs={jobs}: {rate:12,.0f} particle-snapshots/s whole process "
+              f"(fastest of {opts.repeat}: {sec:.2f} s, median {total / med:,.0f}/s; peak "
+              f"{peak[name, jobs]:.0f} MB); {steady:12,.0f}/s after the "
+              f"{startup[name]:.1f} s start-up")
+    sec = min(seconds["Z", "serial"])
+    rate = total / sec
+    report["Z_jobs1_serial"] = {"seconds": round(sec, 2), "particle_snapshots_per_s": round(rate),
+                                "seconds_all": [round(t, 2) for t in seconds["Z", "serial"]]}
+    print(f"Z    jobs=1 serial (no worker threads): {rate:12,.0f} particle-snapshots/s "
+          f"({sec:.2f} s); the worker threads gain {sec / report['Z_jobs1']['seconds']:.2f}x")
     # memory against the number of snapshots (fresh processes, serial)
     peaks = {}
     for k in (10, opts.snapshots):

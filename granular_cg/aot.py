@@ -60,7 +60,7 @@ EXPORTS: dict[str, tuple[str, tuple]] = {
 
 #: the sources compiled into the build (the exported kernels and everything they call)
 SOURCES = ("io/lammps_dump.py", "cg/accumulate.py", "cg/deposit.py", "cg/moments.py",
-           "cg/kernels.py", "jitstart.py", "aot.py")
+           "cg/kernels.py", "jitstart.py", "aot.py", "aot_check.py")
 
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "b1": np.dtype(np.bool_),
            "u1": np.dtype(np.uint8)}
@@ -206,34 +206,81 @@ def lookup(name: str) -> tuple[Callable, Callable[[tuple], bool]] | None:
 def build(folder: Path | None = None) -> Path:
     """Compile the build into ``folder`` (default :func:`build_dir`) and return its file.
 
-    Compiles into a temporary folder beside it and moves the module in place in one rename,
-    so that processes building at once never see half a file.
+    The kernels are compiled with LLVM's SLP vectoriser (numba's default leaves it off; the
+    9-component updates of the moments loop gain about 15 %) and the result is checked
+    against numba's own compile on a sample workload (:mod:`granular_cg.aot_check`); a build
+    that differs is made again without the vectoriser. Compiles into a temporary folder
+    beside the target and moves the module in place in one rename, so that processes
+    building at once never see half a file.
     """
-    from numba.pycc import CC
-
-    from granular_cg import jitstart
+    from granular_cg import aot_check, jitstart
 
     jitstart.numba_module()  # CompiledFunction typed for numba
     folder = build_dir() if folder is None else folder
     folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp, _releasing_gil():
-        cc = CC(MODULE)
-        cc.output_dir = tmp
-        cc.target_cpu = "host"
-        cc.verbose = False
-        for name in EXPORTS:
-            module, func = name.rsplit(".", 1)
-            kernel = getattr(importlib.import_module(module), func)
-            if not kernel.options.get("nogil"):
-                raise ValueError(f"{name} is not nogil=True: its build would release the GIL")
-            cc.export(func, signature(name))(kernel.py_func)
-        cc.compile()
-        made = _module_file(Path(tmp))
-        if made is None:
-            raise RuntimeError("numba.pycc wrote no extension module")
+    for name in EXPORTS:  # numba's own compile first (and of every callee): vectoriser off
+        _exported(name).dispatcher().compile(signature(name))
+    with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
+        made = _compile(Path(tmp) / "slp", vectorise=True)
+        differ = aot_check.agrees(_import(made), EXPORTS, accepts)
+        if differ:
+            print(f"the vectorised build differs from numba's compile in {differ}; "
+                  "building without the vectoriser", file=sys.stderr)
+            made = _compile(Path(tmp) / "plain", vectorise=False)
+        (folder / BUILD_NOTE).write_text(f"vectorised: {'no' if differ else 'yes'}\n")
         target = folder / made.name
         os.replace(made, target)
     return target
+
+
+BUILD_NOTE = "build.txt"
+
+
+def _exported(name: str) -> Any:
+    module, func = name.rsplit(".", 1)
+    return getattr(importlib.import_module(module), func)
+
+
+def _compile(out: Path, *, vectorise: bool) -> Path:
+    """numba.pycc's compile of :data:`EXPORTS` into folder ``out``; its module file."""
+    from numba.pycc import CC
+
+    out.mkdir(parents=True)
+    with _releasing_gil(), _slp_vectoriser(vectorise):
+        cc = CC(MODULE)
+        cc.output_dir = str(out)
+        cc.target_cpu = "host"
+        cc.verbose = False
+        for name in EXPORTS:
+            kernel = _exported(name)
+            if not kernel.options.get("nogil"):
+                raise ValueError(f"{name} is not nogil=True: its build would release the GIL")
+            cc.export(name.rsplit(".", 1)[1], signature(name))(kernel.py_func)
+        cc.compile()
+    made = _module_file(out)
+    if made is None:
+        raise RuntimeError("numba.pycc wrote no extension module")
+    return made
+
+
+def _import(path: Path) -> Any:
+    spec = importlib.util.spec_from_file_location(MODULE, path)
+    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+    spec.loader.exec_module(module)  # type: ignore[union-attr]
+    return module
+
+
+@contextlib.contextmanager
+def _slp_vectoriser(on: bool) -> Iterator[None]:
+    """numba's SLP vectoriser setting (read for every module it optimises) inside the block."""
+    from numba.core import config
+
+    old = config.SLP_VECTORIZE
+    config.SLP_VECTORIZE = int(on)
+    try:
+        yield
+    finally:
+        config.SLP_VECTORIZE = old
 
 
 @contextlib.contextmanager

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granular_cg import aot
+from granular_cg import aot, aot_check
 from granular_cg.io import lammps_dump as ld
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
@@ -57,6 +57,8 @@ def test_a_built_engine_runs_without_numba_and_matches_it(built, tmp_path):
     with xr.open_dataset(tmp_path / "aot.nc") as a, xr.open_dataset(tmp_path / "jit.nc") as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+    note = next(cache.glob(f"aot/*/{aot.BUILD_NOTE}")).read_text()
+    assert note in ("vectorised: yes\n", "vectorised: no\n")
 
 
 def test_the_argument_test_takes_only_the_declared_types():
@@ -124,7 +126,7 @@ def test_the_key_changes_with_a_kernel_source(tmp_path, monkeypatch):
 GIL = """
 import threading, time
 import numpy as np
-from granular_cg import aot
+from granular_cg import aot, aot_check
 parse, accepts = aot.lookup("granular_cg.io.lammps_dump._parse_rows")
 n = 1_500_000
 buf = np.frombuffer(bytearray(b"1.5 2.25 3.125 4.0625\\n" * n + b"\\0"), np.uint8)
@@ -152,3 +154,62 @@ def test_a_built_kernel_releases_the_gil(built):
     alone, gap = map(float, done.stdout.split())
     assert alone > 0.02
     assert gap < 0.25 * alone, f"the main thread stalled {gap:.3f} s of a {alone:.3f} s call"
+
+
+class _Dispatchers:
+    """A stand-in build: numba's dispatchers, one of them changed by ``change``."""
+
+    def __init__(self, change=None):
+        self.change = change
+
+    def __getattr__(self, func):
+        name = next(n for n in aot.EXPORTS if n.endswith("." + func))
+        jit = aot_check._kernel(name).dispatcher()
+
+        def call(*args):
+            got = jit(*args)
+            if self.change is not None and self.change[0] == func:
+                self.change[1](args)
+            return got
+        return call
+
+
+def test_the_build_check_finds_a_kernel_that_differs_by_one_bit():
+    assert aot_check.agrees(_Dispatchers(), aot.EXPORTS, aot.accepts) == []
+
+    def nudge(args):  # the last bit of one cell's sum
+        sums = args[-1]
+        flat = sums.reshape(-1)
+        k = int(np.flatnonzero(flat)[0])
+        flat[k] = np.nextafter(flat[k], np.inf)
+
+    differ = aot_check.agrees(_Dispatchers(("line_sums", nudge)), aot.EXPORTS, aot.accepts)
+    assert differ == ["granular_cg.cg.moments.line_sums"]
+
+
+def test_the_check_workload_calls_every_exported_kernel():
+    with aot_check._recorded(set(aot.EXPORTS)) as calls:
+        aot_check._workload()
+    assert {name for name, _ in calls} == set(aot.EXPORTS)
+    assert all(aot.accepts(name)(args) for name, args in calls)
+
+
+def test_a_build_that_differs_is_made_again_without_the_vectoriser(tmp_path, monkeypatch):
+    made: list[bool] = []
+
+    def compile_(out, *, vectorise):
+        made.append(vectorise)
+        out.mkdir(parents=True)
+        (out / "granflow_kernels.so").write_bytes(b"")
+        return out / "granflow_kernels.so"
+
+    monkeypatch.setattr(aot, "_compile", compile_)
+    monkeypatch.setattr(aot, "_import", lambda path: None)
+    monkeypatch.setattr(aot_check, "agrees", lambda *a: ["granular_cg.cg.moments.line_sums"])
+    target = aot.build(tmp_path)
+    assert made == [True, False] and target == tmp_path / "granflow_kernels.so"
+    assert (tmp_path / aot.BUILD_NOTE).read_text() == "vectorised: no\n"
+    monkeypatch.setattr(aot_check, "agrees", lambda *a: [])
+    made.clear()
+    aot.build(tmp_path)
+    assert made == [True] and (tmp_path / aot.BUILD_NOTE).read_text() == "vectorised: yes\n"

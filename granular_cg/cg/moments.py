@@ -184,7 +184,6 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
     pe = np.empty((3, 5))
     pa = np.zeros((3, 9))
     pm = np.zeros(3, np.int64)
-    fn = np.empty(9)
     nrm = np.empty(3)
     tiny = 1e-7 * h
     for k in range(ii.shape[0]):
@@ -214,9 +213,10 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
         flat_i, flat_j = abs(zi - zc) <= tiny, abs(zjk - zc) <= tiny
         inv = 1.0 / nz if nz != 0.0 else 0.0
         steep = abs(inv) > 1.0 / _STEEP  # nearly normal to the axis: cell by cell
-        for a in range(3):
-            for b in range(3):
-                fn[3 * a + b] = f[k, a] * nrm[b]
+        f0, f1, f2 = f[k, 0], f[k, 1], f[k, 2]
+        n0, n1, n2 = nrm[0], nrm[1], nrm[2]
+        # f (x) n as a tuple: held in registers, so the 9-wide updates below are vectorised
+        fn = (f0 * n0, f0 * n1, f0 * n2, f1 * n0, f1 * n1, f1 * n2, f2 * n0, f2 * n1, f2 * n2)
         nc = 0
         npt = 0
         if s_i >= 0 and s_j >= 0 and not (flat_i or flat_j or steep):
@@ -405,7 +405,7 @@ def _slot(c: int, k_hi: int, E: int, n: int, per: bool) -> int:
 
 
 @njit(cache=True)
-def _pair_direct(s: int, p_plus: float, p_minus: float, amount: np.ndarray, scale: float,
+def _pair_direct(s: int, p_plus: float, p_minus: float, amount: tuple, scale: float,
                  grid: tuple, kid: int, R: float, sums: np.ndarray, off: int) -> None:
     """The pair cell by cell (difference first, then the large factor ``scale``): for short
     projections, where the moments would add two large opposite amounts."""
@@ -421,7 +421,7 @@ def _pair_direct(s: int, p_plus: float, p_minus: float, amount: np.ndarray, scal
         w = scale * (cdf1(z - p_plus, kid, R) - cdf1(z - p_minus, kid, R))
         if w != 0.0:
             qq = q % n if per else q
-            for r in range(amount.shape[0]):
+            for r in range(len(amount)):
                 sums[s, qq, off + r] += w * amount[r]
 
 
