@@ -56,6 +56,30 @@ def test_short_numbers_parse_like_python_float(tmp_path):
     assert [float(v) for v in values] == snap.x[:, 0].tolist()
 
 
+def test_fractions_of_every_length_parse_like_python_float(tmp_path):
+    """Fractions are read eight digits at a time: 0-24 digits, every integer-part length,
+    signs and exponents, and the last number of the file (its last bytes one at a time)."""
+    rng = np.random.default_rng(3)
+    values = []
+    for nfrac in range(25):
+        for nint in range(4):
+            digits = "".join(rng.choice(list("0123456789"), nint + nfrac))
+            sign = rng.choice(["", "-", "+"])
+            exp = rng.choice(["", f"e{rng.integers(-30, 30)}", "E+05"])
+            values.append(f"{sign}{digits[:nint]}.{digits[nint:]}{exp}")
+    values = [v for v in values if any(ch.isdigit() for ch in v.split("e")[0].split("E")[0])]
+    n = len(values)
+    cols = particles(n)
+    head = snapshot_text(0, cols).split("ITEM: ATOMS")[0]
+    rows = [f"{cols['id'][k]} 1 0.5 1 0 0 0 0 0 {values[k]}" for k in range(n)]
+    for tail in ("\n", ""):  # the file's last number ends with a newline, or at the end
+        text = head + "ITEM: ATOMS id type radius mass x y z vx vy vz\n" + "\n".join(rows)
+        path = write(tmp_path / "dump.0", text + tail)
+        snap = open_source([str(path)], manifest=None, boundary_types="none",
+                           dt=1.0).first()
+        assert [float(v) for v in values] == snap.v[:, 2].tolist()
+
+
 def test_natural_order_and_variable_particle_number(tmp_path):
     sizes = {2: 10, 10: 7, 100: 12}  # timestep -> N; files named so that text order differs
     for step, n in sizes.items():

@@ -374,6 +374,20 @@ def parse_header(block: bytes, *, path: str, index: int,
 _OK, _TRUNCATED, _NCOLS, _BADNUM, _NONFINITE, _FALLBACK = 0, 1, 2, 3, 4, 5
 
 _POW10 = np.array([10.0 ** k for k in range(23)])
+_POW10_INT = np.array([10 ** k for k in range(9)], dtype=np.uint64)
+# eight digits at once (Lemire's SWAR conversion): masks and multipliers, all unsigned
+# (numba turns a uint64 mixed with an int64 into a float64)
+(_U0, _U1, _U2, _U3, _U4, _U5, _U6, _U7, _U8, _U10, _U16, _U24, _U32, _U40, _U48,
+ _U56) = (np.uint64(v) for v in (0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 16, 24, 32, 40, 48, 56))
+_ZEROS = np.uint64(0x3030303030303030)  # '0' in every byte
+_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
+_TO_HIGH = np.uint64(0x7676767676767676)  # + 0x76 sets the high bit of bytes >= 10
+_HIGH = np.uint64(0x8080808080808080)
+_BYTE_INDEX = np.uint64(0x0001020304050607)  # (1 << 8k) * this >> 56 = k
+_PAIRS = np.uint64(0x000000FF000000FF)
+_MUL_HI = np.uint64(100 + (1000000 << 32))
+_MUL_LO = np.uint64(1 + (10000 << 32))
+_EXACT = np.uint64(2 ** 53)
 
 
 @njit(cache=True, nogil=True)
@@ -385,9 +399,12 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
     Numbers that the exact fast path (mantissa <= 2^53, |exponent| <= 22: one correctly
     rounded multiplication or division) cannot take are left to Python (positions in
     ``fb_pos``/``fb_len``, flat output index in ``fb_out``), so every value is correctly
-    rounded. Returns (status, row, column, position, n_fallback).
+    rounded. A fraction's digits are read eight bytes at a time (one load, a mask of the
+    bytes that are not digits, three multiplications for the value: no branch per digit).
+    Returns (status, row, column, position, n_fallback).
     """
     n = buf.shape[0] - 1  # the sentinel
+    size = buf.shape[0]
     p = start
     nfb = 0
     pow10 = _POW10
@@ -411,24 +428,50 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
             neg = ch == 45  # '-'
             if neg or ch == 43:
                 p += 1
-            mant = 0
+            mant = _U0  # unsigned: wraps (harmlessly: nd > 18 goes to Python) past 19 digits
             nd = 0
             exp10 = 0
             ch = buf[p]
             while 48 <= ch <= 57:
-                mant = mant * 10 + (ch - 48)
+                mant = mant * _U10 + np.uint64(ch - 48)
                 nd += 1
                 p += 1
                 ch = buf[p]
-            if ch == 46:  # '.'
+            if ch == 46:  # '.': the fraction's digits eight bytes at a time
                 p += 1
-                ch = buf[p]
-                while 48 <= ch <= 57:
-                    mant = mant * 10 + (ch - 48)
-                    nd += 1
-                    exp10 -= 1
-                    p += 1
-                    ch = buf[p]
+                k = 8
+                while k == 8:
+                    if p + 8 <= size:
+                        q = np.uint64(p)  # unsigned index: the byte loads combine into one
+                        x = (np.uint64(buf[q]) | (np.uint64(buf[q + _U1]) << _U8)
+                             | (np.uint64(buf[q + _U2]) << _U16)
+                             | (np.uint64(buf[q + _U3]) << _U24)
+                             | (np.uint64(buf[q + _U4]) << _U32)
+                             | (np.uint64(buf[q + _U5]) << _U40)
+                             | (np.uint64(buf[q + _U6]) << _U48)
+                             | (np.uint64(buf[q + _U7]) << _U56)) ^ _ZEROS
+                        # high bit of each byte that is not a digit (x >= 10 after the xor)
+                        m = (((x & _LOW7) + _TO_HIGH) | x) & _HIGH
+                        k8 = _U8 if m == _U0 else (((m & (~m + _U1)) >> _U7) * _BYTE_INDEX) >> _U56
+                        k = np.int64(k8)
+                        if k > 0:
+                            x = x << (_U8 * (_U8 - k8))  # the k digits, most significant first
+                            x = x * _U10 + (x >> _U8)  # pairs, then fours, then eight digits
+                            x = (((x & _PAIRS) * _MUL_HI) + (((x >> _U16) & _PAIRS) * _MUL_LO)
+                                 ) >> _U32
+                            mant = mant * _POW10_INT[k] + x
+                    else:  # the last bytes of the buffer: one at a time
+                        k = 0
+                        ch = buf[p]
+                        while 48 <= ch <= 57:
+                            mant = mant * _U10 + np.uint64(ch - 48)
+                            k += 1
+                            p += 1
+                            ch = buf[p]
+                        p -= k
+                    nd += k
+                    exp10 -= k
+                    p += k
             if nd == 0:
                 low = buf[p] | 32
                 if low == 110 or low == 105:  # 'n'an, 'i'nf
@@ -454,11 +497,11 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
                 exp10 += -e if eneg else e
             if buf[p] > 32:
                 return _BADNUM, r, c, tok, nfb
-            if nd <= 18 and mant <= 9007199254740992 and -22 <= exp10 <= 22:
+            if nd <= 18 and mant <= _EXACT and -22 <= exp10 <= 22:
                 v = float(mant)
                 v = v * pow10[exp10] if exp10 >= 0 else v / pow10[-exp10]
                 out[r, s] = -v if neg else v
-            elif nd <= 18 and mant == 0:
+            elif nd <= 18 and mant == _U0:
                 out[r, s] = -0.0 if neg else 0.0
             else:
                 if nfb >= fb_pos.shape[0]:
