@@ -273,12 +273,12 @@ def line_sums(x: np.ndarray, radius: np.ndarray, spec: np.ndarray, vals: np.ndar
                 if not 0 <= q < n:
                     continue
                 a = cdf_st[t] * hR - eps  # (z_q - p) / R
-                if abs(a) < 1.0:
-                    val = cdf_sr[t, cdf_sr.shape[1] - 1]
-                    for j in range(cdf_sr.shape[1] - 2, -1, -1):
-                        val = val * eps + cdf_sr[t, j]
-                else:
-                    val = cdf_so[t] if a > 0.0 else 0.0
+                val = cdf_sr[t, cdf_sr.shape[1] - 1]
+                for j in range(cdf_sr.shape[1] - 2, -1, -1):
+                    val = val * eps + cdf_sr[t, j]
+                out = cdf_so[t] if a > 0.0 else 0.0
+                # which side of the cutoff the cell's midpoint is on is random: a select
+                val = val if abs(a) < 1.0 else out
                 val *= w
                 for r in range(9):
                     sums[s, q, off_cs + r] += val * fn[r]
