@@ -219,7 +219,7 @@ def build(folder: Path | None = None) -> Path:
     folder = build_dir() if folder is None else folder
     folder.mkdir(parents=True, exist_ok=True)
     for name in EXPORTS:  # numba's own compile first (and of every callee): vectoriser off
-        _exported(name).dispatcher().compile(signature(name))
+        exported(name).dispatcher().compile(signature(name))
     with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
         made = _compile(Path(tmp) / "slp", vectorise=True)
         differ = aot_check.agrees(_import(made), EXPORTS, accepts)
@@ -236,7 +236,8 @@ def build(folder: Path | None = None) -> Path:
 BUILD_NOTE = "build.txt"
 
 
-def _exported(name: str) -> Any:
+def exported(name: str) -> Any:
+    """The kernel (a :class:`~granular_cg.jitstart.CompiledFunction`) of export ``name``."""
     module, func = name.rsplit(".", 1)
     return getattr(importlib.import_module(module), func)
 
@@ -252,7 +253,7 @@ def _compile(out: Path, *, vectorise: bool) -> Path:
         cc.target_cpu = "host"
         cc.verbose = False
         for name in EXPORTS:
-            kernel = _exported(name)
+            kernel = exported(name)
             if not kernel.options.get("nogil"):
                 raise ValueError(f"{name} is not nogil=True: its build would release the GIL")
             cc.export(name.rsplit(".", 1)[1], signature(name))(kernel.py_func)

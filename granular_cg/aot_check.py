@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from granular_cg import jitstart
+from granular_cg import aot, jitstart
 
 
 def sample_snapshot(seed: int = 7) -> Any:
@@ -112,13 +112,6 @@ def _same(a: Any, b: Any) -> bool:
     return a == b
 
 
-def _kernel(name: str) -> jitstart.CompiledFunction:
-    import importlib
-
-    module, func = name.rsplit(".", 1)
-    return getattr(importlib.import_module(module), func)
-
-
 def agrees(module: Any, exports: dict[str, Any], accepts: Any) -> list[str]:
     """The exported kernels on which ``module`` (a loaded build) and numba's dispatchers
     differ on the sample workload; an export that the workload never calls counts as a
@@ -130,7 +123,7 @@ def agrees(module: Any, exports: dict[str, Any], accepts: Any) -> list[str]:
         if not accepts(name)(args) or name in differ:
             continue
         jit_args, aot_args = _copy(args), _copy(args)
-        got_jit = _kernel(name).dispatcher()(*jit_args)
+        got_jit = aot.exported(name).dispatcher()(*jit_args)
         got_aot = getattr(module, name.rsplit(".", 1)[1])(*aot_args)
         if not (_same(got_jit, got_aot) and _same(jit_args, aot_args)):
             differ.append(name)

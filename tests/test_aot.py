@@ -164,7 +164,7 @@ class _Dispatchers:
 
     def __getattr__(self, func):
         name = next(n for n in aot.EXPORTS if n.endswith("." + func))
-        jit = aot_check._kernel(name).dispatcher()
+        jit = aot.exported(name).dispatcher()
 
         def call(*args):
             got = jit(*args)
