@@ -400,7 +400,8 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
     rounded multiplication or division) cannot take are left to Python (positions in
     ``fb_pos``/``fb_len``, flat output index in ``fb_out``), so every value is correctly
     rounded. A fraction's digits are read eight bytes at a time (one load, a mask of the
-    bytes that are not digits, three multiplications for the value: no branch per digit).
+    bytes that are not digits, three multiplications for the value: no branch per digit;
+    the buffer's last bytes are padded with zero bytes).
     Returns (status, row, column, position, n_fallback).
     """
     n = buf.shape[0] - 1  # the sentinel
@@ -449,26 +450,22 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
                              | (np.uint64(buf[q + _U4]) << _U32)
                              | (np.uint64(buf[q + _U5]) << _U40)
                              | (np.uint64(buf[q + _U6]) << _U48)
-                             | (np.uint64(buf[q + _U7]) << _U56)) ^ _ZEROS
-                        # high bit of each byte that is not a digit (x >= 10 after the xor)
-                        m = (((x & _LOW7) + _TO_HIGH) | x) & _HIGH
-                        k8 = _U8 if m == _U0 else (((m & (~m + _U1)) >> _U7) * _BYTE_INDEX) >> _U56
-                        k = np.int64(k8)
-                        if k > 0:
-                            x = x << (_U8 * (_U8 - k8))  # the k digits, most significant first
-                            x = x * _U10 + (x >> _U8)  # pairs, then fours, then eight digits
-                            x = (((x & _PAIRS) * _MUL_HI) + (((x >> _U16) & _PAIRS) * _MUL_LO)
-                                 ) >> _U32
-                            mant = mant * _POW10_INT[k] + x
-                    else:  # the last bytes of the buffer: one at a time
-                        k = 0
-                        ch = buf[p]
-                        while 48 <= ch <= 57:
-                            mant = mant * _U10 + np.uint64(ch - 48)
-                            k += 1
-                            p += 1
-                            ch = buf[p]
-                        p -= k
+                             | (np.uint64(buf[q + _U7]) << _U56))
+                    else:  # the buffer's last bytes, then zero bytes (not digits)
+                        x = _U0
+                        for b in range(size - p):
+                            x |= np.uint64(buf[p + b]) << np.uint64(8 * b)
+                    x ^= _ZEROS
+                    # high bit of each byte that is not a digit (x >= 10 after the xor)
+                    m = (((x & _LOW7) + _TO_HIGH) | x) & _HIGH
+                    k8 = _U8 if m == _U0 else (((m & (~m + _U1)) >> _U7) * _BYTE_INDEX) >> _U56
+                    k = np.int64(k8)
+                    if k > 0:
+                        x = x << (_U8 * (_U8 - k8))  # the k digits, most significant first
+                        x = x * _U10 + (x >> _U8)  # pairs, then fours, then eight digits
+                        x = (((x & _PAIRS) * _MUL_HI) + (((x >> _U16) & _PAIRS) * _MUL_LO)
+                             ) >> _U32
+                        mant = mant * _POW10_INT[k] + x
                     nd += k
                     exp10 -= k
                     p += k
