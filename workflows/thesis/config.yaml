@@ -130,6 +130,7 @@ runs:
     density_ratio: 1.0
     t_end: 1000.0
     seed: 1
+    restart_every: 25.0
     steady: [600, 1000]
     wscan: [1.0, 5.0]
     minutes: null
