@@ -11,6 +11,10 @@ signatures, the numba, numpy and Python versions, the CPU's features). When it i
 dispatcher, for arguments of exactly the declared types (checked before every call: a
 mistyped argument would be read as the declared type); anything else goes to numba.
 
+The build turns on LLVM's SLP vectoriser (off in numba by default) and is checked against
+numba's own compile before it is used (:mod:`granular_cg.aot_check`; one that differs is
+made again without the vectoriser).
+
 ``granflow coarse-grain`` builds the module on first use (:func:`ensure`, in a subprocess:
 about half a minute, once per machine and version); ``python -m granular_cg.aot`` builds it
 by hand; ``GRANFLOW_AOT=0`` turns the builds and their use off. A build that fails (no C
