@@ -125,7 +125,7 @@ runs:
     wscan: [1.0, 5.0]
     minutes: 31.8
   s3.5_r1:
-    purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2.3 h on 2 ranks here (estimated from the s = 1.4 and s = 2 runs), so a batch of its own, resumed from its newest restart file (validation/restarts/) where it spans machines"
+    purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2 h on 2 ranks here (0.137 time units per second measured to t = 752), so a batch of its own, resumed from its newest restart file (workflows/thesis/resume.sh; validation/restarts/s3.5_r1/) where it spans machines"
     size_ratio: 3.5
     density_ratio: 1.0
     t_end: 1000.0
