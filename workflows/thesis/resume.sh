@@ -18,13 +18,17 @@ if [ ! -f "$raw/manifest.json" ]; then
     fi
     mkdir -p "$raw" && cp "$kept"/manifest.json "$kept"/restart.* "$raw"/
 fi
-t_end=$(python -c "import json, sys; print(json.load(open(sys.argv[1]))['parameters']['t_end'])" \
-    "$raw/manifest.json")
-echo "$(date -u +%FT%TZ) resume $run to t = $t_end"
-if ! granflow run-chute --out "$raw" --resume --t-end "$t_end" --np "${CORES:-2}" -q \
-        >> "validation/data/logs/run_chute/$run.log" 2>&1; then
-    echo "$(date -u +%FT%TZ) FAILED resuming $run (validation/data/logs/run_chute/$run.log)" >&2
-    exit 1
+read -r t_end last_step < <(python -c "import json, sys; m = json.load(open(sys.argv[1])); \
+print(m['parameters']['t_end'], m['derived']['steps'])" "$raw/manifest.json")
+if [ -f "$raw/dump.$last_step" ]; then  # the DEM reached t_end already: reduce only
+    echo "$(date -u +%FT%TZ) $run is at t = $t_end already"
+else
+    echo "$(date -u +%FT%TZ) resume $run to t = $t_end"
+    if ! granflow run-chute --out "$raw" --resume --t-end "$t_end" --np "${CORES:-2}" -q \
+            >> "validation/data/logs/run_chute/$run.log" 2>&1; then
+        echo "$(date -u +%FT%TZ) FAILED resuming $run (validation/data/logs/run_chute/$run.log)" >&2
+        exit 1
+    fi
 fi
 # reduce it; the DEM is done, so only file times may trigger a rule (a run resumed by hand
 # has no Snakemake record of its options, which must not rerun it from the start)
