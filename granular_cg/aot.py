@@ -188,10 +188,8 @@ def _load() -> dict[str, Any]:
         return _loaded
     if path is None:
         return _loaded
-    spec = importlib.util.spec_from_file_location(MODULE, path)
     try:
-        module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
-        spec.loader.exec_module(module)  # type: ignore[union-attr]
+        module = _import(path)
     except Exception:  # a damaged or foreign build: numba does the work
         return _loaded
     for name in EXPORTS:
@@ -269,6 +267,7 @@ def _compile(out: Path, *, vectorise: bool) -> Path:
 
 
 def _import(path: Path) -> Any:
+    """The build module in file ``path``, loaded."""
     spec = importlib.util.spec_from_file_location(MODULE, path)
     module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     spec.loader.exec_module(module)  # type: ignore[union-attr]

@@ -405,7 +405,6 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
     Returns (status, row, column, position, n_fallback).
     """
     n = buf.shape[0] - 1  # the sentinel
-    size = buf.shape[0]
     p = start
     nfb = 0
     pow10 = _POW10
@@ -442,7 +441,7 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
                 p += 1
                 k = 8
                 while k == 8:
-                    if p + 8 <= size:
+                    if p + 7 <= n:  # eight bytes, the sentinel the last of them at most
                         q = np.uint64(p)  # unsigned index: the byte loads combine into one
                         x = (np.uint64(buf[q]) | (np.uint64(buf[q + _U1]) << _U8)
                              | (np.uint64(buf[q + _U2]) << _U16)
@@ -453,7 +452,7 @@ def _parse_rows(buf, start, nrows, ncols, slot, out, fb_pos, fb_len, fb_out):  #
                              | (np.uint64(buf[q + _U7]) << _U56))
                     else:  # the buffer's last bytes, then zero bytes (not digits)
                         x = _U0
-                        for b in range(size - p):
+                        for b in range(n + 1 - p):
                             x |= np.uint64(buf[p + b]) << np.uint64(8 * b)
                     x ^= _ZEROS
                     # high bit of each byte that is not a digit (x >= 10 after the xor)
