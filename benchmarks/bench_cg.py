@@ -64,7 +64,7 @@ def _aot_build() -> Path | None:
     """The ahead-of-time build the runs use (None: numba alone)."""
     from granular_cg import aot
 
-    return aot._module_file(aot.build_dir()) if aot.enabled() else None
+    return aot.module_file(aot.build_dir()) if aot.enabled() else None
 
 
 def lucy_psi1(z: np.ndarray, R: float) -> np.ndarray:

@@ -11,20 +11,20 @@ signatures, the numba, numpy and Python versions, the CPU's features). When it i
 dispatcher, for arguments of exactly the declared types (checked before every call: a
 mistyped argument would be read as the declared type); anything else goes to numba.
 
-The build turns on LLVM's SLP vectoriser (off in numba by default) and is checked against
-numba's own compile before it is used (:mod:`granular_cg.aot_check`; one that differs is
-made again without the vectoriser).
+The build (:mod:`granular_cg.aot_build`, which this loader never imports) turns on LLVM's
+SLP vectoriser (off in numba by default) and is checked against numba's own compile before
+it is used (:mod:`granular_cg.aot_check`; one that differs is made again without the
+vectoriser).
 
 ``granflow coarse-grain`` builds the module on first use (:func:`ensure`, in a subprocess:
-about half a minute, once per machine and version); ``python -m granular_cg.aot`` builds it
-by hand; ``GRANFLOW_AOT=0`` turns the builds and their use off. A build that fails (no C
-compiler, numba without pycc) leaves a note in the cache folder and is not retried; numba's
+about half a minute, once per machine and version); ``python -m granular_cg.aot_build``
+builds it by hand; ``GRANFLOW_AOT=0`` turns the builds and their use off. A build that fails
+(no C compiler, numba without pycc) leaves a note in the cache folder and is not retried; numba's
 dispatchers then do everything, as they always could.
 """
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import importlib
 import importlib.machinery
@@ -34,8 +34,7 @@ import platform
 import re
 import subprocess
 import sys
-import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -64,7 +63,7 @@ EXPORTS: dict[str, tuple[str, tuple]] = {
 
 #: the sources compiled into the build (the exported kernels and everything they call)
 SOURCES = ("io/lammps_dump.py", "cg/accumulate.py", "cg/deposit.py", "cg/moments.py",
-           "cg/kernels.py", "jitstart.py", "aot.py", "aot_check.py")
+           "cg/kernels.py", "jitstart.py", "aot.py", "aot_build.py", "aot_check.py")
 
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "b1": np.dtype(np.bool_),
            "u1": np.dtype(np.uint8)}
@@ -164,7 +163,7 @@ def build_dir() -> Path:
     return _keys[base]
 
 
-def _module_file(folder: Path) -> Path | None:
+def module_file(folder: Path) -> Path | None:
     for suffix in importlib.machinery.EXTENSION_SUFFIXES:
         if (folder / f"{MODULE}{suffix}").is_file():
             return folder / f"{MODULE}{suffix}"
@@ -183,13 +182,13 @@ def _load() -> dict[str, Any]:
     if not enabled():
         return _loaded
     try:
-        path = _module_file(build_dir())
+        path = module_file(build_dir())
     except OSError:
         return _loaded
     if path is None:
         return _loaded
     try:
-        module = _import(path)
+        module = import_build(path)
     except Exception:  # a damaged or foreign build: numba does the work
         return _loaded
     for name in EXPORTS:
@@ -205,107 +204,15 @@ def lookup(name: str) -> tuple[Callable, Callable[[tuple], bool]] | None:
     return None if func is None else (func, accepts(name))
 
 
-def build(folder: Path | None = None) -> Path:
-    """Compile the build into ``folder`` (default :func:`build_dir`) and return its file.
-
-    The kernels are compiled with LLVM's SLP vectoriser (numba's default leaves it off; the
-    9-component updates of the moments loop gain about 15 %) and the result is checked
-    against numba's own compile on a sample workload (:mod:`granular_cg.aot_check`); a build
-    that differs is made again without the vectoriser. Compiles into a temporary folder
-    beside the target and moves the module in place in one rename, so that processes
-    building at once never see half a file.
-    """
-    from granular_cg import aot_check, jitstart
-
-    jitstart.numba_module()  # CompiledFunction typed for numba
-    folder = build_dir() if folder is None else folder
-    folder.mkdir(parents=True, exist_ok=True)
-    for name in EXPORTS:  # numba's own compile first (and of every callee): vectoriser off
-        exported(name).dispatcher().compile(signature(name))
-    with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
-        made = _compile(Path(tmp) / "slp", vectorise=True)
-        differ = aot_check.agrees(_import(made), EXPORTS, accepts)
-        if differ:
-            print(f"the vectorised build differs from numba's compile in {differ}; "
-                  "building without the vectoriser", file=sys.stderr)
-            made = _compile(Path(tmp) / "plain", vectorise=False)
-        (folder / BUILD_NOTE).write_text(f"vectorised: {'no' if differ else 'yes'}\n")
-        target = folder / made.name
-        os.replace(made, target)
-    return target
-
-
 BUILD_NOTE = "build.txt"
 
 
-def exported(name: str) -> Any:
-    """The kernel (a :class:`~granular_cg.jitstart.CompiledFunction`) of export ``name``."""
-    module, func = name.rsplit(".", 1)
-    return getattr(importlib.import_module(module), func)
-
-
-def _compile(out: Path, *, vectorise: bool) -> Path:
-    """numba.pycc's compile of :data:`EXPORTS` into folder ``out``; its module file."""
-    from numba.pycc import CC
-
-    out.mkdir(parents=True)
-    with _releasing_gil(), _slp_vectoriser(vectorise):
-        cc = CC(MODULE)
-        cc.output_dir = str(out)
-        cc.target_cpu = "host"
-        cc.verbose = False
-        for name in EXPORTS:
-            kernel = exported(name)
-            if not kernel.options.get("nogil"):
-                raise ValueError(f"{name} is not nogil=True: its build would release the GIL")
-            cc.export(name.rsplit(".", 1)[1], signature(name))(kernel.py_func)
-        cc.compile()
-    made = _module_file(out)
-    if made is None:
-        raise RuntimeError("numba.pycc wrote no extension module")
-    return made
-
-
-def _import(path: Path) -> Any:
+def import_build(path: Path) -> Any:
     """The build module in file ``path``, loaded."""
     spec = importlib.util.spec_from_file_location(MODULE, path)
     module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     spec.loader.exec_module(module)  # type: ignore[union-attr]
     return module
-
-
-@contextlib.contextmanager
-def _slp_vectoriser(on: bool) -> Iterator[None]:
-    """numba's SLP vectoriser setting (read for every module it optimises) inside the block."""
-    from numba.core import config
-
-    old = config.SLP_VECTORIZE
-    config.SLP_VECTORIZE = int(on)
-    try:
-        yield
-    finally:
-        config.SLP_VECTORIZE = old
-
-
-@contextlib.contextmanager
-def _releasing_gil() -> Iterator[None]:
-    """pycc compiles its exports with default flags, whose Python wrappers hold the GIL; the
-    exported kernels are ``nogil=True`` (the engine's pipeline runs them on threads), so
-    their wrappers are built to release it, as numba's dispatchers do."""
-    import numba.pycc.compiler as pycc_compiler
-
-    base = pycc_compiler.Flags
-
-    class Flags(base):  # type: ignore[misc, valid-type]
-        def __init__(self, *args: Any, **kwargs: Any) -> None:
-            super().__init__(*args, **kwargs)
-            self.release_gil = True
-
-    pycc_compiler.Flags = Flags
-    try:
-        yield
-    finally:
-        pycc_compiler.Flags = base
 
 
 FAILED = "build-failed.txt"
@@ -319,7 +226,7 @@ def ensure(note: Callable[[str], None] | None = None) -> bool:
         return False
     try:
         folder = build_dir()
-        if _module_file(folder) is not None:
+        if module_file(folder) is not None:
             return True
         if (folder / FAILED).exists():
             return False
@@ -329,9 +236,9 @@ def ensure(note: Callable[[str], None] | None = None) -> bool:
     if note:
         note("granflow: building the engine's kernels ahead of time (once for this machine "
              "and version, about half a minute)")
-    out = subprocess.run([sys.executable, "-m", "granular_cg.aot"], capture_output=True,
+    out = subprocess.run([sys.executable, "-m", "granular_cg.aot_build"], capture_output=True,
                          text=True, check=False, env={**os.environ, "PYTHONWARNINGS": "ignore"})
-    if out.returncode != 0 or _module_file(folder) is None:
+    if out.returncode != 0 or module_file(folder) is None:
         tail = (out.stderr or out.stdout).strip().splitlines()[-3:]
         try:
             (folder / FAILED).write_text("\n".join(tail) + "\n")
@@ -345,6 +252,3 @@ def ensure(note: Callable[[str], None] | None = None) -> bool:
     _loaded = None  # load the new build on next use
     return True
 
-
-if __name__ == "__main__":
-    print(build())

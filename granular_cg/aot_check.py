@@ -1,6 +1,6 @@
 """The check of an ahead-of-time build against numba's own compile of the same kernels.
 
-The build (:mod:`granular_cg.aot`) vectorises straight-line code (LLVM's SLP vectoriser,
+The build (:mod:`granular_cg.aot_build`) vectorises straight-line code (LLVM's SLP vectoriser,
 which numba leaves off by default: it has miscompiled code in some LLVM versions). Before a
 build is put in place, :func:`agrees` runs a small in-memory coarse-graining (a bidisperse
 packing on a frozen base, Z grids with and without a periodic axis, the direct loops, the
@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from granular_cg import aot, jitstart
+from granular_cg import jitstart
 
 
 def sample_snapshot(seed: int = 7) -> Any:
@@ -123,7 +123,7 @@ def agrees(module: Any, exports: dict[str, Any], accepts: Any) -> list[str]:
         if not accepts(name)(args) or name in differ:
             continue
         jit_args, aot_args = _copy(args), _copy(args)
-        got_jit = aot.exported(name).dispatcher()(*jit_args)
+        got_jit = jitstart.kernel(name).dispatcher()(*jit_args)
         got_aot = getattr(module, name.rsplit(".", 1)[1])(*aot_args)
         if not (_same(got_jit, got_aot) and _same(jit_args, aot_args)):
             differ.append(name)

@@ -141,6 +141,12 @@ def _kernel(module: str, name: str) -> CompiledFunction:
     return getattr(importlib.import_module(module), name)
 
 
+def kernel(qualified_name: str) -> CompiledFunction:
+    """The kernel ``module.function`` (imported by name: the ahead-of-time build and its
+    check reach the engine's kernels this way, never by a static import)."""
+    return _kernel(*qualified_name.rsplit(".", 1))
+
+
 def njit(*args: Any, **options: Any) -> Any:
     """numba's ``njit``, as a :class:`CompiledFunction` (``@njit`` or ``@njit(...)``)."""
     if args and callable(args[0]) and not options:

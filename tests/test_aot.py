@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granular_cg import aot, aot_check
+from granular_cg import aot, aot_build, aot_check, jitstart
 from granular_cg.io import lammps_dump as ld
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
@@ -41,7 +41,7 @@ def _coarse_grain(run: Path, out: Path, env: dict[str, str]) -> bool:
 def built(tmp_path_factory):
     cache = tmp_path_factory.mktemp("cache")
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "GRANFLOW_AOT": "1"}
-    subprocess.run([sys.executable, "-m", "granular_cg.aot"], env=env, check=True,
+    subprocess.run([sys.executable, "-m", "granular_cg.aot_build"], env=env, check=True,
                    capture_output=True)
     return cache, env
 
@@ -164,7 +164,7 @@ class _Dispatchers:
 
     def __getattr__(self, func):
         name = next(n for n in aot.EXPORTS if n.endswith("." + func))
-        jit = aot.exported(name).dispatcher()
+        jit = jitstart.kernel(name).dispatcher()
 
         def call(*args):
             got = jit(*args)
@@ -203,13 +203,13 @@ def test_a_build_that_differs_is_made_again_without_the_vectoriser(tmp_path, mon
         (out / "granflow_kernels.so").write_bytes(b"")
         return out / "granflow_kernels.so"
 
-    monkeypatch.setattr(aot, "_compile", compile_)
-    monkeypatch.setattr(aot, "_import", lambda path: None)
+    monkeypatch.setattr(aot_build, "_compile", compile_)
+    monkeypatch.setattr(aot, "import_build", lambda path: None)
     monkeypatch.setattr(aot_check, "agrees", lambda *a: ["granular_cg.cg.moments.line_sums"])
-    target = aot.build(tmp_path)
+    target = aot_build.build(tmp_path)
     assert made == [True, False] and target == tmp_path / "granflow_kernels.so"
     assert (tmp_path / aot.BUILD_NOTE).read_text() == "vectorised: no\n"
     monkeypatch.setattr(aot_check, "agrees", lambda *a: [])
     made.clear()
-    aot.build(tmp_path)
+    aot_build.build(tmp_path)
     assert made == [True] and (tmp_path / aot.BUILD_NOTE).read_text() == "vectorised: yes\n"

@@ -11,10 +11,10 @@ from granular_cg.cg.engine import CoarseGrain, coarse_grain
 from granular_cg.cg.kernels import FAMILIES, Kernel
 from granular_cg.cg.layout import LAYOUT, PARTICLE, SUMS, Sum, SumsLayout
 from granular_cg.cli.coarse_grain import coarse_grain as cg_command
-from granular_cg.cli.info import kind_of
 from granular_cg.errors import InputError
 from granular_cg.io import formats
 from granular_cg.io.formats.lammps import LammpsDumpSource
+from granular_cg.io.recognize import kind_of
 from granular_cg.io.snapshot import TypeMap
 from granular_cg.io.stream import open_source
 

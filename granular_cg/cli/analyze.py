@@ -31,10 +31,10 @@ def vibrated(fields, output, plot, dumps, species_types, boundary_types, dt, qui
       granflow coarse-grain 'runs/vib/dump.*' --stattype Z --phase-bins 8 -o vib.nc
       granflow analyze vibrated vib.nc --dumps 'runs/vib/dump.*' -o vib.json --plot vib.png
     """
-    from granular_cg.closures.fields import NETCDF_ERRORS, netcdf_problem
     from granular_cg.closures.pipelines import com_from_dumps
     from granular_cg.closures.vibrated import plot_vibrated, vibrated_report
     from granular_cg.errors import InputError
+    from granular_cg.io.recognize import NETCDF_ERRORS, netcdf_problem
 
     check_outputs([output, plot], [fields])
     import xarray as xr

@@ -46,8 +46,8 @@ def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest
     and tensors are also written whole (velocity_1, stress_2). Open the .pvd (or a single
     file) in ParaView; use 'Glyph' with scale array 'radius' for the particles.
     """
-    from granular_cg.cli.info import kind_of
     from granular_cg.io import vtk_export
+    from granular_cg.io.recognize import kind_of
     from granular_cg.io.source import expand_paths
     from granular_cg.progress import progress_bar
 

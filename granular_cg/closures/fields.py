@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from granular_cg.errors import InputError
+from granular_cg.io.recognize import NETCDF_ERRORS, netcdf_problem
 
 #: variables every closure needs, with the dimensions they must carry
 REQUIRED_VARIABLES: dict[str, tuple[str, ...]] = {
@@ -80,23 +81,6 @@ def to_flow_frame(ds: xr.Dataset) -> xr.Dataset:
                                f"{other} -> y, {normal} -> z (normal), from the gravity vector")
     out.attrs["normal_axis"] = normal
     return out
-
-
-#: what reading a damaged NetCDF file raises (netCDF4/HDF5 report some damage only when the
-#: data are read: RuntimeError "NetCDF: HDF error")
-NETCDF_ERRORS = (OSError, ValueError, RuntimeError, KeyError, IndexError, TypeError,
-                 AttributeError, UnicodeError)
-
-
-def netcdf_problem(exc: Exception) -> str:
-    """What went wrong opening a NetCDF file, in the user's terms (not xarray's advice on
-    installing IO backends, which is what it says of a file that is not NetCDF at all)."""
-    text = str(exc)
-    if "IO backends" in text or "did not find a match" in text:
-        return "not a NetCDF file: no NetCDF signature"
-    if "HDF error" in text or "NetCDF: " in text:
-        return "damaged or truncated NetCDF file: " + text.split(":", 1)[-1].strip()
-    return text
 
 
 def depth_profile(ds: xr.Dataset) -> xr.Dataset:
