@@ -36,7 +36,9 @@ class TimeSpec:
     #: whose windows are full for the widest, one set of sums per half-width; wt is the widest
     wt_scan: tuple[float, ...] | None = None
     #: phase-resolved averages of a periodic drive (a vibrated bed, Sec. 6.3.1): the period,
-    #: the number of phase bins and the time of phase zero
+    #: the number of phase bins and the time of phase zero; bin k is centred on the phase
+    #: k/bins (it holds the phases within half a bin of it), so that snapshots taken
+    #: bins times a period from the origin sit on their bins' centres
     phase_period: float | None = None
     phase_bins: int = 10
     phase_origin: float = 0.0
@@ -45,7 +47,8 @@ class TimeSpec:
     def phase(cls, period: float, bins: int, origin: float = 0.0, tmin: float | None = None,
               tmax: float | None = None) -> TimeSpec:
         """Snapshots binned by the phase ((t - origin)/period mod 1) of a periodic drive;
-        one frame per bin, at the bin's centre time within one period."""
+        one frame per bin, at the bin's centre time within one period: bin k holds the phases
+        in [(k - 1/2)/bins, (k + 1/2)/bins) (mod 1) and its frame is at k period/bins."""
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"--phase-period must be positive, got {period}")
         if bins < 1:
@@ -92,7 +95,8 @@ class TimeSpec:
         if self.mode == "phase":
             return (f"phase-resolved: snapshots in {self.tmin} <= t <= {self.tmax} binned by "
                     f"the phase (t - {self.phase_origin})/{self.phase_period} mod 1 into "
-                    f"{self.phase_bins} bins; frame time = the bin's centre within one period")
+                    f"{self.phase_bins} bins centred on the phases k/{self.phase_bins}; frame "
+                    "time = the bin's centre within one period")
         if self.mode == "each":
             return "none: one frame per snapshot"
         if self.mode == "window":
@@ -128,7 +132,7 @@ def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
     if spec.mode == "phase":
         bins = _phase_bins(spec, times)
         used = np.unique(bins[bins >= 0])
-        return (used + 0.5) / spec.phase_bins * spec.phase_period
+        return used / spec.phase_bins * spec.phase_period
     if spec.mode == "window":
         sel = _in_window(spec, times)
         return np.array([times[sel].mean()]) if sel.any() else np.empty(0)
@@ -143,9 +147,12 @@ def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
 
 
 def _phase_bins(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
-    """The phase bin of every snapshot (-1: outside the time window)."""
+    """The phase bin of every snapshot (-1: outside the time window): the nearest of the
+    bins' centres k/bins, the last half bin wrapping round to bin 0; a phase on an edge (to
+    rounding) goes to the later bin."""
     phase = np.mod((np.asarray(times, float) - spec.phase_origin) / spec.phase_period, 1.0)
-    k = np.minimum((phase * spec.phase_bins).astype(np.int64), spec.phase_bins - 1)
+    k = np.floor(phase * spec.phase_bins + 0.5 + _EPS).astype(np.int64)
+    k = np.mod(k, spec.phase_bins)
     return np.where(_in_window(spec, times), k, -1)
 
 
