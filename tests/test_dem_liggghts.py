@@ -104,7 +104,7 @@ def test_base_does_not_move(chute, manifest):
 
 def test_a_vibrated_bed_settles_then_its_base_follows_the_drive(tmp_path_factory):
     """run-vibrated on LIGGGHTS (thesis Sec. 6.3.1): the bed settles at rest, then fix move
-    wiggle moves the rough base as A sin(2 pi f t) from the first snapshot on."""
+    variable moves the rough base as A (1 - cos(2 pi f t)) from the first snapshot on."""
     amplitude, period = 0.05, 2.0
     run = tiny_run(tmp_path_factory, "liggghts_vibrated", dict(
         TINY, length=5.0, theta=0.0, height=3.0, drive_amplitude=amplitude,
@@ -118,7 +118,7 @@ def test_a_vibrated_bed_settles_then_its_base_follows_the_drive(tmp_path_factory
     for step in steps_of(run, "dump"):
         t = read_table(run / f"dump.{step}")
         dz = t["z"][t["type"] == base] - z0
-        want = amplitude * math.sin(2 * math.pi * step * manifest["dt"] / period)
+        want = amplitude * (1 - math.cos(2 * math.pi * step * manifest["dt"] / period))
         assert np.allclose(dz, want, atol=1e-9)
 
 

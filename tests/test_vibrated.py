@@ -78,15 +78,60 @@ def test_the_base_follows_the_drive_and_phase_frames_use_its_period(tiny_bed, tm
     steps = sorted(int(p.suffix[1:]) for p in out.glob("dump.*"))
     dt = manifest["dt"]
     z = {round(s * dt, 6): base_z(s) for s in steps}
-    # z(t) - z(0) = A sin(2 pi f t): +A at t = 0.5, -A at t = 1.5
+    # z(t) - z(0) = A (1 - cos(2 pi f t)): A at t = 0.5 and 1.5, 2 A at t = 1
     assert z[0.5] - z[0.0] == pytest.approx(drive["amplitude"], rel=1e-6)
-    assert z[1.5] - z[0.0] == pytest.approx(-drive["amplitude"], rel=1e-6)
+    assert z[1.0] - z[0.0] == pytest.approx(2 * drive["amplitude"], rel=1e-6)
     fields = tmp_path / "phase.nc"
     res = invoke("coarse-grain", str(out / "dump.*"), "--phase-bins", "4", "--stattype", "Z",
                  "--n", "40", "-q", "-o", str(fields))
     assert res.exit_code == 0, res.output
     with xr.open_dataset(fields) as ds:
         assert ds.attrs["phase_period"] == pytest.approx(2.0) and ds.sizes["time"] == 4
+
+
+def test_the_rough_base_starts_at_rest_and_follows_one_minus_cosine(tiny_bed):
+    """Every base particle is at z0 + A (1 - cos w t) with velocity A w sin w t, to 1e-10, at
+    every snapshot (w = 2 pi f), and still in x and y: no jump of A w in the base's velocity
+    when the drive starts (A sin(w t) started with one and threw the bed)."""
+    manifest = json.loads((tiny_bed / "manifest.json").read_text())
+    d = manifest["drive"]
+    w, amp = 2 * math.pi * d["frequency"], d["amplitude"]
+    base_type = manifest["boundary"]["types"][0]
+    snaps = _snapshots(tiny_bed)
+    first = snaps[0][1]
+    rest = first[first[:, 1] == base_type]
+    assert len(rest) > 10 and np.abs(rest[:, 7:10]).max() == 0.0
+    for t, table in snaps:
+        base = table[table[:, 1] == base_type]
+        np.testing.assert_array_equal(base[:, 0], rest[:, 0])
+        np.testing.assert_allclose(base[:, 6] - rest[:, 6], amp * (1 - math.cos(w * t)),
+                                   rtol=0, atol=1e-10)
+        np.testing.assert_allclose(base[:, 9], amp * w * math.sin(w * t), rtol=0, atol=1e-10)
+        np.testing.assert_allclose(base[:, 4:6], rest[:, 4:6], rtol=0, atol=1e-10)
+        np.testing.assert_allclose(base[:, 7:9], 0.0, rtol=0, atol=1e-10)
+    assert {round(t, 6) for t, _ in snaps} >= {0.5, 1.0, 1.5, 2.0}
+
+
+def test_a_resumed_rough_base_keeps_the_drive(tiny_bed, tmp_path):
+    """The drive is a function of the step since its start: a run resumed from its last
+    restart file (fix move's original positions kept there) goes on along A (1 - cos w t)."""
+    import shutil
+
+    run = tmp_path / "copy"
+    shutil.copytree(tiny_bed, run)
+    res = invoke("run-chute", "-o", str(run), "--resume", "--t-end", "5", "-q")
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((run / "manifest.json").read_text())
+    d, base_type = manifest["drive"], manifest["boundary"]["types"][0]
+    w = 2 * math.pi * d["frequency"]
+    snaps = _snapshots(run)
+    rest = snaps[0][1][snaps[0][1][:, 1] == base_type]
+    later = [(t, p) for t, p in snaps if t > 4.0 + 1e-9]
+    assert len(later) == 2
+    for t, table in later:
+        base = table[table[:, 1] == base_type]
+        np.testing.assert_allclose(base[:, 6] - rest[:, 6], d["amplitude"] * (1 - math.cos(w * t)),
+                                   rtol=0, atol=1e-10)
 
 
 @pytest.fixture(scope="module")

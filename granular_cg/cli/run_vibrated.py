@@ -50,7 +50,7 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
               help="DEM engine (LIGGGHTS: a rough base only).")
 @click.option("--base", type=click.Choice(["rough", "flat"]), default="rough",
-              help="rough: frozen particles moved by fix move wiggle; flat: a frictional "
+              help="rough: frozen particles moved by fix move variable; flat: a frictional "
               "plane at z = 0 moved by fix wall/gran wiggle (LAMMPS), its forces dumped.")
 @click.option("--gamma", type=float, default=None,
               help="Dimensionless acceleration Gamma = A (2 pi f)^2 / g.")
@@ -87,9 +87,11 @@ def run_vibrated(out: str, gamma: float | None, frequency: float | None,
     \b
     The deck is run-chute's with the inclination 0. The bed first settles at rest on the
     still base (the first snapshot is the bed at rest); then the drive starts at time 0:
-      --base rough: frozen particles, z_base(t) = A sin(2 pi f t) (fix move wiggle);
+      --base rough: frozen particles, z_base(t) = z0 + A (1 - cos(2 pi f t))
+                    (fix move variable);
       --base flat:  a frictional plane at z = 0, z_base(t) = A (1 - cos(2 pi f t))
                     (fix wall/gran wiggle; its contacts are dumped as f_floor[1..7]).
+    Both start at their lowest point with zero velocity; phase zero is the drive's start.
     The manifest records the drive (amplitude, frequency, period, Gamma, S), which
     `coarse-grain --phase-bins N` uses for phase-resolved fields, and the settling.
 

@@ -7,7 +7,8 @@ what differs is engine syntax: material constants as ``fix property/global`` mat
 ``label``/``jump`` loop instead of ``fix halt``, and seeds that are primes above 10000.
 
 A vibrated bed on a rough base (thesis Sec. 6.3.1) is the same deck: the bed settles at rest,
-then ``fix move wiggle`` moves the base (LIGGGHTS has LAMMPS's fix move). The flat walls
+then ``fix move variable`` moves the base as A (1 - cos(2 pi f t)) (LIGGGHTS has LAMMPS's
+fix move; :func:`granular_cg.dem.drive.drive_particles`). The flat walls
 (the floor, ``--side-walls flat`` at y = 0 and y = W) keep their force on every atom
 (``store_force yes``), dumped as ``f_force_ID[1..3]``: a plane touches an atom at its foot on
 the plane, so coarse-grain has the wall contacts (``dumps.wall_fixes`` = ``ID:zplane=POS``).
@@ -21,7 +22,7 @@ from __future__ import annotations
 
 from granular_cg.dem.context import common_context
 from granular_cg.dem.deck import format_value, render
-from granular_cg.dem.drive import FREEZE, wiggle_particles
+from granular_cg.dem.drive import FREEZE, drive_particles
 from granular_cg.dem.layout import Layout
 from granular_cg.dem.params import ChuteParams, SpeciesSpec, derived_seeds
 from granular_cg.errors import GranflowError
@@ -153,7 +154,7 @@ def drive_blocks(p: ChuteParams, ctx: dict) -> dict[str, str]:
     """The bed's settling and the drive of a vibrated bed, or a chute's still base."""
     if p.drive is None:
         return {"bed_settle": "# a chute: the flow starts at once", "resume_base": FREEZE}
-    drive = wiggle_particles(p)
+    drive = drive_particles(p)
     settle = render(ENGINE, "bed_settle.tmpl", {**ctx, "drive": drive})
     return {"bed_settle": settle, "resume_base": drive}
 

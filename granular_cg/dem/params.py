@@ -20,11 +20,10 @@ RHO_MEAN = 6.0 / math.pi
 
 #: side walls of a laboratory chute (thesis Sec. 6.3.2)
 SIDE_WALLS = ("none", "flat", "rough")
-#: how each kind of base follows the drive (the engines' own motions, measured from the
-#: start of the drive; the bed settles at rest before it): fix move wiggle starts at the
-#: rest position going up, fix wall/gran wiggle at its lowest point at rest
+#: how each kind of base follows the drive (measured from the start of the drive; the bed
+#: settles at rest before it): both start at their lowest point at rest (granular_cg.dem.drive)
 DRIVE_MOTION = {
-    "rough": "base particles z(t) = z0 + A sin(2 pi f t) (fix move wiggle)",
+    "rough": "base particles z(t) = z0 + A (1 - cos(2 pi f t)) (fix move variable)",
     "flat": "flat base z(t) = A (1 - cos(2 pi f t)) (fix wall/gran ... wiggle)",
 }
 
@@ -185,8 +184,8 @@ class ChuteParams:
     seed: int = 1
     np: int = 1
     omp: int = 1
-    #: a vibrated bed (thesis Sec. 6.3.1): the base oscillates as A sin(2 pi f t) along z
-    #: (0: the frozen base of the chute)
+    #: a vibrated bed (thesis Sec. 6.3.1): the base oscillates as A (1 - cos(2 pi f t))
+    #: along z (0: the frozen base of the chute)
     drive_amplitude: float = 0.0
     drive_frequency: float = 0.0
     #: the vibrated bed's base (thesis Sec. 6.3.1): "rough" (frozen particles moved by the
