@@ -78,12 +78,17 @@ class CoarseGrain:
             return [self.kernel]
         return [Kernel.make(self.kernel.name, w=float(w)) for w in self.widths]
 
-    def grid_for(self, snap: Snapshot) -> Grid:
-        """The grid on the box of ``snap`` (the first snapshot) unless ranges are given."""
+    def grid_for(self, snap: Snapshot, reach: Sequence[Snapshot] = (),
+                 type_map: TypeMap | None = None) -> Grid:
+        """The grid on the box of ``snap`` (the first snapshot) unless ranges are given; a
+        non-periodic axis spans where the kernels of the particles of ``reach`` (the
+        first and last snapshots used) reach, so that no kernel is cut at a box face."""
         nres = sum(a in self.stattype.upper() for a in "XYZ")
         n = self.n if self.n is not None else DEFAULT_CELLS.get(nres, 1)
         grid = Grid.make(self.stattype, snap.box_lo, snap.box_hi, snap.periodic, n=n,
-                         counts=self.counts, ranges=self.ranges, dimension=self.dimension)
+                         counts=self.counts, ranges=self.ranges, dimension=self.dimension,
+                         extent=kernel_reach(reach, max(k.cutoff for k in self.kernels),
+                                             type_map))
         if self.values == "cell" and grid.ndim > 1:
             raise ValueError("exact cell averages (--values cell) need exactly one resolved "
                              "axis (stattype X, Y or Z)")
@@ -209,11 +214,30 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
         warnings.warn(note, stacklevel=2)
     if cg.gravity is None and getattr(source, "gravity", None) is not None:
         cg = replace(cg, gravity=tuple(source.gravity))
-    grid = cg.grid_for(first)
+    last_snap = source.read(refs[-1]) if len(refs) > 1 else first
+    grid = cg.grid_for(first, (first, last_snap), source.type_map)
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
     _check_fields(cg)
     _check_memory(setups, W)
     return Plan(cg, setups, refs, frames, W, last, first)
+
+
+def kernel_reach(snaps: Sequence[Snapshot], cutoff: float, type_map: TypeMap | None = None
+                 ) -> tuple[tuple[float, float] | None, ...]:
+    """Per axis, from the lowest to the highest surface of a bulk particle (its centre
+    -+ radius: a particle touching a wall has its contact point there) of ``snaps``, widened
+    by the kernel's cutoff; None where the snapshots hold no bulk particle."""
+    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    for snap in snaps:
+        bulk = (type_map.species_index(snap.types) >= 0 if type_map is not None
+                else snap.types > 0)
+        if not bulk.any():
+            continue
+        r = snap.radius[bulk, None]
+        lo = np.minimum(lo, (snap.x[bulk] - r).min(axis=0))
+        hi = np.maximum(hi, (snap.x[bulk] + r).max(axis=0))
+    return tuple((float(lo[a] - cutoff), float(hi[a] + cutoff)) if hi[a] > lo[a] else None
+                 for a in range(3))
 
 
 def _check_memory(setups: list[Setup], weights: Weights) -> None:

@@ -70,9 +70,11 @@ class Grid:
              periodic: Sequence[bool], n: int | None = None,
              counts: Sequence[int | None] = (None, None, None),
              ranges: Sequence[tuple[float, float] | None] = (None, None, None),
-             dimension: int = 3) -> Grid:
+             dimension: int = 3,
+             extent: Sequence[tuple[float, float] | None] = (None, None, None)) -> Grid:
         """Grid from options: ``n`` for every resolved axis unless ``counts`` says otherwise;
-        ranges default to the box."""
+        ranges default to ``extent`` (where the particles' kernels reach, on a resolved
+        non-periodic axis), else to the box (an averaged axis averages over the box)."""
         stattype = stattype.upper()
         if stattype not in STATTYPES:
             raise ValueError(f"unknown stattype {stattype!r}; expected one of {STATTYPES}")
@@ -83,7 +85,9 @@ class Grid:
                              "z; use O, X, Y or XY")
         lo, hi, cells, period = [], [], [], []
         for a in range(3):
-            rng = ranges[a] or (float(box_lo[a]), float(box_hi[a]))
+            res = AXES[a].upper() in stattype
+            rng = ranges[a] or (extent[a] if res and not periodic[a] else None) or (
+                float(box_lo[a]), float(box_hi[a]))
             if not rng[1] > rng[0]:
                 raise ValueError(f"{AXES[a]} range must have max > min, got {rng}")
             lo.append(float(rng[0]))

@@ -155,9 +155,13 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          contact_columns=contact_columns,
                          manifest=None if manifest == "none" else manifest, dt=dt,
                          species_types=species_types, boundary_types=boundary_types,
-                         format=fmt, **_reader_options(fmt, files, reader_opts))
+                         format=fmt, window=(tmin, tmax),
+                         **_reader_options(fmt, files, reader_opts))
+    report_inferred(source, quiet, dt=dt, gravity=gravity, boundary_types=boundary_types)
     aot.ensure(None if quiet else lambda line: click.echo(line, err=True))  # once per machine
-    dim, dim_source = detect_dimension(dimension, getattr(source, "manifest", None),
+    real_manifest = getattr(source, "manifest", None) if getattr(
+        source, "inferred", None) is None else None  # a log's facts: the log is the source
+    dim, dim_source = detect_dimension(dimension, real_manifest,
                                        list(getattr(source, "inputs", files)))
     try:
         cg = config(kernel=kernel, w=_widths(w, "--w") or None, cutoff=cutoff, stattype=stattype,
@@ -176,8 +180,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         click.echo(f"coarse-grain: a 2D run ({dim_source})", err=True)
     if getattr(source, "time_source", "").startswith("timestep:") and not quiet:
         click.echo(f"coarse-grain: times are {source.time_source}", err=True)
-    check_outputs([output, plot_path],
-                  [*source.inputs, *source.contact_inputs, source.manifest_path])
+    check_outputs([output, plot_path], [source.manifest_path], reread=[plot_path and output],
+                  runs=[*source.inputs, *source.contact_inputs])
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
                        contact_inputs=json.dumps(getattr(source, "contact_inputs", [])),
                        dimension_source=dim_source)
@@ -202,6 +206,43 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+def report_inferred(source, quiet: bool, **given) -> None:
+    """Print once what was read from the run's log (and where), then its warnings; an option
+    that contradicts the log is named (the option wins)."""
+    inf = getattr(source, "inferred", None)
+    if inf is None:
+        return
+    if not quiet:
+        click.echo(f"coarse-grain: read from {inf.log} (options override each):", err=True)
+        for line in inf.report():
+            click.echo(f"  {line}", err=True)
+    for text in inf.warnings + _contradictions(inf, given):
+        click.echo(f"coarse-grain: warning: {text}", err=True)
+
+
+def _contradictions(inf, given: dict) -> list[str]:
+    import math
+
+    out = []
+    logged = inf.manifest
+    if given.get("dt") is not None and not math.isclose(given["dt"], logged["dt"]):
+        out.append(f"--dt {given['dt']:g} differs from the log's time step {logged['dt']:g}; "
+                   "using --dt")
+    g = given.get("gravity")
+    if g is not None and logged.get("gravity") is not None and not all(
+            math.isclose(a, b, abs_tol=1e-9) for a, b in zip(g, logged["gravity"], strict=True)):
+        out.append(f"--gravity {list(g)} differs from the log's {logged['gravity']}; "
+                   "using the option")
+    b = given.get("boundary_types")
+    if b is not None and logged.get("boundary", {}).get("types") is not None:
+        from granular_cg.io.manifest import parse_boundary_types
+
+        if sorted(parse_boundary_types(b)) != logged["boundary"]["types"]:
+            out.append(f"--boundary-types {b} differs from the log's frozen types "
+                       f"{logged['boundary']['types']}; using the option")
+    return out
 
 
 def _phase_period(given: float | None, bins: int | None, source) -> float | None:

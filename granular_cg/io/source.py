@@ -42,6 +42,9 @@ class SnapshotRef:
     contacts_offset: int = 0
     contacts_end: int = 0
     contacts_index: int = 0
+    #: further (path, offset, end, index) blocks of the same snapshot: the files of other
+    #: processors of a per-processor dump (``dump ... dump.%.*``)
+    parts: tuple[tuple[str, int, int, int], ...] = ()
 
 
 @runtime_checkable
@@ -151,8 +154,13 @@ class SnapshotSource:
         return self.read(self.refs[0])
 
     def present_types(self) -> set[int]:
-        """Atom types present in the first snapshot (species default to them)."""
-        return {int(t) for t in np.unique(self.first().types)} if self.refs else set()
+        """Atom types present in the first and the last snapshot (species default to them;
+        a run that pours its particles in starts with none)."""
+        if not self.refs:
+            return set()
+        ends = {0, len(self.refs) - 1}
+        types = {int(t) for k in ends for t in np.unique(self.read(self.refs[k]).types)}
+        return {t for t in types if t != WALL_TYPE}  # not the walls' virtual particles
 
     def __iter__(self) -> Iterator[Snapshot]:
         for ref in self.refs:

@@ -35,6 +35,7 @@ def open_source(paths: Sequence[str] | str, contacts: str | None = "auto",
                 manifest: str | dict | None = "auto", dt: float | None = None,
                 species_types: str | None = None, boundary_types: str | None = None,
                 require_contacts: bool = False, *, format: str = "auto",
+                window: tuple[float | None, float | None] | None = None,
                 **reader_options) -> SnapshotSource:
     """Open dumps (files or glob patterns) as a :class:`SnapshotSource`.
 
@@ -44,6 +45,7 @@ def open_source(paths: Sequence[str] | str, contacts: str | None = "auto",
     overrides the manifest's time step (used where dumps lack ``ITEM: TIME``).
     ``format``: ``auto`` (detected from the first file) or a name of
     :func:`granular_cg.io.formats.names`; further keyword options go to that format's reader.
+    ``window``: (tmin, tmax) of the snapshots to be used (a run's log is read for its runs).
     """
     if dt is not None and not (math.isfinite(dt) and dt > 0):
         raise InputError(f"the time step must be a positive number, got {dt}", where="--dt")
@@ -54,7 +56,7 @@ def open_source(paths: Sequence[str] | str, contacts: str | None = "auto",
     request = formats.OpenRequest(
         files=files, manifest=man, manifest_path=man_path, contacts=contacts,
         contact_columns=contact_columns, dt=dt, species_types=species_types,
-        boundary_types=boundary_types, require_contacts=require_contacts)
+        boundary_types=boundary_types, require_contacts=require_contacts, window=window)
     try:
         return fmt.open(request, **reader_options)
     except TypeError as exc:

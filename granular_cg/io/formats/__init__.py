@@ -45,6 +45,9 @@ class OpenRequest:
     species_types: str | None = None
     boundary_types: str | None = None
     require_contacts: bool = False
+    #: (tmin, tmax) of the snapshots that will be used, where the caller knows it (either
+    #: may be None): what is read from a run's log applies to the runs of that window
+    window: tuple[float | None, float | None] | None = None
 
 
 @dataclass(frozen=True)

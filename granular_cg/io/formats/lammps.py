@@ -92,6 +92,16 @@ class LammpsDumpSource(SnapshotSource):
         block = self._particles.read(ref.path, ref.offset, ref.end)
         header = parse_header(block, path=ref.path, index=ref.index)
         snap, walls = self._snapshot(block, header, ref)
+        for path, offset, end, index in ref.parts:  # the other processors' files
+            part = SnapshotRef(path, offset, end, ref.timestep, ref.time, index)
+            block = self._particles.read(path, offset, end)
+            other, more = self._snapshot(block, parse_header(block, path=path, index=index),
+                                         part)
+            snap, walls = _joined(snap, other), [np.vstack(p) for p in zip(walls, more,
+                                                                          strict=True)]
+        if ref.parts:
+            _check_ids(snap.ids, ref.path, f"snapshot {ref.index} (timestep {ref.timestep}, "
+                       f"{len(ref.parts) + 1} processor files)")
         if self.boundary_ids is not None:
             snap = self._mark_boundary(snap, ref)
         self.check_types(snap)
@@ -264,6 +274,14 @@ def _present(ids: np.ndarray) -> np.ndarray:
     return present
 
 
+def _joined(a: Snapshot, b: Snapshot) -> Snapshot:
+    """One snapshot of the particles of two processor files of the same step."""
+    return replace(a, ids=np.concatenate([a.ids, b.ids]),
+                   types=np.concatenate([a.types, b.types]), x=np.vstack([a.x, b.x]),
+                   v=np.vstack([a.v, b.v]), radius=np.concatenate([a.radius, b.radius]),
+                   mass=np.concatenate([a.mass, b.mass]))
+
+
 # building the index
 
 
@@ -281,13 +299,20 @@ def _contacts_beside(dump: str) -> str | None:
     return None
 
 
-def _index_particles(files: list[str], dt: float | None) -> tuple[list[SnapshotRef], bool]:
-    """The snapshot index, and whether the dumps carry ITEM: TIME."""
+def _index_particles(files: list[str], dt: float | None, *, time_of=None,
+                     per_processor: bool = False) -> tuple[list[SnapshotRef], bool]:
+    """The snapshot index, and whether the dumps carry ITEM: TIME. ``time_of`` gives the
+    time of a step (a log's runs with their own time steps); with ``per_processor`` the
+    files of one step are the parts of one snapshot."""
     raw = [r for f in files for r in scan_snapshots(f)]
     raw.sort(key=lambda r: r.timestep)  # stable: file order, then position, breaks ties
     refs: list[SnapshotRef] = []
     seen: dict[int, tuple[str, int]] = {}
     for r in raw:
+        if r.timestep in seen and per_processor:
+            last = refs[-1]
+            refs[-1] = replace(last, parts=(*last.parts, (r.path, r.offset, r.end, r.index)))
+            continue
         if r.timestep in seen:
             p, i = seen[r.timestep]
             warnings.warn(f"{r.path}: snapshot {r.index}: timestep {r.timestep} already read "
@@ -295,7 +320,8 @@ def _index_particles(files: list[str], dt: float | None) -> tuple[list[SnapshotR
             continue
         seen[r.timestep] = (r.path, r.index)
         # no ITEM: TIME and no dt: times are the timesteps (time_source says so)
-        time = r.time if r.time is not None else r.timestep * (1.0 if dt is None else dt)
+        time = (r.time if r.time is not None else r.timestep * dt if dt is not None
+                else time_of(r.timestep) if time_of is not None else float(r.timestep))
         refs.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, float(time), r.index))
     return refs, bool(raw) and raw[0].time is not None
 
@@ -346,16 +372,32 @@ def can_open(path: str) -> bool:
 
 
 def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None = None,
-                boundary_ids: str | None = None) -> LammpsDumpSource:
+                boundary_ids: str | None = None, log: str | None = None) -> LammpsDumpSource:
     """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md); ``wall_fix``
     names the ``fix wall/gran ... contacts`` whose per-atom columns hold wall contacts
-    (default: the manifest's ``dumps.wall_fixes``)."""
+    (default: the manifest's ``dumps.wall_fixes``). Without a manifest, what the run's log
+    (``log``: a path, ``auto`` for the log or deck beside the dumps, ``none``) says is used
+    (:mod:`granular_cg.io.rundir`; ``source.inferred`` holds it); options win over it."""
     files, man, man_path = request.files, request.manifest, request.manifest_path
+    inferred, logged = None, None
+    if man is None and (log or "auto") != "none":
+        inferred, files, logged = _from_log(request, files, log)
+    if inferred is not None:
+        man = inferred.manifest
+        if request.boundary_types is None and boundary_ids is None and \
+                inferred.boundary_by_atom:
+            boundary_ids = "static"
     dt = request.dt if request.dt is not None else mf.manifest_dt(man)
-    refs, has_time = _index_particles(files, dt)
+    time_of = None
+    if inferred is not None and request.dt is None:
+        dt, time_of = None, inferred.rd.time_of  # each run's own time step
+    refs, has_time = _index_particles(files, dt, time_of=time_of,
+                                      per_processor=bool(inferred and inferred.per_processor))
     contacts = request.contacts
-    if contacts is None:
-        cfiles: list[str] = []
+    if contacts == "auto" and logged:  # the files of the log's dump local
+        cfiles = logged
+    elif contacts is None:
+        cfiles = []
     elif contacts == "auto":
         cfiles = [c for c in (_contacts_beside(f) for f in files) if c is not None]
         cfiles = list(dict.fromkeys(cfiles))
@@ -370,7 +412,91 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
                               manifest_path=man_path, inputs=files, contact_inputs=cfiles,
                               wall_fixes=fixes, boundary_ids=boundary_ids)
     source.time_source = _time_source(has_time, dt)
+    if time_of is not None and not has_time:
+        source.time_source = f"timestep x each run's time step ({inferred.log})"
+    source.inferred = inferred
     return source.with_type_map(_type_map(source, request))
+
+
+def _from_log(request: OpenRequest, files: list[str], log: str | None):
+    """(inference, the particle files of one dump command, the contact files) from the log
+    or deck beside the dumps; (None, files, None) when there is none."""
+    from granular_cg.io import rundir
+
+    folder = os.path.dirname(files[0]) or "."
+    path = rundir.find_log(folder) if log in (None, "auto") else log
+    if path is None:
+        return None, files, None
+    rd = rundir.read_run_directory(path)
+    chosen, dump, per_proc, notes = rundir.select_dump_files(rd, files)
+    if dump is None:
+        return None, files, None
+    first = scan_snapshots(chosen[0])[0]
+    columns = _columns_of(first)
+    steps = _window_steps(rd, request, {r.timestep for f in chosen for r in scan_snapshots(f)})
+    cdump, cfiles, ccols = _contact_dump(rd, request, chosen, folder)
+    inf = rundir.infer(rd, dump, columns, steps, cdump, ccols)
+    inf.per_processor = per_proc
+    inf.warnings = notes + inf.warnings
+    if cdump is None and request.contacts == "auto" and not any(
+            c.args[2] == "local" for c in rd.dumps_ever.values()):
+        inf.warnings.append(f"{rd.path} has no 'dump local' of contacts: without contact "
+                            "forces the contact stress is zero (dump property/local patom1 "
+                            "patom2 and pair/local fx fy fz p1 p2 p3, docs/formats.md)")
+    if per_proc:
+        inf.facts.append(rundir.Fact("per-processor files", "merged into one snapshot per "
+                                     "step", f"'%' in {dump.args[4]} ({dump.where})"))
+    return inf, chosen, cfiles
+
+
+def _window_steps(rd, request: OpenRequest, steps: set[int]) -> list[int]:
+    """The steps of the snapshots inside the caller's time window (all without one)."""
+    lo, hi = request.window or (None, None)
+    dt = request.dt
+    inside = [s for s in sorted(steps)
+              if (lo is None or (s * dt if dt else rd.time_of(s)) >= lo - 1e-9)
+              and (hi is None or (s * dt if dt else rd.time_of(s)) <= hi + 1e-9)]
+    return inside or sorted(steps)
+
+
+def _columns_of(ref, contacts: bool = False) -> list[str]:
+    block = BlockReader().read(ref.path, ref.offset, ref.end)
+    if contacts:
+        return parse_header(block, path=ref.path, index=ref.index,
+                            count_item="NUMBER OF ENTRIES", rows_item="ENTRIES").columns
+    return parse_header(block, path=ref.path, index=ref.index).columns
+
+
+def _contact_dump(rd, request: OpenRequest, files: list[str], folder: str):
+    """The ``dump local`` of the log whose files are the contacts: (command, files, header
+    columns), or (None, None, None) to keep the usual search."""
+    if request.contacts != "auto" or request.contact_columns is not None:
+        if request.contacts not in (None, "auto") and request.contact_columns is None:
+            cfiles = expand_paths([request.contacts], what="contact")
+            hit = rd.dump_of(cfiles[0])
+            if hit is not None and hit[0].args[2] == "local":
+                return hit[0], None, _columns_of(scan_snapshots(cfiles[0])[0], True)
+        return None, None, None
+    for cmd in rd.dumps_ever.values():
+        if cmd.args[2] != "local":
+            continue
+        if "%" in cmd.args[4]:
+            raise InputError(f"'{cmd.text}' ({cmd.where}) writes one contact file per "
+                             "processor, which is not read; write the contact dump as one "
+                             "file (no '%' in its name), or pass --contacts none",
+                             path=cmd.where)
+        cfiles = sorted((os.path.join(folder, n) for n in os.listdir(folder)
+                         if rd.dump_of(os.path.join(folder, n)) == (cmd, False)),
+                        key=_natural)
+        if cfiles:
+            return cmd, cfiles, _columns_of(scan_snapshots(cfiles[0])[0], True)
+    return None, [], None
+
+
+def _natural(path: str) -> list:
+    from granular_cg.io.source import natural_key
+
+    return natural_key(path)
 
 
 def boundary_id_set(spec: str, snap: Snapshot, path: str) -> np.ndarray:
@@ -426,12 +552,12 @@ TIMESTEPS_AS_TIMES = ("timestep: the dumps have no ITEM: TIME and no time step i
 
 
 def _type_map(source: SnapshotSource, request: OpenRequest) -> TypeMap | None:
-    man = request.manifest
+    man = source.manifest  # the manifest, or what the run's log says
     need_present = request.species_types is None and not (man and man.get("species"))
     boundary_known = request.boundary_types is not None or (man is not None and "boundary" in man)
     present = source.present_types() if need_present and boundary_known else set()
     return mf.resolve_type_map(man, request.species_types, request.boundary_types, present,
-                               request.manifest_path)
+                               source.manifest_path)
 
 
 FORMAT = DumpFormat(
@@ -446,6 +572,11 @@ FORMAT = DumpFormat(
                      "ID:zplane=POS (columns f_force_ID[1..3]; xplane, yplane likewise). They "
                      "enter the boundary traction and the stress (default: the manifest's; "
                      "'none': ignore them).", metavar="ID[:zplane=POS][,...]|none"),
+        ReaderOption("log", "LAMMPS/LIGGGHTS: the run's log (or input deck) whose commands "
+                     "give the time step, units, gravity, walls, frozen groups and contact "
+                     "columns when no manifest.json is beside the dumps; 'auto': the log or "
+                     "deck beside the dumps; 'none': read nothing from it.",
+                     metavar="PATH|auto|none"),
         ReaderOption("boundary_ids", "LAMMPS: particles that are boundary by id, not by type "
                      "(a frozen group): a list '1-400,512', a file of ids, or 'static' (at "
                      "rest in the first snapshot).", metavar="LIST|FILE|static"),
