@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import sys
 from pathlib import Path
@@ -137,3 +138,36 @@ def test_export_refuses_what_it_cannot_write_and_leaves_nothing(run):
     res = _cli("export", run / "run" / "dump.*", "-o", busy, "-q")
     assert res.exit_code == 2 and "not an empty directory" in res.output
     assert [p.name for p in busy.iterdir()] == ["keep.txt"]
+
+
+@pytest.mark.parametrize("suffix", [".vti", ".vtr"])
+def test_a_series_to_a_single_frame_file_is_refused_naming_the_pvd(run, suffix):
+    nc = _coarse(run, "z_frames.nc", "--stattype", "Z", "--n", "20")
+    out = run / "single" / f"frames{suffix}"
+    res = _cli("export", nc, "-o", out, "-q")
+    assert res.exit_code == 2 and "a collection of one" in res.output
+    assert str(out.with_suffix(".pvd")) in res.output
+    assert not (run / "single").exists()
+
+
+def test_a_series_on_a_grid_that_is_not_uniform_goes_to_pvd_with_vtr_frames(run, tmp_path):
+    import xarray as xr
+
+    nc = _coarse(run, "z_frames2.nc", "--stattype", "Z", "--n", "20")
+    bent = tmp_path / "bent.nc"
+    with xr.open_dataset(nc) as ds:
+        z = ds.z.values.copy()
+        z[-1] += 0.5 * (z[-1] - z[-2])
+        ds.assign_coords(z=z).to_netcdf(bent)
+    res = _cli("export", bent, "-o", tmp_path / "bent.pvd", "-q")
+    assert res.exit_code == 0, res.output
+    assert re.findall(r'file="([^"]+)"', (tmp_path / "bent.pvd").read_text())[0].endswith(".vtr")
+
+
+def test_export_to_the_null_device_discards(run, tmp_path):
+    nc = _coarse(run, "z_frames3.nc", "--stattype", "Z", "--n", "20")
+    null = tmp_path / "null"  # a link to it: a failed guard replaces the link, not /dev/null
+    null.symlink_to(os.devnull)
+    assert _cli("export", nc, "-o", null, "-q").exit_code == 0
+    assert _cli("export", run / "run" / "dump.*", "-o", null, "-q").exit_code == 0
+    assert null.is_symlink() and sorted(os.listdir(tmp_path)) == ["null"]

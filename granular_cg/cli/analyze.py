@@ -36,7 +36,7 @@ def vibrated(fields, output, plot, dumps, species_types, boundary_types, dt, qui
     from granular_cg.errors import InputError
     from granular_cg.io.recognize import NETCDF_ERRORS, netcdf_problem
 
-    check_outputs([output, plot], [fields])
+    check_outputs([output, plot], [fields], runs=[dumps])
     import xarray as xr
 
     try:

@@ -11,13 +11,15 @@ from granular_cg.cli import options as opts
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
 from granular_cg.errors import InputError
+from granular_cg.io.atomic import discarding
 from granular_cg.io.output import check_outputs
 
 
 @click.command("export", cls=Command, context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("-o", "--output", required=True, type=click.Path(),
-              help="Fields: a .vti, .vtr or .pvd file. Particle dumps: a new directory.")
+              help="Fields: a .vti or .vtr file (one frame) or a .pvd collection (several). "
+                   "Particle dumps: a new directory. /dev/null: discard.")
 @click.option("--w", "w", type=float, default=None,
               help="The kernel width to export from a width scan.")
 @click.option("--wt", "wt", type=float, default=None,
@@ -57,8 +59,9 @@ def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest
         files = found
         check_outputs([output], files)
         fields = [f.strip() for f in field_list.split(",")] if field_list else None
-        with progress_bar(None, quiet=quiet, unit="frame", desc="export") as bar:
-            summary = vtk_export.export_fields(files[0], output, scans={"w": w, "wt": wt},
+        with (progress_bar(None, quiet=quiet, unit="frame", desc="export") as bar,
+              discarding(output, "fields.pvd") as target):
+            summary = vtk_export.export_fields(files[0], target, scans={"w": w, "wt": wt},
                                                fields=fields, progress=bar.update)
     else:
         if field_list or w is not None or wt is not None:
@@ -70,14 +73,16 @@ def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest
                              contact_columns=contact_columns,
                              manifest=None if manifest == "none" else manifest, dt=dt,
                              species_types=species_types, boundary_types=boundary_types)
-        out = Path(output)
-        if out.exists() and (not out.is_dir() or any(out.iterdir())):
-            raise InputError("exists and is not an empty directory: particle dumps export "
-                             "into a new directory", path=output)
-        check_outputs([out / "particles.pvd"], [*source.inputs, *source.contact_inputs])
-        with progress_bar(len(source), quiet=quiet, unit="snap", desc="export") as bar:
-            summary = vtk_export.export_particles(source, output,
-                                                  contacts=contacts != "none",
-                                                  progress=bar.update)
+        with discarding(output, "vtk") as target:
+            out = Path(target)
+            if out.exists() and (not out.is_dir() or any(out.iterdir())):
+                raise InputError("exists and is not an empty directory: particle dumps "
+                                 "export into a new directory", path=output)
+            check_outputs([out / "particles.pvd"], [source.manifest_path],
+                          runs=[*source.inputs, *source.contact_inputs])
+            with progress_bar(len(source), quiet=quiet, unit="snap", desc="export") as bar:
+                summary = vtk_export.export_particles(source, target,
+                                                      contacts=contacts != "none",
+                                                      progress=bar.update)
     if as_json:
         click.echo(json.dumps(summary))

@@ -149,7 +149,9 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
     if com_output and not dumps:
         raise click.UsageError("--com-output needs --dumps")
     dump_files = expand_paths([dumps]) if dumps else []
-    check_outputs([output, plot, com_output], [fields, *dump_files])
+    check_outputs([output, plot, com_output],
+                  [fields, None if manifest in ("auto", "none") else manifest],
+                  runs=dump_files)
     with progress_bar(None, quiet=quiet or not dumps, desc="snapshots", unit="snap") as bar:
         res = segregation_from_files(fields, tmin=tmin, tmax=tmax, z_base=z_base,
                                      vf_fraction=vf_fraction, dumps=dumps,
@@ -203,7 +205,10 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
     """
     from granular_cg.closures.pipelines import segregation_map_from_files
 
-    check_outputs([output, json_out, plot], list(runs))
+    folders = [r for r in runs if Path(r).is_dir()]
+    check_outputs([output, json_out, plot],
+                  [*runs, *(str(Path(d) / p) for d in folders for p in ("*.json", "*.nc"))],
+                  runs=[*folders, *(str(Path(d) / "dump.*") for d in folders)])
     ds, report = segregation_map_from_files(runs, tmin=tmin, tmax=tmax, z_base=z_base,
                                             method=method)
     if Path(output).suffix == ".json":

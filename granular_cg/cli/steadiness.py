@@ -39,8 +39,9 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
 
     if output is None and plot is None:
         raise InputError("give --plot FIGURE and/or -o SERIES.nc", path=run)
-    check_outputs([output, plot], [])
     log = os.path.join(run, log_name)
+    check_outputs([output, plot], [log],
+                  runs=[run, *([] if dumps == "none" else [os.path.join(run, dumps)])])
     thermo = thermo_series(log) if os.path.isfile(log) else None
     com = None if dumps == "none" else com_from_dumps(
         os.path.join(run, dumps), species_types=species_types, boundary_types=boundary_types,

@@ -4,16 +4,30 @@ The temporary file is ``.<name>.<pid>.<random>.tmp`` beside the target: it is re
 exception (Ctrl-C, and SIGTERM, which the command line turns into an exit), and one left by
 a process killed outright (SIGKILL, a node failure) is removed by the next write of the same
 target once no live process of that pid holds it.
+
+Only a regular file or a new path is replaced: :func:`target_kind` refuses any other existing
+target (a device node, a FIFO, a socket, a directory, or a link to one), and ``/dev/null``
+(or a link to it) discards the output: it is written to a private temporary folder, then
+removed. Folders the write created are removed again when it fails.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
+import shutil
+import stat
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+
+from granular_cg.errors import InputError
+
+#: st_mode test -> what the target is, for the message that refuses it
+_NOT_REGULAR = ((stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISSOCK, "a socket"))
 
 
 def _alive(pid: int) -> bool:
@@ -43,17 +57,119 @@ def remove_stale(target: Path) -> list[Path]:
     return removed
 
 
+def _is_null(st: os.stat_result) -> bool:
+    """Whether ``st`` is the null device's."""
+    try:
+        null = os.stat(os.devnull)
+    except OSError:
+        return False
+    return stat.S_ISCHR(st.st_mode) and st.st_rdev == null.st_rdev
+
+
+def target_kind(target: str | os.PathLike) -> str:
+    """What an output path is: ``"new"`` (nothing there, or a dangling link), ``"file"`` (a
+    regular file, or a link to one: replaced) or ``"discard"`` (the null device, or a link to
+    it). InputError naming the path for any other target, an empty name or a name the
+    system refuses."""
+    path = os.fspath(target)
+    if not path:
+        raise InputError("an empty output path: expected a file name (-o /dev/null discards "
+                         "the output)", path="''")
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return "new"
+    except NotADirectoryError:
+        return "new"  # a folder of the path is a file: the output's folder check names it
+    except OSError as exc:
+        if exc.errno == errno.ENAMETOOLONG:
+            raise InputError("the name is too long for the file system", path=path) from None
+        raise InputError(f"cannot be written ({exc.strerror})", path=path) from None
+    if stat.S_ISREG(st.st_mode):
+        return "file"
+    if _is_null(st):
+        return "discard"
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError("is a directory; expected a file name", path=path)
+    what = next((name for test, name in _NOT_REGULAR if test(st.st_mode)), "not a file")
+    link = f" (a link to {os.path.realpath(path)})" if os.path.islink(path) else ""
+    raise InputError(f"is {what}{link}, not a regular file: granflow replaces only regular "
+                     "files, atomically (-o /dev/null discards the output)", path=path)
+
+
+def discards(target: str | os.PathLike) -> bool:
+    """Whether writing ``target`` discards the output (``/dev/null`` or a link to it)."""
+    try:
+        return bool(os.fspath(target)) and _is_null(os.stat(target))
+    except (OSError, ValueError):
+        return False
+
+
+@contextlib.contextmanager
+def discarded(name: str) -> Iterator[Path]:
+    """A path ``name`` in a new private temporary folder, removed afterwards whatever
+    happens: where an output to ``/dev/null`` is written."""
+    folder = Path(tempfile.mkdtemp(prefix=f"granflow-discard.{os.getpid()}."))
+    try:
+        yield folder / name
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def discarding(target: str | os.PathLike, name: str) -> Iterator[str]:
+    """``target`` itself, or for the null device a path ``name`` in a private temporary
+    folder, removed afterwards: for writers that name their files after the output's."""
+    if not discards(target):
+        yield os.fspath(target)
+        return
+    with discarded(name) as tmp:
+        yield os.fspath(tmp)
+
+
+def make_folders(folder: Path) -> list[Path]:
+    """Create ``folder`` and its missing parents; the folders created, deepest first."""
+    missing = []
+    probe = folder
+    while not probe.exists() and probe != probe.parent:
+        missing.append(probe)
+        probe = probe.parent
+    folder.mkdir(parents=True, exist_ok=True)
+    return missing
+
+
+def remove_folders(created: list[Path]) -> None:
+    """Remove the folders :func:`make_folders` created, deepest first, while empty."""
+    for folder in created:
+        try:
+            folder.rmdir()
+        except OSError:
+            return
+
+
 @contextlib.contextmanager
 def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``target``; rename it onto ``target`` on success.
 
-    On any exception the temporary file is removed and ``target`` is left untouched.
+    On any exception the temporary file and the folders made for it are removed and
+    ``target`` is left untouched. ``target`` must be new or a regular file
+    (:func:`target_kind`); for ``/dev/null`` the temporary is in a private folder and
+    removed, so the output is discarded.
     """
+    kind = target_kind(target)  # before Path(): Path("") is "."
     target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale(target)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp",
-                               dir=target.parent)
+    if kind == "discard":
+        with discarded(target.name) as tmp:
+            yield tmp
+        return
+    created = make_folders(target.parent)
+    try:
+        remove_stale(target)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp",
+                                   dir=target.parent)
+    except BaseException:
+        remove_folders(created)
+        raise
     os.close(fd)
     tmp_path = Path(tmp)
     try:
@@ -65,4 +181,5 @@ def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
+        remove_folders(created)
         raise

@@ -1,24 +1,27 @@
 """Every file granflow writes goes through here: one NetCDF writer (one compression policy),
 one JSON writer, one attribute and JSON cleaner and one provenance record, all atomic (a
-temporary file renamed onto the target, so a failed command leaves nothing half-written).
+temporary file renamed onto the target, so a failed command leaves nothing half-written),
+and one output guard (:func:`check_outputs`) that every command calls before any work.
 """
 
 from __future__ import annotations
 
 import contextlib
+import glob
 import json
 import math
 import os
 import resource
 import shutil
 import sys
+from collections.abc import Iterable
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from granular_cg.errors import InputError
-from granular_cg.io.atomic import atomic_path
+from granular_cg.io.atomic import atomic_path, target_kind
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -129,25 +132,69 @@ def clean_dataset(ds: xr.Dataset) -> xr.Dataset:
     return ds
 
 
-def check_outputs(outputs: list[str | os.PathLike | None],
-                  inputs: list[str | os.PathLike | None]) -> None:
-    """Before any work: InputError when an output is one of the inputs (same file, by
-    device and inode, so links and other spellings are caught), when two outputs are the
-    same file, or when an output's directory cannot be written."""
-    def ident(path: str | os.PathLike) -> tuple[int, int] | None:
-        try:
-            st = os.stat(path)
-        except OSError:
-            return None
-        return st.st_dev, st.st_ino
+#: what a command reads beside a run's dumps (or in a run directory) besides the dumps: the
+#: manifest, the engine's logs and its input decks (the dimension is read from these)
+COMPANIONS = ("manifest.json", "log.lammps", "log.*", "in.*", "*.in")
 
-    ins = {i: os.fspath(p) for p in inputs if p is not None and (i := ident(p)) is not None}
+PathArg = str | os.PathLike | None
+
+
+def _expand(path: PathArg) -> list[str]:
+    """A path as it is, a glob pattern as the paths it matches, None as nothing."""
+    if path is None:
+        return []
+    path = os.fspath(path)
+    return glob.glob(path) if glob.has_magic(path) else [path]
+
+
+def read_files(inputs: Iterable[PathArg], runs: Iterable[PathArg] = ()) -> list[str]:
+    """Every file a command reads: ``inputs`` (files or glob patterns) and ``runs`` (dumps,
+    contact files, glob patterns of them or run directories), and the :data:`COMPANIONS`
+    beside each dump (in each run directory)."""
+    files = [f for p in inputs for f in _expand(p)]
+    folders: dict[str, None] = {}
+    for path in (f for p in runs for f in _expand(p)):
+        if os.path.isdir(path):
+            folders.setdefault(path)
+        else:
+            files.append(path)
+            folders.setdefault(os.path.dirname(path) or ".")
+    for folder in folders:
+        for pattern in COMPANIONS:
+            files.extend(glob.glob(os.path.join(glob.escape(folder), pattern)))
+    return list(dict.fromkeys(files))
+
+
+def _ident(path: str) -> tuple[int, int] | None:
+    """(device, inode) of what ``path`` names (links followed), None if nothing."""
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return st.st_dev, st.st_ino
+
+
+def check_outputs(outputs: Iterable[PathArg], inputs: Iterable[PathArg], *,
+                  runs: Iterable[PathArg] = (), reread: Iterable[PathArg] = ()) -> None:
+    """The output guard every command calls before any work.
+
+    InputError naming the path when an output is one of the files the command reads
+    (:func:`read_files` of ``inputs`` and ``runs``; the same file by device and inode, so
+    links and other spellings are caught), when two outputs are the same file, when an
+    output exists and is not a regular file (:func:`~granular_cg.io.atomic.target_kind`;
+    ``/dev/null`` discards), when an output the command reads back after writing it
+    (``reread``) is ``/dev/null``, or when an output's directory cannot be written.
+    """
+    ins = {key: path for path in read_files(inputs, runs) if (key := _ident(path)) is not None}
+    back = {os.fspath(p) for p in reread if p is not None}
     seen: dict[str, str] = {}
-    for out in outputs:
-        if out is None:
+    for out in (os.fspath(p) for p in outputs if p is not None):
+        if target_kind(out) == "discard":
+            if out in back:
+                raise InputError("the command reads this output back (to draw --plot): give "
+                                 "a file, not the null device", path=out)
             continue
-        out = os.fspath(out)
-        key = ident(out)
+        key = _ident(out)
         if key is not None and key in ins:
             raise InputError(f"is also an input ({ins[key]}): writing it would destroy that "
                              "input; choose another output path", path=out)
@@ -167,8 +214,6 @@ def _check_directory(out: str) -> None:
         raise InputError(f"cannot be written: {probe} is a file, not a directory", path=out)
     if not os.access(probe, os.W_OK | os.X_OK):
         raise InputError(f"cannot be written: no permission to write in {probe}", path=out)
-    if os.path.isdir(out):
-        raise InputError("is a directory; expected a file name", path=out)
 
 
 @contextlib.contextmanager

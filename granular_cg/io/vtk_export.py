@@ -13,7 +13,8 @@ the formats, the same library ParaView reads them with):
   ``id``, ``type``, ``species`` (-1: boundary), ``radius``, ``mass`` and ``velocity``;
   contacts -> ``contacts_<timestep>.vtp``: one line per contact from particle i to the
   nearest image of j, cell data ``force`` (on i) and ``normal_force``;
-- a time series -> one file per frame and a ``.pvd`` collection with the times.
+- a time series -> one file per frame (``.vti`` on a uniform grid, else ``.vtr``) and a
+  ``.pvd`` collection with the times; only a ``.pvd`` output holds several frames.
 """
 
 from __future__ import annotations
@@ -204,10 +205,15 @@ def _export_open(ds: Any, path: str, out: Path, kind: str, scans: dict[str, floa
                              f"{sorted(ds.data_vars)}", path=path)
         ds = ds[list(fields)]
     coords = grid_points(ds)
-    frame_kind = ".vti" if kind == ".pvd" else kind
-    if frame_kind == ".vti" and not all(uniform(c) for c in coords):
+    regular = all(uniform(c) for c in coords)
+    frame_kind = (".vti" if regular else ".vtr") if kind == ".pvd" else kind
+    if frame_kind == ".vti" and not regular:
         raise InputError("the grid is not uniform: export to .vtr", path=path)
     times = ds["time"].values if "time" in ds.dims else None
+    if times is not None and len(times) > 1 and kind != ".pvd":
+        raise InputError(f"has {len(times)} frames and a {kind} file holds one: export to "
+                         f"{out.with_suffix('.pvd')} (a collection of one {kind} file per "
+                         "frame)", path=path)
     if times is None or (len(times) == 1 and kind != ".pvd"):
         frame = ds.isel(time=0) if times is not None else ds
         with _atomic(out) as tmp:
