@@ -56,3 +56,36 @@ def test_load_manifest_auto_and_errors(tmp_path):
         mf.load_manifest(tmp_path / "bad.json")
     with pytest.raises(InputError, match="cannot read the manifest"):
         mf.load_manifest(tmp_path / "absent.json")
+
+
+MANIFEST = {"species": [{"label": "1", "types": [1]}, {"label": "2", "types": [2]}],
+            "boundary": {"types": []}, "dt": 0.001, "gravity": [0.5, 0.0, -0.866]}
+
+
+@pytest.mark.parametrize("key, value, word", [
+    ("dt", float("nan"), "'dt' (the time step) must be a finite positive number, got NaN"),
+    ("dt", -0.001, "'dt' (the time step) must be a finite positive number, got -0.001"),
+    ("dt", 0, "'dt' (the time step) must be a finite positive number, got 0"),
+    ("derived", {"dt": float("inf")}, "'derived.dt' (the time step)"),
+    ("gravity", [float("nan"), 0, -1], "'gravity' must be a vector of three finite numbers"),
+    ("gravity", [0, -1], "'gravity' must be a vector of three finite numbers"),
+    ("theta_deg", float("inf"), "'theta_deg' must be finite"),
+])
+def test_a_manifest_with_non_physical_values_exits_2_naming_file_and_key(tmp_path, key, value,
+                                                                          word):
+    from test_cli_manners import invoke, write_run
+
+    run = write_run(tmp_path / "run", 3)[0].parent
+    (run / "manifest.json").write_text(json.dumps({**MANIFEST, key: value}))
+    for command in (["coarse-grain", str(run / "dump.*"), "-q", "-o", str(tmp_path / "f.nc")],
+                    ["info", str(run / "dump.*")]):
+        res = invoke(*command)
+        assert res.exit_code == 2, res.output
+        assert f"{run / 'manifest.json'}: {word}" in res.output
+    assert not (tmp_path / "f.nc").exists()
+
+
+def test_a_zero_gravity_vector_is_a_valid_manifest(tmp_path):
+    (tmp_path / "manifest.json").write_text(json.dumps({**MANIFEST, "gravity": [0, 0, 0]}))
+    man, _ = mf.load_manifest("auto", beside=tmp_path)
+    assert mf.manifest_gravity(man) == (0.0, 0.0, 0.0)

@@ -15,6 +15,7 @@ refuse to guess (:func:`resolve_type_map` returns ``None``; the source raises on
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
@@ -79,9 +80,35 @@ def check_manifest(data: dict, path: str | None = None) -> None:
         raise InputError("'boundary' must be an object with 'types' (a list of atom types), "
                          f"got {json.dumps(boundary)[:80]}", path=path)
     for key in ("dt", "theta_deg"):
-        if key in data and not isinstance(data[key], int | float):
+        if key in data and not _is_number(data[key]):
             raise InputError(f"'{key}' must be a number, got {json.dumps(data[key])[:40]}",
                              path=path)
+    _check_physics(data, path)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _check_physics(data: dict, path: str | None) -> None:
+    """InputError naming the key unless the time steps (``dt``, ``derived.dt``) are finite
+    and positive, ``theta_deg`` is finite and ``gravity`` is three finite numbers (a zero
+    vector is valid: a run without gravity)."""
+    derived = data.get("derived")
+    steps = [("dt", data.get("dt")),
+             ("derived.dt", derived.get("dt") if isinstance(derived, dict) else None)]
+    for key, dt in steps:
+        if dt is not None and not (_is_number(dt) and math.isfinite(dt) and dt > 0):
+            raise InputError(f"'{key}' (the time step) must be a finite positive number, got "
+                             f"{json.dumps(dt)[:40]}", path=path)
+    theta = data.get("theta_deg")
+    if theta is not None and not math.isfinite(theta):
+        raise InputError(f"'theta_deg' must be finite, got {json.dumps(theta)}", path=path)
+    g = data.get("gravity")
+    if g is not None and not (isinstance(g, list) and len(g) == 3
+                              and all(_is_number(c) and math.isfinite(c) for c in g)):
+        raise InputError("'gravity' must be a vector of three finite numbers [gx, gy, gz] "
+                         f"(zero for none), got {json.dumps(g)[:80]}", path=path)
 
 
 def _types(text: str, option: str) -> tuple[int, ...]:
