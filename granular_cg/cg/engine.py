@@ -85,10 +85,20 @@ class CoarseGrain:
         first and last snapshots used) reach, so that no kernel is cut at a box face."""
         nres = sum(a in self.stattype.upper() for a in "XYZ")
         n = self.n if self.n is not None else DEFAULT_CELLS.get(nres, 1)
+        extent = kernel_reach(reach, max(k.cutoff for k in self.kernels), type_map)
         grid = Grid.make(self.stattype, snap.box_lo, snap.box_hi, snap.periodic, n=n,
                          counts=self.counts, ranges=self.ranges, dimension=self.dimension,
-                         extent=kernel_reach(reach, max(k.cutoff for k in self.kernels),
-                                             type_map))
+                         extent=extent)
+        if self.n is None and nres == 1 and self.counts == (None, None, None):
+            # a profile resolves its narrowest kernel: cells of at most w/2, so that its
+            # integral (mass, momentum) is exact to about 1e-5 by the trapezoid rule
+            a = grid.resolved.index(True)
+            need = int(np.ceil((grid.hi[a] - grid.lo[a]) / (0.5 * min(k.w for k in
+                                                                        self.kernels))))
+            if need > n:
+                grid = Grid.make(self.stattype, snap.box_lo, snap.box_hi, snap.periodic,
+                                 n=need, ranges=self.ranges, dimension=self.dimension,
+                                 extent=extent)
         if self.values == "cell" and grid.ndim > 1:
             raise ValueError("exact cell averages (--values cell) need exactly one resolved "
                              "axis (stattype X, Y or Z)")
@@ -214,12 +224,22 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
         warnings.warn(note, stacklevel=2)
     if cg.gravity is None and getattr(source, "gravity", None) is not None:
         cg = replace(cg, gravity=tuple(source.gravity))
-    last_snap = source.read(refs[-1]) if len(refs) > 1 else first
-    grid = cg.grid_for(first, (first, last_snap), source.type_map)
+    grid = cg.grid_for(first, _sample(source, refs, first), source.type_map)
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
     _check_fields(cg)
     _check_memory(setups, W)
     return Plan(cg, setups, refs, frames, W, last, first)
+
+
+#: snapshots read to find where the particles' kernels reach (the default grid's extent)
+REACH_SAMPLES = 16
+
+
+def _sample(source: Any, refs: list, first: Snapshot) -> list[Snapshot]:
+    """The first snapshot and up to REACH_SAMPLES - 1 more, evenly spaced to the last (a
+    pour fills its box from above, a flow dilates: the first snapshot alone is not enough)."""
+    picks = np.unique(np.linspace(0, len(refs) - 1, min(len(refs), REACH_SAMPLES)).astype(int))
+    return [first, *(source.read(refs[int(k)]) for k in picks if k > 0)]
 
 
 def kernel_reach(snaps: Sequence[Snapshot], cutoff: float, type_map: TypeMap | None = None

@@ -136,8 +136,10 @@ class SumsLayout:
         """(N, n_particle) values of every particle sum, in layout order."""
         vals = np.empty((len(snap), self.n_particle))
         for s in self.of_kind(PARTICLE):
-            vals[:, self[s.name]] = np.asarray(s.value(snap, ncontact)).reshape(len(snap), -1)
-        return vals
+            sl = self[s.name]
+            vals[:, sl] = np.asarray(s.value(snap, ncontact)).reshape(len(snap),
+                                                                      sl.stop - sl.start)
+        return vals  # a snapshot without particles (a pour's first) has no rows
 
 
 LAYOUT = SumsLayout(SUMS)

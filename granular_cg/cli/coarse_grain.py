@@ -164,7 +164,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     dim, dim_source = detect_dimension(dimension, real_manifest,
                                        list(getattr(source, "inputs", files)))
     try:
-        cg = config(kernel=kernel, w=_widths(w, "--w") or None, cutoff=cutoff, stattype=stattype,
+        widths = _widths(w, "--w") or _grain_width(source, cutoff, quiet)
+        cg = config(kernel=kernel, w=widths, cutoff=cutoff, stattype=stattype,
                     n=n, counts=(nx, ny, nz), ranges=(x_range, y_range, z_range),
                     values=values, averaging=averaging, tmin=tmin, tmax=tmax,
                     wt=(_widths(wt, "--wt") or None) if wt is not None else None,
@@ -206,6 +207,27 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+def _grain_width(source, cutoff: float | None, quiet: bool) -> list[float] | None:
+    """The default kernel width of a run granflow did not write: half the mean diameter of
+    its bulk particles (in a run's own units 0.5 is no grain scale); None (0.5, the
+    thesis's) for a run with a manifest or where --cutoff is given."""
+    import numpy as np
+
+    if cutoff is not None or getattr(source, "manifest_path", None) is not None:
+        return None
+    refs = getattr(source, "refs", [])
+    for ref in dict.fromkeys([refs[0], refs[-1]] if refs else []):
+        snap = source.read(ref)
+        bulk = source.type_map.species_index(snap.types) >= 0
+        if bulk.any():
+            w = float(np.mean(snap.radius[bulk]))
+            if not quiet:
+                click.echo(f"coarse-grain: --w {w:.6g} (half the mean diameter of the "
+                           f"particles at t = {snap.time:g}; pass --w to choose)", err=True)
+            return [w]
+    return None
 
 
 def report_inferred(source, quiet: bool, **given) -> None:

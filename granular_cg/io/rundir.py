@@ -98,14 +98,17 @@ class RunDirectory:
     final: Segment | None = None
 
     # ------------------------------------------------------------------ time
-    def segment_at(self, step: int) -> Segment:
-        """The run that wrote a dump at ``step`` (the first run for steps before any)."""
+    def segment_at(self, step: int, dump: str | None = None) -> Segment:
+        """The run that wrote a dump at ``step``: of the runs whose steps include it (and in
+        which dump command ``dump`` is defined), the last, since a run's setup writes its
+        first step again with the state it runs in; the first run for steps before any."""
         segs = self.segments or ([self.final] if self.final else [])
         if not segs:
             raise InputError("the log runs nothing", path=self.path)
-        for seg in segs:
-            if seg.start <= step <= seg.end:
-                return seg
+        hits = [seg for seg in segs if seg.start <= step <= seg.end
+                and (dump is None or dump in seg.dumps)]
+        if hits:
+            return hits[-1]
         return segs[-1] if step > segs[-1].end else segs[0]
 
     def time_of(self, step: int) -> float:
@@ -162,7 +165,7 @@ class RunDirectory:
             if members is None:
                 by_atom.append(c.args[1])
                 facts.append(Fact("boundary", f"group {c.args[1]} (defined {how}: its atoms "
-                                  "are those at rest)", f"{c.where}: {c.text}"))
+                                  "are those that never move)", f"{c.where}: {c.text}"))
             else:
                 types |= members
                 facts.append(Fact("boundary", f"types {sorted(members)}",
@@ -622,7 +625,7 @@ def infer(rd: RunDirectory, dump: Command | None, columns: list[str], steps: lis
                   Fact("dimension", rd.dimension, rd.dimension_source)]
     if dump is not None:
         inf.facts.append(Fact("particle dump", dump.args[4], f"{dump.where}: {dump.text}"))
-    segs = _segments(rd, steps)
+    segs = _segments(rd, steps, dump.args[0] if dump is not None else None)
     inf.facts += rd.dt_facts() if len({s.dt for s in rd.segments}) > 1 else [
         Fact("time step", f"{segs[0].dt:g}", segs[0].dt_source)]
     inf.manifest["dt"] = segs[0].dt
@@ -637,12 +640,12 @@ def infer(rd: RunDirectory, dump: Command | None, columns: list[str], steps: lis
     return inf
 
 
-def _segments(rd: RunDirectory, steps: list[int]) -> list[Segment]:
+def _segments(rd: RunDirectory, steps: list[int], dump: str | None) -> list[Segment]:
     if not steps:
         return [rd.segment_at(0)]
     out: list[Segment] = []
     for s in sorted(set(steps)):
-        seg = rd.segment_at(s)
+        seg = rd.segment_at(s, dump)
         if not out or out[-1] is not seg:
             out.append(seg)
     return out

@@ -62,6 +62,7 @@ class LammpsDumpSource(SnapshotSource):
         self.layout = layout
         self.wall_fixes = tuple(wall_fixes)
         self.boundary_ids = boundary_ids
+        self.dimension = int((self.manifest or {}).get("dimension") or 3)
         self._boundary_set: np.ndarray | None = None
         self._diameter = mf.per_type_property(self.manifest, "diameter")
         self._density = mf.per_type_property(self.manifest, "density")
@@ -116,6 +117,8 @@ class LammpsDumpSource(SnapshotSource):
         """Particles named by ``boundary_ids`` become boundary (a frozen group that is not a
         type of its own): an id list, a file of ids, or 'static' (the particles at rest,
         v = 0 exactly, in the first snapshot read)."""
+        if self._boundary_set is None and self.boundary_ids == "unmoved":
+            self._boundary_set = self._unmoved_ids()
         if self._boundary_set is None:
             self._boundary_set = boundary_id_set(self.boundary_ids, snap, ref.path)
         hit = np.isin(snap.ids, self._boundary_set)
@@ -125,15 +128,33 @@ class LammpsDumpSource(SnapshotSource):
         types[hit] = WALL_TYPE
         return replace(snap, types=types)
 
+    def _unmoved_ids(self) -> np.ndarray:
+        """The ids of the atoms at the same place in the first and the last snapshot (a
+        group the log freezes by atom, not by type: 'fix freeze' on a group never
+        integrated)."""
+        ends = []
+        for ref in (self.refs[0], self.refs[-1]):
+            block = self._particles.read(ref.path, ref.offset, ref.end)
+            ends.append(self._snapshot(block, parse_header(block, path=ref.path,
+                                                           index=ref.index), ref)[0])
+        a, b = ends
+        if len(self.refs) < 2:
+            raise InputError("one snapshot cannot tell which atoms of the frozen group never "
+                             "move; pass --boundary-ids", path=self.refs[0].path)
+        common, ia, ib = np.intersect1d(a.ids, b.ids, return_indices=True)
+        same = np.all(a.x[ia] == b.x[ib], axis=1)
+        return common[same]
+
     def _snapshot(self, block: bytes, header: Header, ref: SnapshotRef
                   ) -> tuple[Snapshot, list[np.ndarray]]:
         where = f"snapshot {ref.index} (timestep {header.timestep})"
         cols = header.columns
-        pos = next((s for s in POSITION_SETS if set(s) <= set(cols)), None)
+        flat = self.dimension == 2  # discs in the x-y plane: z and vz may be left out
+        pos = next((s for s in POSITION_SETS if set(s[:2 if flat else 3]) <= set(cols)), None)
         missing = [c for c in ("id", "type") if c not in cols]
         if pos is None:
             missing.append("x y z (or xu yu zu, xs ys zs)")
-        missing += [c for c in VELOCITY if c not in cols]
+        missing += [c for c in VELOCITY[:2 if flat else 3] if c not in cols]
         size = "radius" if "radius" in cols else "diameter" if "diameter" in cols else None
         if size is None and not self._diameter:
             missing.append("radius or diameter (or per-type diameters in the manifest)")
@@ -145,7 +166,9 @@ class LammpsDumpSource(SnapshotSource):
         if missing:
             raise InputError(f"missing column(s) {', '.join(missing)} in 'ITEM: ATOMS "
                              f"{' '.join(cols)}'", path=ref.path, where=where)
-        names = ["id", "type", *pos, *VELOCITY]  # type: ignore[misc]
+        have = [c in cols for c in (*pos, *VELOCITY)]  # type: ignore[misc]
+        names = ["id", "type", *[c for c, ok in zip((*pos, *VELOCITY), have, strict=True)
+                                 if ok]]
         if size:
             names.append(size)
         if massc:
@@ -157,15 +180,14 @@ class LammpsDumpSource(SnapshotSource):
         walls, k = [], first_wall
         for fix in self.wall_fixes:
             n = len(fix.columns())
-            walls.append(fix.rows(table[:, k:k + n], table[:, 2:5]))
+            walls.append(fix.rows(table[:, k:k + n], _plane_filled(table, have)[0]))
             k += n
         ids = _integer_column(table[:, 0], "id", ref.path, where)
         types = _integer_column(table[:, 1], "type", ref.path, where)
-        x = table[:, 2:5].copy()
+        x, v = _plane_filled(table, have)
         if pos[0].startswith("xs"):  # scaled coordinates
             x = header.box_lo + x * (header.box_hi - header.box_lo)
-        v = table[:, 5:8].copy()
-        k = 8
+        k = 2 + sum(have)
         if size:
             radius = table[:, k].copy()
             if size == "diameter":
@@ -272,6 +294,18 @@ def _present(ids: np.ndarray) -> np.ndarray:
     present = np.zeros(int(ids.max(initial=-1)) + 1, dtype=bool)
     present[ids] = True
     return present
+
+
+def _plane_filled(table: np.ndarray, have: list[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """Positions and velocities from the table's columns 2.., zero where a 2D run's dump
+    leaves out z or vz."""
+    xv = np.zeros((len(table), 6))
+    k = 2
+    for j, ok in enumerate(have):
+        if ok:
+            xv[:, j] = table[:, k]
+            k += 1
+    return xv[:, :3].copy(), xv[:, 3:].copy()
 
 
 def _joined(a: Snapshot, b: Snapshot) -> Snapshot:
@@ -386,7 +420,7 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
         man = inferred.manifest
         if request.boundary_types is None and boundary_ids is None and \
                 inferred.boundary_by_atom:
-            boundary_ids = "static"
+            boundary_ids = "unmoved"
     dt = request.dt if request.dt is not None else mf.manifest_dt(man)
     time_of = None
     if inferred is not None and request.dt is None:

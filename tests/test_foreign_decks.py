@@ -1,0 +1,182 @@
+"""The foreign-deck suite: LAMMPS's own example decks (tests/foreign/, GPL-2.0), shortened to
+seconds, with the dump lines a user adds, run once per test session and read by granflow on
+the first call, given only the dumps, a stattype and -o. What granflow needs beyond the dumps
+it reads from the log beside them; the fields are checked against the particles (mass,
+momentum), against the walls (a bed at rest carries its weight) and against LAMMPS's own pair
+virial (compute pressure NULL virial)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from test_cli_manners import invoke
+
+from granular_cg.dem import lammps
+from granular_cg.io.stream import open_source
+
+pytestmark = pytest.mark.lammps
+DECKS = Path(__file__).parent / "foreign" / "lammps"
+
+
+def _run(folder: Path, deck: str, ranks: int = 1) -> Path:
+    done = subprocess.run(lammps.command(deck, np=ranks), cwd=folder, capture_output=True,
+                          text=True, timeout=600, env=lammps.environment())
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    return folder
+
+
+@pytest.fixture(scope="session")
+def foreign(tmp_path_factory):
+    """Each deck run once per test session in a folder of its own (its output never lands
+    in the repository)."""
+    made: dict[str, Path] = {}
+
+    def get(name: str, deck: str, ranks: int = 1) -> Path:
+        if name not in made:
+            folder = tmp_path_factory.mktemp(name)
+            for f in (DECKS / name).iterdir():
+                shutil.copy(f, folder)
+            made[name] = _run(folder, deck, ranks)
+        return made[name]
+
+    return get
+
+
+def first_call(run: Path, stattype: str, out: Path) -> xr.Dataset:
+    res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", stattype, "-o", str(out))
+    assert res.exit_code == 0, res.output
+    return xr.open_dataset(out)
+
+
+def particles(run: Path) -> list:
+    """The snapshots as granflow reads them (boundary marked), for the balances."""
+    src = open_source([str(run / "dump.*")])
+    return [(s, src.type_map.species_index(s.types) >= 0) for s in src]
+
+
+def _lammps_virial(run: Path, step: int, volume: float) -> np.ndarray:
+    """LAMMPS's pair virial (compute pressure NULL virial) times the box volume, as the
+    tensor sum over pairs of f_i del_j (LAMMPS's xy, xz, yz are del_x f_y, del_x f_z,
+    del_y f_z)."""
+    row = next(ln.split() for ln in (run / "pressure.txt").read_text().splitlines()
+               if ln.split()[:1] == [str(step)])
+    xx, yy, zz, xy, xz, yz = map(float, row[1:7])
+    return volume * np.array([[xx, 0, 0], [xy, yy, 0], [xz, yz, zz]])
+
+
+# ---------------------------------------------------------------------- the 3D pour
+
+
+def test_pour_first_call_mass_weight_and_virial(foreign, tmp_path):
+    """examples/pour: particles poured with fix pour (the first snapshot is empty) onto a
+    floor wall (fix wall/gran ... contacts) settle at rest under 'gravity spherical 0
+    -180'; another dump command's file (dump.pour) matches the glob too."""
+    run = foreign("pour", "in.pour")
+    ds = first_call(run, "Z", tmp_path / "z.nc")
+    area = 20.0 * 20.0
+    snaps = particles(run)
+    assert len(snaps[0][0]) == 0 and ds.sizes["time"] == len(snaps)  # an empty snapshot too
+    mass = ds.density.sel(species="bulk").integrate("z").values * area
+    want = np.array([s.mass[b].sum() for s, b in snaps])
+    np.testing.assert_allclose(mass, want, rtol=1e-4, atol=1e-9)
+    mom = ds.momentum_density.sel(species="bulk").integrate("z").values * area
+    want_p = np.array([(s.mass[b, None] * s.v[b]).sum(axis=0) for s, b in snaps])
+    np.testing.assert_allclose(mom, want_p, atol=1e-4 * np.abs(want_p).max())
+    # at rest (t = 22..25): the floor carries the weight, through the wall contacts
+    rest = ds.time.values >= 22
+    traction = ds.boundary_traction.sel(species="bulk", i="z").integrate("z").values * area
+    np.testing.assert_allclose(traction[rest], want[rest], rtol=0.01)
+    assert ds.attrs["w"] == pytest.approx(0.5)  # half the mean diameter (d = 1)
+    # the contact virial without the wall contacts equals LAMMPS's pair virial
+    at = ds.sel(time=25.0)
+    total = at.contact_stress.sel(species="bulk").integrate("z").values * area
+    snap = next(s for s, _ in snaps if s.timestep == 25000)
+    assert (snap.types == -1).sum() > 0  # the wall contacts, as virtual boundary particles
+    wall = _wall_virial(run / "dump.25000", "zlower")
+    lammps = _lammps_virial(run, 25000, 20.0 * 20.0 * 16.5)
+    np.testing.assert_allclose(np.tril(total - wall), lammps, atol=1e-4 * np.abs(lammps).max())
+
+
+def _wall_virial(dump: Path, fix: str) -> np.ndarray:
+    """sum over an atom's wall contacts of f_i (x - c)_j, from the dump's f_FIX columns."""
+    lines = dump.read_text().splitlines()
+    cols = {n: k for k, n in enumerate(lines[8].split()[2:])}
+    a = np.loadtxt(lines[9:], ndmin=2)
+    x = a[:, [cols[c] for c in ("x", "y", "z")]]
+    f = a[:, [cols[f"f_{fix}[{k}]"] for k in (2, 3, 4)]]
+    c = a[:, [cols[f"f_{fix}[{k}]"] for k in (5, 6, 7)]]
+    on = a[:, cols[f"f_{fix}[1]"]] > 0
+    return np.einsum("ni,nj->ij", f[on], (x - c)[on])
+
+
+def test_pour_reports_what_it_read_from_the_log(foreign, tmp_path):
+    run = foreign("pour", "in.pour")
+    res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-o",
+                 str(tmp_path / "z.nc"))
+    text = res.output
+    for fact in ("time step: 0.001", "gravity: [0, 0, -1]", "fix 2 all gravity 1.0 spherical",
+                 "wall contacts: fix zlower", "boundary: none", "pair/local fx fy fz p1 p2 p3",
+                 "left out 1 file(s) of dump id"):
+        assert fact in text, fact
+    with xr.open_dataset(tmp_path / "z.nc") as ds:
+        assert ds.attrs["time_source"].startswith("timestep x each run's time step")
+        np.testing.assert_allclose(ds.time.values[:3], [0.0, 1.0, 2.0])
+
+
+def test_a_contradicting_option_wins_and_is_named(foreign, tmp_path):
+    run = foreign("pour", "in.pour")
+    res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-q", "--dt",
+                 "0.002", "-o", str(tmp_path / "z.nc"))
+    assert res.exit_code == 0, res.output
+    assert "--dt 0.002 differs from the log's time step 0.001" in res.output
+    with xr.open_dataset(tmp_path / "z.nc") as ds:
+        assert ds.time.values[1] == pytest.approx(2.0)
+
+
+# ------------------------------------------------------------- the 2D granular chute
+
+
+def test_chute2d_frozen_group_by_atom_and_2d_dumps_without_z(foreign, tmp_path):
+    """examples/granular/in.chute: 2D (dumps without z and vz), pair granular, a wall that
+    freezes the atoms touching it (group by 'variable', fix freeze, never integrated), then
+    gravity 'chute 20' on the rest."""
+    run = foreign("chute2d", "in.chute")
+    ds = first_call(run, "Y", tmp_path / "y.nc")
+    assert ds.attrs["dimension"] == 2
+    snaps = particles(run)
+    bulk = {int(b.sum()) for s, b in snaps}
+    n_atoms = int((run / "dump.30000").read_text().split("\n")[3])
+    assert len(bulk) == 1 and 0 < n_atoms - bulk.pop() < n_atoms // 10  # frozen: the same few
+    width = 10.0
+    mass = ds.density.sel(species="bulk").integrate("y").values * width
+    want = np.array([s.mass[b].sum() for s, b in snaps])
+    np.testing.assert_allclose(mass, want, rtol=1e-4)
+    mom = ds.momentum_density.sel(species="bulk").integrate("y").values * width
+    want_p = np.array([(s.mass[b, None] * s.v[b]).sum(axis=0) for s, b in snaps])
+    np.testing.assert_allclose(mom[:, :2], want_p[:, :2], atol=1e-4 * np.abs(want_p).max())
+    g = ds.attrs["gravity"]
+    np.testing.assert_allclose(g, [1e-5 * np.sin(np.radians(20)), -1e-5 * np.cos(
+        np.radians(20)), 0.0], atol=1e-12)
+    assert ds.attrs["w"] == pytest.approx(0.25, rel=0.02)  # d = 0.4 and 0.6
+
+
+def test_no_log_is_a_clear_refusal_naming_the_fact_and_the_flag(foreign, tmp_path):
+    run = foreign("pour", "in.pour")
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    for f in run.glob("dump.1*"):
+        shutil.copy(f, bare)
+    res = invoke("coarse-grain", str(bare / "dump.*"), "--stattype", "Z", "-o",
+                 str(tmp_path / "z.nc"))
+    assert res.exit_code == 2 and "--boundary-types" in res.output
+    assert not (tmp_path / "z.nc").exists()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(pytest.main([__file__, "-q"]))
