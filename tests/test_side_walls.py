@@ -97,6 +97,31 @@ def test_rough_walls_are_the_base_turned_upright(walled):
     assert np.all((flow[:, 5] > -1.0) & (flow[:, 5] < WIDTH + 1.0))
 
 
+@pytest.mark.parametrize("walled", ["rough"], indirect=True)
+def test_rough_walls_push_down_only_through_the_corner_grains(walled, tmp_path):
+    """Base and rough walls on the flow summed from the contact dumps, wall particles told
+    by id: the same totals as coarse-grain's boundary traction (no sign or axis slip). The
+    walls hold back 53 % of the downslope weight of a flow they nearly stop; their vertical
+    force (-4.3 % of the weight here, -26 % in the same chute resumed at t = 5: the split of
+    a jammed packing's load is history-dependent) acts mostly on the few grains that touch
+    the base too (-3.1 % on 4.3 grains, which the base holds up with 9.3 %): grains clamped
+    in the corners between two frozen boundaries (docs/validation.md)."""
+    from granular_cg.closures.side_walls import boundary_forces
+    from granular_cg.io.stream import open_source
+
+    manifest = json.loads((walled / "manifest.json").read_text())
+    f = boundary_forces(open_source(str(walled / "dump.*")), manifest["side_walls"]["count"],
+                        20.0, 30.0)
+    _, traction = _downslope(walled, tmp_path)
+    total = np.add(f["base"], f["walls"])
+    np.testing.assert_allclose(total, traction, rtol=1e-6, atol=1e-6)
+    walls, corner = f["walls_per_weight"], f["walls_on_corner_grains_per_weight"]
+    assert walls["x"] < -0.3 and corner["z"] < 0
+    assert abs(walls["z"] - corner["z"]) < 0.02
+    assert f["base_on_corner_grains_per_weight"]["z"] > -corner["z"]
+    assert 0 < f["corner_grains"] < 12
+
+
 def test_liggghts_refuses_rough_walls_and_a_wall_friction_of_their_own(tmp_path):
     for name, args in (("--side-walls rough", ["--side-walls", "rough"]),
                        ("--wall-friction", ["--side-walls", "flat", "--wall-friction", "0.3"])):
