@@ -233,12 +233,16 @@ def test_analyze_vibrated_on_a_tiny_bed(tiny_bed, tmp_path):
                   "--n", "40", "-q", "-o", str(fields)).exit_code == 0
     report = tmp_path / "r.json"
     res = invoke("analyze", "vibrated", str(fields), "--dumps", str(out / "dump.*"), "-o",
-                 str(report), "--plot", str(tmp_path / "r.png"), "-q")
+                 str(report), "--plot", str(tmp_path / "r.png"), "--shuffles", "3")
     assert res.exit_code == 0, res.output
     data = json.loads(report.read_text())
     assert len(data["segregation_intensity"]) == 4
     assert all(0 <= v <= 0.5 for v in data["segregation_intensity"])
     assert data["phase_resolved"] and set(data["com_above_first"]) == {"bulk", "1", "2"}
+    base = data["segregation_intensity_random_mix"]
+    assert base["permutations"] == 3 and len(base["mean"]) == len(base["std"]) == 4
+    assert 0 < base["mean_over_frames"] < 0.5 and base["std_over_frames"] >= 0
+    assert "a random mix of the same grains gives" in res.output
 
 
 def test_the_bed_rises_when_gamma_exceeds_one(tmp_path):

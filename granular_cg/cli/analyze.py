@@ -20,11 +20,16 @@ def analyze() -> None:
 @opts.plot("Figure: packing density per species, I_s, centres of mass (Figs. 6.3-6.6).")
 @click.option("--dumps", default=None, metavar="PATTERN",
               help="Particle dumps for the centres of mass against time (quote the glob).")
+@click.option("--shuffles", type=click.IntRange(min=0), default=10, show_default=True,
+              help="With --dumps: the random-mix baseline of I_s from this many permutations "
+              "of the grains' species labels (0: none).")
 @opts.dump_types
 @opts.quiet
-def vibrated(fields, output, plot, dumps, species_types, boundary_types, dt, quiet):
+def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_types, dt, quiet):
     """A vibrated bed from its depth profile (coarse-grain --stattype Z, time-averaged or
-    phase-resolved with --phase-bins) and, with --dumps, its particles.
+    phase-resolved with --phase-bins) and, with --dumps, its particles: the centres of mass
+    and, beside I_s, what a random mix of the same grains gives (their species labels
+    permuted, the profile coarse-grained as the fields were: docs/science.md).
 
     \b
     Example:
@@ -47,10 +52,19 @@ def vibrated(fields, output, plot, dumps, species_types, boundary_types, dt, qui
     ds.attrs["source"] = fields
     series = (com_from_dumps(dumps, species_types=species_types, boundary_types=boundary_types,
                              dt=dt) if dumps else None)
-    report = {**vibrated_report(ds, series), **provenance(), "inputs": [fields, dumps]}
+    baseline = None
+    if dumps and shuffles:
+        from granular_cg.closures.vibrated import shuffled_baseline
+        from granular_cg.io.stream import open_source
+
+        source = open_source(dumps, contacts=None, species_types=species_types,
+                             boundary_types=boundary_types, dt=dt)
+        baseline = shuffled_baseline(ds, source, permutations=shuffles)
+    report = {**vibrated_report(ds, series, baseline), **provenance(), "inputs": [fields, dumps]}
     write_json(report, output)
     if plot:
         plot_vibrated(ds, report, series, plot)
     if not quiet:
-        i_s = report["segregation_intensity"]
-        click.echo(f"I_s = {min(i_s):.3g} .. {max(i_s):.3g} over {len(i_s)} frame(s)")
+        from granular_cg.closures.vibrated import describe_intensity
+
+        click.echo(describe_intensity(report))
