@@ -73,7 +73,7 @@ def test_an_output_directory_that_is_a_file_is_refused_before_work(tmp_path, run
 @pytest.mark.parametrize("args, message", [
     (["--jobs", "-3"], "--jobs must be 0"),
     (["--gravity", "nan", "0", "-1"], "gravity vector must be finite"),
-    (["--wt", "1", "--t-out", "0"], "--t-out must be positive"),
+    (["--wt", "1", "--t-out", "0"], "Invalid value for '--t-out': expected a finite number > 0"),
 ])
 def test_nonsense_options_of_coarse_grain_exit_2(run, tmp_path, args, message):
     res = invoke("coarse-grain", str(run[0].parent / "dump.*"), "--dt", "0.001",
@@ -369,7 +369,7 @@ def test_messages_speak_of_the_file_not_of_internals(run, tmp_path):
 
 
 def test_run_chute_refuses_a_zero_collision_time_before_rendering(tmp_path):
-    for flag, value, message in (("--tc", "0", "--tc: expected a positive collision time"),
+    for flag, value, message in (("--tc", "0", "'--tc': expected a finite number > 0 (time"),
                                  ("--restitution", "0", "--restitution")):
         res = invoke("run-chute", "--out", str(tmp_path / "r"), flag, value, "--dry-run", "-q")
         assert res.exit_code == 2 and message in res.output, res.output

@@ -40,19 +40,20 @@ def _range(name: str):
 @reader_option_flags
 @click.option("--kernel", type=click.Choice(list(FAMILIES)), default="lucy",
               help="Spatial kernel.")
-@click.option("--w", "w", default=None, metavar="W[,W...]",
+@click.option("--w", "w", type=opts.WIDTHS, default=None, metavar="W[,W...]",
               help="Kernel width (lucy: cutoff/2, gauss: standard deviation, heaviside: "
               "radius). Default 0.5 unless --cutoff is given. Several comma-separated "
               "widths scan w in one pass (output dimension w), to locate the plateau.")
-@click.option("--cutoff", type=float, default=None, help="Kernel cutoff radius instead of --w.")
+@click.option("--cutoff", type=opts.POSITIVE_LENGTH, default=None,
+              help="Kernel cutoff radius instead of --w.")
 @click.option("--stattype", type=click.Choice(["O", "X", "Y", "Z", "XY", "XZ", "YZ", "XYZ"],
                                               case_sensitive=False), default="Z",
               help="Resolved axes; the others are averaged exactly.")
-@click.option("--n", "n", type=int, default=None,
+@click.option("--n", "n", type=opts.COUNT, default=None,
               help="Cells along every resolved axis [100 for 1D, 50 for 2D, 20 for 3D].")
-@click.option("--nx", type=int, default=None)
-@click.option("--ny", type=int, default=None)
-@click.option("--nz", type=int, default=None)
+@click.option("--nx", type=opts.COUNT, default=None)
+@click.option("--ny", type=opts.COUNT, default=None)
+@click.option("--nz", type=opts.COUNT, default=None)
 @_range("x")
 @_range("y")
 @_range("z")
@@ -61,23 +62,23 @@ def _range(name: str):
               "(one resolved axis).")
 @click.option("--averaging", type=click.Choice(list(AVERAGING)), default="exact",
               help="Averaged axes: exact marginal of the 3D kernel, or MercuryCG's 1D kernel.")
-@click.option("--tmin", type=float, default=None, help="Start of the averaging window.")
-@click.option("--tmax", type=float, default=None, help="End of the averaging window.")
-@click.option("--wt", "wt", default=None, metavar="WT[,WT...]",
+@click.option("--tmin", type=opts.TIME, default=None, help="Start of the averaging window.")
+@click.option("--tmax", type=opts.TIME, default=None, help="End of the averaging window.")
+@click.option("--wt", "wt", type=opts.TIME_WIDTHS, default=None, metavar="WT[,WT...]",
               help="Time-resolved frames averaged over [t - wt, t + wt] (Eq. 3.46). Several "
               "comma-separated half-widths scan w_t in one pass (output dimension wt), to "
               "locate its plateau.")
-@click.option("--t-out", type=float, default=None,
+@click.option("--t-out", type=opts.POSITIVE_TIME, default=None,
               help="With --wt: frame spacing (default: every snapshot time).")
 @click.option("--time-kernel", type=click.Choice(["heaviside", "lucy", "gauss"]),
               default="heaviside", help="Temporal kernel for --wt.")
-@click.option("--phase-period", type=float, default=None, metavar="T",
+@click.option("--phase-period", type=opts.POSITIVE_TIME, default=None, metavar="T",
               help="Phase-resolved averages of a periodic drive (a vibrated bed): snapshots "
               "binned by the phase (t - origin)/T mod 1, one frame per bin.")
-@click.option("--phase-bins", type=int, default=None,
+@click.option("--phase-bins", type=opts.COUNT, default=None,
               help="Phase bins of a phase-resolved average [default 10]; alone, it takes the "
               "period from the manifest's drive (run-vibrated).")
-@click.option("--phase-origin", type=float, default=0.0, show_default=True,
+@click.option("--phase-origin", type=opts.TIME, default=0.0, show_default=True,
               help="With --phase-period: the time of phase zero.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
               help="Write only these fields (e.g. 'density,volume_fraction'; default all).")
@@ -279,15 +280,12 @@ def _phase_period(given: float | None, bins: int | None, source) -> float | None
     return float(drive["period"])
 
 
-def _widths(text: str | None, flag: str = "--w") -> list[float]:
-    """'0.4' -> [0.4]; '0.1,0.2,0.4' -> [0.1, 0.2, 0.4]; None -> []."""
-    if text is None:
+def _widths(values: tuple[float, ...] | str | None, flag: str = "--w") -> list[float]:
+    """The widths of --w or --wt (checked by their type, opts.WIDTHS): '0.4' -> [0.4];
+    '0.1,0.2,0.4' -> [0.1, 0.2, 0.4]; None -> []."""
+    if values is None:
         return []
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise GranflowError(f"{flag}: expected numbers separated by commas, got {text!r}"
-                            ) from None
+    return list(opts.WIDTHS.convert(values, None, None) if isinstance(values, str) else values)
 
 
 def _reader_options(fmt: str, files: list[str], given: dict) -> dict:

@@ -20,9 +20,9 @@ from granular_cg.io.output import check_outputs
 @click.option("-o", "--output", required=True, type=click.Path(),
               help="Fields: a .vti or .vtr file (one frame) or a .pvd collection (several). "
                    "Particle dumps: a new directory. /dev/null: discard.")
-@click.option("--w", "w", type=float, default=None,
+@click.option("--w", "w", type=opts.POSITIVE_LENGTH, default=None,
               help="The kernel width to export from a width scan.")
-@click.option("--wt", "wt", type=float, default=None,
+@click.option("--wt", "wt", type=opts.POSITIVE_TIME, default=None,
               help="The time half-width to export from a w_t scan.")
 @click.option("--fields", "field_list", default=None, metavar="NAME[,NAME...]",
               help="Export only these fields (default all).")

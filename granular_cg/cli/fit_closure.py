@@ -43,10 +43,11 @@ def fit_closure() -> None:
 @opts.plot("Figure of F against h/h_stop and of h_stop(theta) (.png, .pdf, .svg).")
 @opts.time_window
 @opts.z_base("Height of the top of the rough base (the basal friction is read there).")
-@click.option("--surface-fraction", type=float, default=0.5, show_default=True,
+@click.option("--surface-fraction", type=opts.FRACTION, default=0.5, show_default=True,
               help="The free surface is where the volume fraction drops below this fraction "
                    "of its maximum (second flow-height estimate).")
-@click.option("--arrest-froude", type=float, default=0.02, show_default=True,
+@click.option("--arrest-froude", type=opts.Number("a Froude number", low=0), default=0.02,
+              show_default=True,
               help="Runs with F below this are arrested: the thickest one at each angle "
                    "gives h_stop there.")
 @click.option("--hstop-estimate", type=click.Choice(["arrested", "bracket"]),
@@ -57,7 +58,7 @@ def fit_closure() -> None:
               default=None, help="CSV table of h_stop points, columns theta (deg), h_stop.")
 @click.option("--fix", multiple=True, metavar="NAME=VALUE",
               help="Hold a parameter (delta1, delta2, A, beta, gamma) fixed. Repeatable.")
-@click.option("--d", "grain_d", type=float, default=None,
+@click.option("--d", "grain_d", type=opts.POSITIVE_LENGTH, default=None,
               help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
                    "coordinate of the first file, else 1].")
 @click.option("-q", "--quiet", is_flag=True, help="No summary line.")
@@ -109,7 +110,7 @@ def _fmt(v: float | None) -> str:
 @opts.time_window
 @opts.z_base("Height of the top of the base: fractions are taken above it and centres "
               "of mass are measured from it.")
-@click.option("--vf-fraction", type=float, default=0.5, show_default=True,
+@click.option("--vf-fraction", type=opts.FRACTION, default=0.5, show_default=True,
               help="Use depths where the bulk volume fraction is at least this fraction of "
                    "its maximum (the dense layer; the dilute surface is noisy).")
 @click.option("--dumps", default=None, metavar="PATTERN",
@@ -119,7 +120,7 @@ def _fmt(v: float | None) -> str:
                    "manifest stored in FIELDS).")
 @click.option("--com-output", type=click.Path(dir_okay=False), default=None,
               help="NetCDF file for the centre-of-mass time series (from --dumps).")
-@click.option("--theta", type=float, default=None,
+@click.option("--theta", type=opts.INCLINATION, default=None,
               help="Inclination (degrees) [default: from FIELDS: its theta_deg, its "
                    "manifest, or the angle of its gravity vector].")
 @opts.dump_types

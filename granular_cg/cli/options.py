@@ -1,13 +1,93 @@
-"""Click options shared by several commands (one definition each)."""
+"""Click options shared by several commands (one definition each), and :class:`Number`,
+the one type of every numeric option: finite, in its range, its unit named when refused."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
 import click
 
 Decorator = Callable[[Any], Any]
+
+
+class Number(click.ParamType):
+    """A finite number (``integer``: a whole number) within ``low`` and ``high`` (each
+    excluded with ``low_open``/``high_open``); ``several``: one or more, comma-separated
+    (a tuple). A refused value is named with what was expected and ``unit``:
+    ``--t-end: expected a finite number > 0 (time, in t = sqrt(d/g)), got inf`` (exit 2)."""
+
+    def __init__(self, unit: str = "", *, low: float | None = None, high: float | None = None,
+                 low_open: bool = False, high_open: bool = False, integer: bool = False,
+                 several: bool = False) -> None:
+        self.unit, self.low, self.high = unit, low, high
+        self.low_open, self.high_open = low_open, high_open
+        self.integer, self.several = integer, several
+        self.name = "integer" if integer else "number"
+
+    def expected(self) -> str:
+        """What a valid value is, in words: 'a finite number > 0 (time, ...)'."""
+        text = "a whole number" if self.integer else "a finite number"
+        bounds = []
+        if self.low is not None:
+            bounds.append(f"{'>' if self.low_open else '>='} {self.low:g}")
+        if self.high is not None:
+            bounds.append(f"{'<' if self.high_open else '<='} {self.high:g}")
+        text += (" " + " and ".join(bounds)) if bounds else ""
+        return text + (f" ({self.unit})" if self.unit else "")
+
+    def _one(self, text: Any, param: click.Parameter | None, ctx: click.Context | None
+             ) -> float | int:
+        try:
+            value = float(text)
+        except (TypeError, ValueError):
+            self.fail(f"expected {self.expected()}, got {str(text)!r}", param, ctx)
+        if not math.isfinite(value) or (self.integer and value != int(value)):
+            self.fail(f"expected {self.expected()}, got {text}", param, ctx)
+        below = self.low is not None and (value <= self.low if self.low_open
+                                          else value < self.low)
+        above = self.high is not None and (value >= self.high if self.high_open
+                                           else value > self.high)
+        if below or above:
+            self.fail(f"expected {self.expected()}, got {text}", param, ctx)
+        return int(value) if self.integer else value
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Any:
+        if not self.several:
+            return self._one(value, param, ctx)
+        if isinstance(value, tuple | list):
+            return tuple(self._one(v, param, ctx) for v in value)
+        parts = [v.strip() for v in str(value).split(",") if v.strip()]
+        if not parts:
+            self.fail(f"expected {self.expected()}, or several separated by commas, got "
+                      f"{value!r}", param, ctx)
+        return tuple(self._one(v, param, ctx) for v in parts)
+
+
+#: the numbers of the reduced units (docs/science.md): d the mean diameter, t = sqrt(d/g)
+LENGTH_UNIT = "mean diameters d"
+TIME_UNIT = "time, in t = sqrt(d/g)"
+POSITIVE_LENGTH = Number(LENGTH_UNIT, low=0, low_open=True)
+POSITIVE_TIME = Number(TIME_UNIT, low=0, low_open=True)
+TIME = Number(TIME_UNIT)
+RATIO = Number("a ratio", low=0, low_open=True)
+COUNT = Number("a count", low=1, integer=True)
+INCLINATION = Number("degrees", low=0, high=90, high_open=True)
+FRACTION = Number("a fraction", low=0, high=1)
+#: kernel widths and time half-widths: one, or several for a scan (``0.1,0.2,0.4``)
+WIDTHS = Number(LENGTH_UNIT, low=0, low_open=True, several=True)
+TIME_WIDTHS = Number(TIME_UNIT, low=0, low_open=True, several=True)
+
+
+def ordered(_ctx: click.Context, param: click.Parameter, value: Any) -> Any:
+    """A callback: a (low, high) pair whose low is below its high (``--window 9 1`` is
+    refused)."""
+    if value is not None and not value[0] < value[1]:
+        raise click.BadParameter(f"expected the first value below the second, got "
+                                 f"{value[0]:g} {value[1]:g}", param=param)
+    return value
 
 
 def _apply(options: list[Decorator]) -> Decorator:
@@ -47,16 +127,17 @@ def plot(what: str = "Figure (.png, .pdf or .svg).") -> Decorator:
 quiet = click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 
 time_window = _apply([
-    click.option("--tmin", type=float, default=None,
+    click.option("--tmin", type=TIME, default=None,
                  help="Average only snapshots at or after this time (steady part)."),
-    click.option("--tmax", type=float, default=None,
+    click.option("--tmax", type=TIME, default=None,
                  help="Average only snapshots at or before this time."),
 ])
 
 
 def z_base(what: str) -> Decorator:
     """``--z-base Z``: the height of the top of the base."""
-    return click.option("--z-base", type=float, default=0.0, show_default=True, help=what)
+    return click.option("--z-base", type=Number(LENGTH_UNIT), default=0.0, show_default=True,
+                        help=what)
 
 
 def outputs(what: str, figure: str = "Figure (.png, .pdf or .svg).") -> Decorator:
@@ -81,7 +162,8 @@ gravity_frame = _apply([
     click.option("--gravity", type=(float, float, float), default=None, metavar="GX GY GZ",
                  help="Gravity vector for the body force and the flow's frame (default: from "
                  "the manifest)."),
-    click.option("--theta", type=float, default=None, metavar="DEG",
+    click.option("--theta", type=Number("degrees", low=-90, high=90), default=None,
+                 metavar="DEG",
                  help="Instead of --gravity: unit gravity tilted by DEG degrees from "
                  "-NORMAL towards the downslope axis (x; y when the normal is x)."),
     click.option("--normal-axis", type=click.Choice(["x", "y", "z"]), default="z",
@@ -121,7 +203,9 @@ dump_sources = _apply([
 
 #: the linear spring-dashpot contact of the thesis (Sec. 2.3), shared by the deck writers
 contact_model = _apply([
-    click.option("--tc", type=float, default=0.005, help="Collision time (sqrt(d/g))."),
-    click.option("--restitution", type=float, default=0.88, help="Normal restitution e."),
-    click.option("--friction", type=float, default=0.5, help="Sliding friction mu_c."),
+    click.option("--tc", type=POSITIVE_TIME, default=0.005, help="Collision time (sqrt(d/g))."),
+    click.option("--restitution", type=Number("a coefficient", low=0, high=1, low_open=True),
+                 default=0.88, help="Normal restitution e."),
+    click.option("--friction", type=Number("a coefficient", low=0), default=0.5,
+                 help="Sliding friction mu_c."),
 ])

@@ -40,7 +40,7 @@ def _refuse_contradictions(out: str, given: list[str], values: dict) -> None:
 def side_walls(command: Callable) -> Callable:
     """``--side-walls none|flat|rough`` and ``--wall-friction MU`` (thesis Sec. 6.3.2)."""
     command = click.option(
-        "--wall-friction", type=float, default=None,
+        "--wall-friction", type=opts.Number("a coefficient", low=0), default=None,
         help="Friction coefficient of flat side walls [default: --friction].")(command)
     return click.option(
         "--side-walls", type=click.Choice(list(SIDE_WALLS)), default="none",
@@ -70,30 +70,36 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
                    "(--out is the same option).")
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
               help="DEM engine.")
-@click.option("--theta", type=float, default=26.0, help="Inclination (degrees).")
-@click.option("--size-ratio", type=float, default=1.4, help="s = d2/d1.")
-@click.option("--density-ratio", type=float, default=1.0, help="r = rho2/rho1.")
-@click.option("--phi", type=float, default=0.5, help="Volume fraction of species 1.")
+@click.option("--theta", type=opts.INCLINATION, default=26.0, help="Inclination (degrees).")
+@click.option("--size-ratio", type=opts.RATIO, default=1.4, help="s = d2/d1.")
+@click.option("--density-ratio", type=opts.RATIO, default=1.0, help="r = rho2/rho1.")
+@click.option("--phi", type=opts.FRACTION, default=0.5, help="Volume fraction of species 1.")
 @click.option("--species", multiple=True, metavar="D,RHO,PHI",
               help="A species as diameter,density,volume fraction; repeat for n species "
                    "(overrides --size-ratio/--density-ratio/--phi). Normalised to mean "
                    "diameter 1 and mean density 6/pi.")
-@click.option("--length", type=float, default=20.0, help="Box length in x (mean diameters).")
-@click.option("--width", type=float, default=10.0, help="Box width in y (mean diameters).")
-@click.option("--height", type=float, default=10.0,
+@click.option("--length", type=opts.POSITIVE_LENGTH, default=20.0,
+              help="Box length in x (mean diameters).")
+@click.option("--width", type=opts.POSITIVE_LENGTH, default=10.0,
+              help="Box width in y (mean diameters).")
+@click.option("--height", type=opts.POSITIVE_LENGTH, default=10.0,
               help="Flow height H (mean diameters): total particle volume (pi/6) L W H.")
 @opts.contact_model
-@click.option("--kt-ratio", type=float, default=2.0 / 7.0, help="k_t / k_n.")
-@click.option("--gammat-ratio", type=float, default=1.0, help="gamma_t / gamma_n.")
-@click.option("--dt-factor", type=float, default=50.0, help="dt = tc / dt-factor.")
-@click.option("--t-end", type=float, default=200.0, help="End time of the flow.")
-@click.option("--dump-every", type=float, default=1.0, help="Snapshot interval (time).")
-@click.option("--restart-every", type=float, default=None,
+@click.option("--kt-ratio", type=opts.Number("a ratio", low=0), default=2.0 / 7.0,
+              help="k_t / k_n.")
+@click.option("--gammat-ratio", type=opts.Number("a ratio", low=0), default=1.0,
+              help="gamma_t / gamma_n.")
+@click.option("--dt-factor", type=opts.Number("a ratio", low=1), default=50.0,
+              help="dt = tc / dt-factor.")
+@click.option("--t-end", type=opts.POSITIVE_TIME, default=200.0, help="End time of the flow.")
+@click.option("--dump-every", type=opts.POSITIVE_TIME, default=1.0,
+              help="Snapshot interval (time).")
+@click.option("--restart-every", type=opts.POSITIVE_TIME, default=None,
               help="Restart-file interval (time); default a tenth of --t-end.")
 @side_walls
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
-@click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
-@click.option("--omp", type=int, default=1, help="OpenMP threads per rank.")
+@click.option("--np", "nprocs", type=opts.COUNT, default=1, help="MPI ranks.")
+@click.option("--omp", type=opts.COUNT, default=1, help="OpenMP threads per rank.")
 @click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
 @click.option("--resume", is_flag=True,
               help="Continue the run in --out from its newest restart file up to --t-end "

@@ -58,23 +58,25 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
 @click.option("--amplitude", type=float, default=None, help="Drive amplitude A (d).")
 @click.option("--shaking-strength", type=float, default=None,
               help="Shaking strength S = (A 2 pi f)^2 / (g d) (Fig. 6.4 holds it fixed).")
-@click.option("--size-ratio", type=float, default=1.4, help="s = d2/d1.")
-@click.option("--density-ratio", type=float, default=1.0, help="r = rho2/rho1.")
-@click.option("--phi", type=float, default=0.5, help="Volume fraction of species 1.")
+@click.option("--size-ratio", type=opts.RATIO, default=1.4, help="s = d2/d1.")
+@click.option("--density-ratio", type=opts.RATIO, default=1.0, help="r = rho2/rho1.")
+@click.option("--phi", type=opts.FRACTION, default=0.5, help="Volume fraction of species 1.")
 @click.option("--species", multiple=True, metavar="D,RHO,PHI",
               help="A species as diameter,density,volume fraction (repeat; overrides the "
               "ratios).")
-@click.option("--length", type=float, default=10.0, help="Box length in x (periodic).")
-@click.option("--width", type=float, default=10.0,
+@click.option("--length", type=opts.POSITIVE_LENGTH, default=10.0,
+              help="Box length in x (periodic).")
+@click.option("--width", type=opts.POSITIVE_LENGTH, default=10.0,
               help="Box width in y (periodic unless --side-walls).")
-@click.option("--height", type=float, default=10.0, help="Bed height H (particle volume).")
+@click.option("--height", type=opts.POSITIVE_LENGTH, default=10.0,
+              help="Bed height H (particle volume).")
 @side_walls
 @opts.contact_model
-@click.option("--t-end", type=float, default=200.0, help="End time of the shaking.")
-@click.option("--dump-every", type=float, default=None,
+@click.option("--t-end", type=opts.POSITIVE_TIME, default=200.0, help="End time of the shaking.")
+@click.option("--dump-every", type=opts.POSITIVE_TIME, default=None,
               help="Snapshot interval [default: a tenth of the drive period].")
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
-@click.option("--np", "nprocs", type=int, default=1, help="MPI ranks.")
+@click.option("--np", "nprocs", type=opts.COUNT, default=1, help="MPI ranks.")
 @click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def run_vibrated(out: str, gamma: float | None, frequency: float | None,

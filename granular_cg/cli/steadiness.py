@@ -21,7 +21,8 @@ from granular_cg.io.output import check_outputs, provenance, write_netcdf
               help="The engine's log inside RUN (thermo with time and ke).")
 @click.option("--dumps", default="dump.*", show_default=True,
               help="Particle dumps inside RUN for the centres of mass ('none': skip).")
-@click.option("--window", type=(float, float), default=None, metavar="TMIN TMAX",
+@click.option("--window", type=(opts.TIME, opts.TIME), default=None, metavar="TMIN TMAX",
+              callback=opts.ordered,
               help="Shade a candidate steady window.")
 @opts.dump_types
 @opts.quiet
