@@ -125,6 +125,10 @@ def test_a_force_map_without_a_tangential_or_normal_part_is_flagged():
     for force, expect in ((2.0 * n, "along the contact normals"),
                           (0.5 * t, "perpendicular to the contact normals"),
                           (2.0 * n + 0.3 * t, None)):
-        snap = make_snapshot(x, radius=0.5, types=1, contacts=contacts(pairs, force))
+        snap = make_snapshot(x, radius=0.5, types=1, contacts=contacts(pairs, force),
+                             timestep=1000)
         msg = force_warning(snap)
         assert (msg is None) if expect is None else (expect in msg), msg
+    # at step 0 a fresh start has no tangential history: normal-only forces are physical
+    fresh = make_snapshot(x, radius=0.5, types=1, contacts=contacts(pairs, 2.0 * n))
+    assert force_warning(fresh) is None

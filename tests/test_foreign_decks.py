@@ -24,9 +24,12 @@ pytestmark = pytest.mark.lammps
 DECKS = Path(__file__).parent / "foreign" / "lammps"
 
 
-def _run(folder: Path, deck: str, ranks: int = 1) -> Path:
-    done = subprocess.run(lammps.command(deck, np=ranks), cwd=folder, capture_output=True,
-                          text=True, timeout=600, env=lammps.environment())
+def _run(folder: Path, deck: str, ranks: int = 1, variables: tuple[str, ...] = ()) -> Path:
+    cmd = lammps.command(deck, np=ranks)
+    for v in variables:
+        cmd += ["-var", *v.split("=", 1)]
+    done = subprocess.run(cmd, cwd=folder, capture_output=True, text=True, timeout=600,
+                          env=lammps.environment())
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     return folder
 
@@ -37,13 +40,14 @@ def foreign(tmp_path_factory):
     in the repository)."""
     made: dict[str, Path] = {}
 
-    def get(name: str, deck: str, ranks: int = 1) -> Path:
-        if name not in made:
+    def get(name: str, deck: str, ranks: int = 1, variables: tuple[str, ...] = ()) -> Path:
+        key = f"{name} {ranks} {' '.join(variables)}"
+        if key not in made:
             folder = tmp_path_factory.mktemp(name)
             for f in (DECKS / name).iterdir():
                 shutil.copy(f, folder)
-            made[name] = _run(folder, deck, ranks)
-        return made[name]
+            made[key] = _run(folder, deck, ranks, variables)
+        return made[key]
 
     return get
 
@@ -137,6 +141,114 @@ def test_a_contradicting_option_wins_and_is_named(foreign, tmp_path):
     assert "--dt 0.002 differs from the log's time step 0.001" in res.output
     with xr.open_dataset(tmp_path / "z.nc") as ds:
         assert ds.time.values[1] == pytest.approx(2.0)
+
+
+# ------------------------------------------------------- the benchmark chute, 2 ranks
+
+
+def write_data_chute(path: Path, length: float = 10.0, height: float = 6.0,
+                     seed: int = 3) -> None:
+    """A small data.chute of the benchmark's layout: a frozen base (type 2) of jittered
+    spheres below a loose block of flowing ones (type 1), diameter 1, density 1."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    g = np.arange(0.5, length, 1.0)
+    for x in g:
+        for y in g:
+            rows.append((2, x + rng.uniform(-0.2, 0.2), y + rng.uniform(-0.2, 0.2),
+                         0.5 + rng.uniform(0.0, 0.3)))
+    for z in np.arange(1.8, 1.8 + height, 1.05):
+        for x in g:
+            for y in g:
+                rows.append((1, x + rng.uniform(-0.02, 0.02), y, z))
+    lines = ["LAMMPS data file: small chute of the benchmark's layout", "",
+             f"{len(rows)} atoms", "2 atom types", "",
+             f"0 {length} xlo xhi", f"0 {length} ylo yhi", f"0 {2.0 + height + 6.0} zlo zhi",
+             "", "Atoms # sphere", ""]
+    lines += [f"{k + 1} {t} 1.0 1.0 {x:.6f} {y:.6f} {z:.6f}"
+              for k, (t, x, y, z) in enumerate(rows)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+@pytest.fixture(scope="session")
+def bench_chute(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("chute")
+    shutil.copy(DECKS / "chute" / "in.chute", folder)
+    write_data_chute(folder / "data.chute")
+    return _run(folder, "in.chute", ranks=2)
+
+
+def test_benchmark_chute_per_processor_dumps_merge(bench_chute, tmp_path):
+    """bench/in.chute on 2 ranks with 'dump ... dump.%.*': every step's two files are one
+    snapshot; the frozen base is the type of 'fix 2 bottom freeze' (group by type 2)."""
+    run = bench_chute
+    assert len(list(run.glob("dump.1.*"))) > 0  # one file per rank and step
+    res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-o",
+                 str(tmp_path / "z.nc"))
+    assert res.exit_code == 0, res.output
+    assert "per-processor files: merged" in res.output and "boundary: types [2]" in res.output
+    assert "repeat" not in res.output
+    n_flow = sum(1 for ln in (run / "data.chute").read_text().splitlines()[11:]
+                 if ln.split()[1:2] == ["1"])
+    with xr.open_dataset(tmp_path / "z.nc") as ds:
+        n = ds.number_density.sel(species="bulk").integrate("z").values * 100.0
+        np.testing.assert_allclose(n, n_flow, rtol=1e-4)
+        g = ds.attrs["gravity"]
+        assert g[0] == pytest.approx(np.sin(np.radians(26))) and ds.attrs["dimension"] == 3
+        mom = ds.momentum_density.sel(species="bulk", i="x").integrate("z").values * 100.0
+    snaps = particles(run)
+    assert all(len(s) - (s.types == -1).sum() == n_flow + 100 for s, _ in snaps)
+    want = np.array([(s.mass[b] * s.v[b, 0]).sum() for s, b in snaps])
+    np.testing.assert_allclose(mom, want, rtol=1e-4, atol=1e-9)
+    assert want[-1] > want[1] > 0  # it accelerates down the slope
+
+
+# ------------------------------------------------------------- the cohesive pour
+
+
+def _pair_sum(run: Path, step: int, box: tuple[float, float]) -> np.ndarray:
+    """sum over the dumped pairs of (fn + ft)_i (x_1 - x_2)_j, minimum image in x and y."""
+    lines = (run / f"dump.{step}").read_text().splitlines()
+    cols = {n: k for k, n in enumerate(lines[8].split()[2:])}
+    a = np.loadtxt(lines[9:], ndmin=2)
+    order = np.argsort(a[:, cols["id"]])
+    ids, x = a[order, cols["id"]], a[order][:, [cols[c] for c in ("x", "y", "z")]]
+    c = np.loadtxt((run / f"contacts.{step}").read_text().splitlines()[9:], ndmin=2)
+    d = x[np.searchsorted(ids, c[:, 0])] - x[np.searchsorted(ids, c[:, 1])]
+    for k, length in enumerate(box):
+        d[:, k] -= length * np.round(d[:, k] / length)
+    return np.einsum("ni,nj->ij", c[:, 2:5] + c[:, 5:8], d)
+
+
+def test_cohesive_pour_keeps_its_tensile_pairs(foreign, tmp_path):
+    """examples/granular/in.pour.flatwall: JKR and Hertz particles (pair granular, rolling
+    and twisting resistance) poured onto a flat wall/gran granular. The contact stress is
+    the dump's pair sum exactly; LAMMPS's own virial agrees on the normal stress; its
+    off-diagonal parts differ from what pair/local dumps (LAMMPS's single() of this model:
+    the difference is in LAMMPS's output, not in granflow's reading of it)."""
+    run = foreign("flatwall", "in.pour.flatwall")
+    ds = first_call(run, "Z", tmp_path / "z.nc")
+    area = 20.0 * 20.0
+    at = ds.sel(time=12.0)
+    total = at.contact_stress.sel(species="bulk").integrate("z").values * area
+    wall = _wall_virial(run / "dump.12000", "3")
+    pairs = _pair_sum(run, 12000, (20.0, 20.0))
+    np.testing.assert_allclose(total - wall, pairs, atol=1e-6 * np.abs(pairs).max())
+    lammps = _lammps_virial(run, 12000, 20.0 * 20.0 * 12.0)
+    assert np.diag(pairs) == pytest.approx(np.diag(lammps), rel=2e-3, abs=0.2)
+    weight = 10.0 * float(np.loadtxt((run / "dump.12000").read_text().splitlines()[9:],
+                                     ndmin=2)[:, 3].sum())
+    traction = float(at.boundary_traction.sel(species="bulk", i="z").integrate("z")) * area
+    assert traction == pytest.approx(weight, rel=0.01)
+
+
+def test_cohesive_pairs_dropped_by_cutoff_radius_are_refused(foreign, tmp_path):
+    run = foreign("flatwall", "in.pour.flatwall", variables=("cutoff=radius",))
+    res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-o",
+                 str(tmp_path / "z.nc"))
+    assert res.exit_code == 2, res.output
+    assert "cutoff radius" in res.output and "cohesive" in res.output
+    assert "jkr" in res.output and not (tmp_path / "z.nc").exists()
 
 
 # ------------------------------------------------------------- the 2D granular chute

@@ -244,9 +244,11 @@ def force_warning(snap: Snapshot) -> str | None:
     """A warning when the contact forces of a snapshot are all along the contact normals
     (a map of ``compute pair/local fx fy fz``, which for the granular pair styles holds only
     the normal force) or all across them (only the tangential p1 p2 p3): the contact stress
-    is then wrong. None when forces have both parts, or too few contacts to tell."""
+    is then wrong. None when forces have both parts, or too few contacts to tell, or at
+    step 0, where a fresh start (read_data, create_atoms) has no tangential history yet and
+    every contact force is along its normal whatever the map."""
     c = snap.contacts
-    if c is None or len(c) < 10:
+    if c is None or len(c) < 10 or snap.timestep == 0:
         return None
     _, _, _, nrm, bad = contact_frames(snap)
     f = np.asarray(c.force, dtype=np.float64)

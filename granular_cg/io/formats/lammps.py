@@ -389,8 +389,8 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
         if c is None:
             out.append(r)
         else:
-            out.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, r.time, r.index,
-                                   c[0], c[1], c[2], c[3]))
+            out.append(replace(r, contacts_path=c[0], contacts_offset=c[1], contacts_end=c[2],
+                               contacts_index=c[3]))
     return out
 
 
