@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -290,5 +289,10 @@ def test_no_log_is_a_clear_refusal_naming_the_fact_and_the_flag(foreign, tmp_pat
     assert not (tmp_path / "z.nc").exists()
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(pytest.main([__file__, "-q"]))
+
+def test_info_on_a_run_directory_tells_what_the_log_gives(foreign):
+    run = foreign("pour", "in.pour")
+    res = invoke("info", str(run))
+    assert res.exit_code == 0, res.output
+    assert "(run directory)" in res.output and "read from the log:" in res.output
+    assert "  time step: 0.001 (" in res.output and "left out 1 file(s)" in res.output

@@ -38,9 +38,8 @@ def expand_info_paths(args: Iterable[str]) -> list[str]:
         else:
             out.append(p)
     for p in out:
-        if not os.path.isfile(p):
-            what = "a directory, expected a file" if os.path.isdir(p) else "no such file"
-            raise InputError(what, path=p)
+        if not os.path.isfile(p) and not os.path.isdir(p):
+            raise InputError("no such file or directory", path=p)
     return list(dict.fromkeys(out))
 
 # --------------------------------------------------------------------------------------------
@@ -89,6 +88,10 @@ def render(info: dict[str, Any]) -> str:
             elif isinstance(v, dict) and v and indent < 2:
                 lines.append(f"{pad}{k}:")
                 walk(v, indent + 1)
+            elif isinstance(v, list) and v and all(isinstance(x, str) for x in v) and \
+                    sum(map(len, v)) > 100:  # facts, warnings: one a line
+                lines.append(f"{pad}{k}:")
+                lines.extend(f"{pad}  {x}" for x in v)
             elif isinstance(v, str) and len(v) > 200:
                 lines.append(f"{pad}{k}: {v[:200]}... ({len(v)} characters)")
             else:
@@ -122,12 +125,15 @@ def info(paths: tuple[str, ...], combined: bool, as_json: bool, quiet: bool) -> 
     Manifests: engine, parameters, species, boundary, box, dumps, runs.
     NetCDF: dimensions, coordinates, variables (dims, units, long_name), attributes.
     Other JSON (friction law, segregation fit): the top-level entries.
+    A run directory: what its LAMMPS/LIGGGHTS log (or manifest) gives coarse-grain,
+      each value with the line it comes from.
 
     \b
     Examples:
       granflow info runs/s1.4/manifest.json runs/s1.4/steady.nc
       granflow info 'runs/s1.4/dump.*' --combined
       granflow info 'runs/*/steady.nc' --json | jq '.[].dims'
+      granflow info my_lammps_run/
     """
     files = expand_info_paths(paths)
     results = describe_all(files, combined=combined)

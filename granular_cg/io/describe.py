@@ -329,8 +329,48 @@ def describe_other(path: str, fmt: str) -> dict[str, Any]:
                     "periodic": [bool(p) for p in snap.periodic]}}
 
 
+def describe_run_directory(folder: str) -> dict[str, Any]:
+    """What a run directory's log (or manifest) says about its dumps: the values
+    ``coarse-grain`` would use, each with the file and line it comes from."""
+    from granular_cg.io.source import natural_key
+    from granular_cg.io.stream import open_source
+
+    names = sorted(os.listdir(folder), key=natural_key)
+    dumps = []
+    for name in names:
+        path = os.path.join(folder, name)
+        if os.path.isfile(path):
+            try:
+                if kind_of(path) == "dump":
+                    dumps.append(path)
+            except InputError:
+                continue
+    info: dict[str, Any] = {"path": folder, "kind": "run directory"}
+    if not dumps:
+        raise InputError("no LAMMPS/LIGGGHTS particle dump in this directory", path=folder)
+    source = open_source(dumps, contacts="auto")
+    inferred = getattr(source, "inferred", None)
+    info["dumps"] = f"{len(source.inputs)} file(s), {len(source)} snapshot(s), e.g. " \
+                    f"{source.inputs[0]}"
+    info["contacts"] = (f"{len(source.contact_inputs)} file(s)" if source.contact_inputs
+                        else "none")
+    if source.manifest_path:
+        info["manifest"] = source.manifest_path
+    elif inferred is not None:
+        info["log"] = inferred.log
+        info["read from the log"] = inferred.report()
+        if inferred.warnings:
+            info["warnings"] = inferred.warnings
+    else:
+        info["log"] = "none beside the dumps: coarse-grain needs the facts as options"
+    return info
+
+
 def describe(path: str) -> dict[str, Any]:
-    """What ``path`` holds, as a JSON-serialisable dict (``kind`` says which file it is)."""
+    """What ``path`` holds, as a JSON-serialisable dict (``kind`` says which file it is); a
+    directory is described as a run directory."""
+    if os.path.isdir(path):
+        return describe_run_directory(path)
     kind = kind_of(path)
     if kind == "dump":
         return describe_dump(path)
@@ -353,7 +393,7 @@ def describe_all(paths: list[str], *, combined: bool = False) -> list[dict[str, 
     groups: dict[tuple[str, str], list[str]] = {}
     order: list[tuple[str, str]] = []
     for p in paths:
-        kind = kind_of(p)
+        kind = "run directory" if os.path.isdir(p) else kind_of(p)
         key = (kind, os.path.dirname(p)) if kind in ("dump", "contacts") else (kind, p)
         if key not in groups:
             groups[key] = []
