@@ -203,8 +203,9 @@ def test_vibrated_workflow_sweeps_frequency_and_density_ratio(tmp_path):
 
 
 def test_vibrated_ranks_come_from_the_bed_section(tmp_path):
-    """run-vibrated gets the ranks of the config's ``bed.np`` (2 in the Fig. 6.6 setup)."""
-    config = ROOT / "vibrated" / "config.fig6_6.yaml"
+    """run-vibrated gets the ranks of the config's ``bed.np`` (2 in config.yaml; the thesis
+    figures' configs run one rank a bed)."""
+    config = ROOT / "vibrated" / "config.yaml"
     assert yaml.safe_load(config.read_text())["bed"]["np"] == 2
     cmd = ["snakemake", "-s", str(ROOT / "vibrated" / "Snakefile"), "--configfile",
            str(config), "--directory", str(tmp_path), "--cores", "2", "-n", "-p"]
