@@ -33,7 +33,7 @@ def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_type
 
     \b
     Example:
-      granflow coarse-grain 'runs/vib/dump.*' --stattype Z --phase-bins 8 -o vib.nc
+      granflow coarse-grain 'runs/vib/dump.*' --stattype Z --phase-bins 10 -o vib.nc
       granflow analyze vibrated vib.nc --dumps 'runs/vib/dump.*' -o vib.json --plot vib.png
     """
     from granular_cg.closures.pipelines import com_from_dumps
