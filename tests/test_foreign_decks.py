@@ -39,12 +39,17 @@ def foreign(tmp_path_factory):
     in the repository)."""
     made: dict[str, Path] = {}
 
-    def get(name: str, deck: str, ranks: int = 1, variables: tuple[str, ...] = ()) -> Path:
-        key = f"{name} {ranks} {' '.join(variables)}"
+    def get(name: str, deck: str, ranks: int = 1, variables: tuple[str, ...] = (),
+            edit: tuple[str, str] | None = None) -> Path:
+        key = f"{name} {ranks} {' '.join(variables)} {edit}"
         if key not in made:
             folder = tmp_path_factory.mktemp(name)
             for f in (DECKS / name).iterdir():
                 shutil.copy(f, folder)
+            if edit is not None:  # a user's variant of the deck: one line changed
+                text = (folder / deck).read_text()
+                assert edit[0] in text
+                (folder / deck).write_text(text.replace(*edit))
             made[key] = _run(folder, deck, ranks, variables)
         return made[key]
 
@@ -116,6 +121,21 @@ def _wall_virial(dump: Path, fix: str) -> np.ndarray:
     c = a[:, [cols[f"f_{fix}[{k}]"] for k in (5, 6, 7)]]
     on = a[:, cols[f"f_{fix}[1]"]] > 0
     return np.einsum("ni,nj->ij", f[on], (x - c)[on])
+
+
+def test_pour_with_binary_dumps_reads_as_its_text_dumps(foreign, tmp_path):
+    """The same pour with 'dump ... custom ... dump.*.bin' (LAMMPS's binary format): the
+    same fields as the text dumps, to the text's six printed digits."""
+    text_run = foreign("pour", "in.pour")
+    binary = foreign("pour", "in.pour", edit=("custom 1000 dump.* id", "custom 1000 dump.*.bin id"))
+    assert list(binary.glob("dump.*.bin"))
+    a = first_call(binary, "Z", tmp_path / "bin.nc")
+    b = first_call(text_run, "Z", tmp_path / "txt.nc")
+    assert a.sizes == b.sizes
+    rho_a, rho_b = a.density.sel(species="bulk"), b.density.sel(species="bulk")
+    np.testing.assert_allclose(rho_a, rho_b, atol=1e-5 * float(rho_b.max()))
+    mass = rho_a.integrate("z").values * 400.0
+    assert mass[-1] == pytest.approx(800 * np.pi / 6, rel=1e-4)
 
 
 def test_pour_reports_what_it_read_from_the_log(foreign, tmp_path):

@@ -38,6 +38,7 @@ from typing import BinaryIO
 import numpy as np
 
 from granular_cg.errors import InputError
+from granular_cg.io import lammps_binary
 from granular_cg.jitstart import njit
 
 MARK = b"ITEM: TIMESTEP"
@@ -157,6 +158,9 @@ def scan_snapshots(path: str | os.PathLike) -> list[RawRef]:
     path = os.fspath(path)
     if os.path.getsize(path) == 0:
         raise InputError("empty file: expected a LAMMPS dump (ITEM: TIMESTEP ...)", path=path)
+    if lammps_binary.is_binary_dump(path):
+        return [RawRef(path, a, b, step, time, k)
+                for k, (a, b, step, time) in enumerate(lammps_binary.scan(path))]
     if is_gzip(path):
         with gzip_errors(path):
             refs = _scan_gzip(path)
@@ -247,6 +251,11 @@ class BlockReader:
         """Bytes ``[offset, end)`` followed by one NUL (the sentinel :func:`parse_table`
         needs, so that the rows are parsed in place without a copy)."""
         if path != self._path or self._f is None:
+            if lammps_binary.is_binary_dump(path):  # decoded to the text it encodes
+                text = lammps_binary.text_block(path, offset, end)
+                data = self._buffer(len(text) + 1)
+                data[:-1], data[-1] = text, 0
+                return data
             self.close()
             self._f = open_binary(path)
             self._gz = isinstance(self._f, gzip.GzipFile)

@@ -396,6 +396,10 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
 
 def can_open(path: str) -> bool:
     """A LAMMPS/LIGGGHTS text dump (particles or contacts): it starts with ``ITEM:``."""
+    from granular_cg.io.lammps_binary import is_binary_dump
+
+    if is_binary_dump(path):
+        return True
     try:
         with open_binary(path) as f:
             return f.read(64).lstrip().startswith(b"ITEM:")
