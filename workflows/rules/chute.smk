@@ -12,6 +12,7 @@ import re
 
 if not RUNS:
     raise ValueError("the config defines an empty grid: no runs to make")
+run_names(RUNS)
 
 
 wildcard_constraints:
@@ -34,8 +35,8 @@ rule run_chute:
         options=lambda wc: run_options(wc.run),
         omp=omp_threads(),
     shell:
-        "{GRANFLOW} run-chute --out {output} {params.options} "
-        "--np {resources.tasks} --omp {params.omp} -q > {log} 2>&1"
+        "{GRANFLOW} run-chute --out {output:q} {params.options} "
+        "--np {resources.tasks} --omp {params.omp} -q > {log:q} 2>&1"
 
 
 rule coarse_grain:
@@ -53,6 +54,7 @@ rule coarse_grain:
     params:
         window=lambda wc: "--tmin {} --tmax {}".format(*steady_window(wc.run)),
         options=lambda wc: profile_options(wc.run),
+        dumps=lambda wc, input: dump_glob(input[0]),
     shell:
-        "{GRANFLOW} coarse-grain '{input}/dump.*' {params.window} {params.options} "
-        "--jobs {threads} -o {output.fields} -q --json > {output.summary} 2> {log}"
+        "{GRANFLOW} coarse-grain {params.dumps} {params.window} {params.options} "
+        "--jobs {threads} -o {output.fields:q} -q --json > {output.summary:q} 2> {log:q}"

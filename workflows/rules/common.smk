@@ -1,12 +1,19 @@
 # Helpers shared by the granflow workflows: option strings from the config sections, ranks,
 # wall times and the steady window. Include first; then define RUNS and include chute.smk.
+#
+# Every config value that reaches a shell command is quoted: options() and words() here,
+# {input:q}, {output:q}, {log:q} and dump_glob() in the rules. Paths and run names are checked
+# first (granular_cg/workflow_config.py): a run name is letters, digits and . _ -, not
+# starting with . or -, without '..'; outdir and rawdir are such names (and spaces) joined
+# by '/'. 'granflow' is a command line and runs as given.
 
 import shlex
 
+from granular_cg.workflow_config import dump_glob, paths, run_names, words
+
 GRANFLOW = config.get("granflow", "granflow")
-OUT = config.get("outdir", "results")
-# run-chute outputs (dumps, restarts) may live apart from the reduced results
-RAW = config.get("rawdir", OUT)
+# run-chute outputs (dumps, restarts) may live apart from the reduced results (rawdir)
+OUT, RAW = paths(config).values()
 
 
 def fmt(value):
