@@ -21,6 +21,7 @@ from granular_cg.io.stream import open_source
 
 pytestmark = pytest.mark.lammps
 DECKS = Path(__file__).parent / "foreign" / "lammps"
+LIGGGHTS_DECKS = Path(__file__).parent / "foreign" / "liggghts"
 
 
 def _run(folder: Path, deck: str, ranks: int = 1, variables: tuple[str, ...] = ()) -> Path:
@@ -62,9 +63,9 @@ def first_call(run: Path, stattype: str, out: Path) -> xr.Dataset:
     return xr.open_dataset(out)
 
 
-def particles(run: Path) -> list:
+def particles(run: Path, pattern: str = "dump.*") -> list:
     """The snapshots as granflow reads them (boundary marked), for the balances."""
-    src = open_source([str(run / "dump.*")])
+    src = open_source([str(run / pattern)])
     return [(s, src.type_map.species_index(s.types) >= 0) for s in src]
 
 
@@ -316,3 +317,43 @@ def test_info_on_a_run_directory_tells_what_the_log_gives(foreign):
     assert res.exit_code == 0, res.output
     assert "(run directory)" in res.output and "read from the log:" in res.output
     assert "  time step: 0.001 (" in res.output and "left out 1 file(s)" in res.output
+
+
+# ----------------------------------------------------------- the LIGGGHTS SI packing
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="Debian's liggghts is absent")
+def test_liggghts_si_packing_in_its_own_units(tmp_path):
+    """LIGGGHTS's packing tutorial (units si, particles grown inside six primitive walls,
+    the floor's forces kept with store_force yes): fields in SI with SI unit strings, the
+    default width half the mean diameter (metres, not 0.5 m), the mass against the
+    particles, the floor's traction against its dumped forces; the walls whose forces are
+    not dumped are named."""
+    from granular_cg.dem import liggghts
+
+    run = tmp_path / "packing"
+    shutil.copytree(LIGGGHTS_DECKS / "packing", run)
+    done = subprocess.run(liggghts.command("in.packing"), cwd=run, capture_output=True,
+                          text=True, timeout=300, env=liggghts.environment())
+    assert done.returncode == 0, done.stdout[-2000:]
+    res = invoke("coarse-grain", str(run / "dump*"), "--stattype", "Z", "-o",
+                 str(tmp_path / "z.nc"))
+    assert res.exit_code == 0, res.output
+    assert "units: si" in res.output and "store_force yes" in res.output
+    with xr.open_dataset(tmp_path / "z.nc") as ds:
+        assert ds.attrs["units_system"] == "SI" and ds.density.attrs["units"] == "kg m-3"
+        snaps = particles(run, "dump*")
+        radius = np.mean(snaps[-1][0].radius[snaps[-1][1]])
+        assert ds.attrs["w"] == pytest.approx(radius, rel=0.05) and ds.attrs["w"] < 0.01
+        area = 0.05 * 0.05
+        mass = ds.density.sel(species="bulk").integrate("z").values * area
+        want = np.array([s.mass[b].sum() for s, b in snaps])
+        np.testing.assert_allclose(mass, want, rtol=1e-4)
+        floor = ds.boundary_traction.sel(species="bulk", i="z").integrate("z").values * area
+    lines = sorted(run.glob("dump*.packing"), key=lambda p: int(p.name[4:-8]))[-1]
+    text = lines.read_text().splitlines()
+    cols = text[8].split()[2:]
+    a = np.loadtxt(text[9:], ndmin=2)
+    fz = a[:, cols.index("f_force_zwalls1[3]")].sum()
+    assert floor[-1] == pytest.approx(fz, rel=1e-6, abs=1e-9)

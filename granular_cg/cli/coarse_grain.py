@@ -159,6 +159,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          format=fmt, window=(tmin, tmax),
                          **_reader_options(fmt, files, reader_opts))
     report_inferred(source, quiet, dt=dt, gravity=gravity, boundary_types=boundary_types)
+    si = _run_units(source, si, units_system)
     aot.ensure(None if quiet else lambda line: click.echo(line, err=True))  # once per machine
     real_manifest = getattr(source, "manifest", None) if getattr(
         source, "inferred", None) is None else None  # a log's facts: the log is the source
@@ -210,6 +211,26 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         click.echo(json.dumps(summary))
 
 
+def _run_units(source, si, units_system: str | None):
+    """The fields' units: a run whose log says 'units si' is in SI already (its values
+    are written as they are, with SI unit strings); 'units lj' and granflow's runs are in
+    reduced units (converted with --units si). Other unit styles are refused."""
+    from granular_cg.io.units import NativeSI
+
+    inf = getattr(source, "inferred", None)
+    style = inf.rd.units if inf is not None and inf.rd is not None else None
+    if style is None or style == "lj":
+        return si
+    where = next((f.source for f in inf.facts if f.what == "units"), inf.log)
+    if style == "si":
+        if si is not None:
+            raise GranflowError(f"the run is in SI units already ({where}): --units si "
+                                "with --diameter and --particle-density would scale it again")
+        return NativeSI(source=where)
+    raise GranflowError(f"the run's units style is {style!r} ({where}): only lj (reduced) and "
+                        "si are read; pass --log none and the options to read it as reduced")
+
+
 def _grain_width(source, cutoff: float | None, quiet: bool) -> list[float] | None:
     """The default kernel width of a run granflow did not write: half the mean diameter of
     its bulk particles (in a run's own units 0.5 is no grain scale); None (0.5, the
@@ -219,7 +240,7 @@ def _grain_width(source, cutoff: float | None, quiet: bool) -> list[float] | Non
     if cutoff is not None or getattr(source, "manifest_path", None) is not None:
         return None
     refs = getattr(source, "refs", [])
-    for ref in dict.fromkeys([refs[0], refs[-1]] if refs else []):
+    for ref in dict.fromkeys([refs[-1], refs[0]] if refs else []):  # the last: a pour is full
         snap = source.read(ref)
         bulk = source.type_map.species_index(snap.types) >= 0
         if bulk.any():

@@ -84,6 +84,7 @@ class RunDirectory:
     """The replayed commands of one log (or deck) and what follows from them."""
 
     path: str
+    engine: str = "LAMMPS"
     units: str = "lj"
     units_source: str = "LAMMPS's default (no 'units' command)"
     dimension: int = 3
@@ -279,6 +280,8 @@ def commands(path: str | os.PathLike) -> list[Command]:
 def read_run_directory(path: str | os.PathLike) -> RunDirectory:
     """Replay the commands of the log or deck ``path`` (see the module docstring)."""
     rd = RunDirectory(os.fspath(path))
+    if _head(Path(path)).startswith("LIGGGHTS"):
+        rd.engine = "LIGGGHTS"
     state = _State()
     for cmd in commands(path):
         _apply(rd, state, cmd)
@@ -696,11 +699,14 @@ def _walls(inf: Inference, rd: RunDirectory, seg: Segment, columns: list[str]) -
             inf.facts.append(Fact("wall contacts", f"fix {c.args[0]} ({cols[0]} .. {cols[-1]})",
                                   f"{c.where}: {c.text}"))
         else:
+            fix = c.args[0]
+            hint = (f"add 'store_force yes' to the fix and f_force_{fix}[1] .. "
+                    f"f_force_{fix}[3] to the dump" if rd.engine == "LIGGGHTS" else
+                    f"add 'contacts' to the fix and f_{fix}[1] .. f_{fix}[7] to the dump")
             inf.warnings.append(
                 f"{c.where}: '{c.text}': the forces of this wall on the particles are not in "
                 "the dumps, so the boundary traction and the stress next to the wall miss "
-                f"them (LAMMPS: add 'contacts' to the fix and f_{c.args[0]}[1] .. "
-                f"f_{c.args[0]}[7] to the dump)")
+                f"them ({rd.engine}: {hint})")
     if fixes:
         inf.manifest.setdefault("dumps", {})["wall_fixes"] = fixes
 

@@ -66,6 +66,26 @@ class SIScales:
                 "si_gravity": self.gravity}
 
 
+NATIVE_SI_NOTE = ("values are in SI units as the run wrote them ('units si' in its log): each "
+                  "variable's 'units' is its SI unit; 'reduced_units' names the dimension in "
+                  "d (length), m (mass), t (time)")
+
+
+@dataclass(frozen=True)
+class NativeSI(SIScales):
+    """A run that is in SI units itself (LAMMPS ``units si``): every scale is 1, the units
+    strings are SI."""
+
+    diameter: float = 1.0
+    density: float = 6.0 / math.pi
+    gravity: float = 1.0
+    source: str = "units si"
+
+    def attrs(self) -> dict[str, Any]:
+        return {"units_system": "SI", "reduced_units": NATIVE_SI_NOTE,
+                "units_source": self.source}
+
+
 def frame_to_si(frame: Any, si: SIScales) -> Any:
     """A :class:`~granular_cg.cg.frame.Frame` with every variable in SI."""
     from granular_cg.cg.frame import Var
