@@ -206,3 +206,50 @@ def test_a_failed_coarse_grain_leaves_no_new_output_folder(run, tmp_path):
     res = invoke("coarse-grain", str(run / "dump.*"), *CG, "-o", str(tmp_path / "new" / "o.nc"))
     assert res.exit_code == 2 and "non-finite" in res.output
     assert not (tmp_path / "new").exists()
+
+
+def _hold_lock(folder: Path) -> int:
+    """Lock a run directory as a running run-chute does (another open file description, so
+    it conflicts within this process too)."""
+    import fcntl
+
+    fd = os.open(folder, os.O_RDONLY)
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    return fd
+
+
+CHUTE = ["--length", "8", "--width", "5", "--height", "4", "--tc", "0.05", "--t-end", "1",
+         "--dry-run", "-q"]
+
+
+def test_a_second_run_chute_on_a_locked_run_exits_2(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    fd = _hold_lock(out)
+    try:
+        res = invoke("run-chute", "--out", str(out), *CHUTE)
+        assert res.exit_code == 2 and "another granflow process" in res.output
+        assert list(out.iterdir()) == []
+    finally:
+        os.close(fd)
+    res = invoke("run-chute", "--out", str(out), *CHUTE)
+    assert res.exit_code == 0, res.output
+    fd = _hold_lock(out)
+    try:
+        res = invoke("run-chute", "--out", str(out), "--resume", "--t-end", "2", "-q")
+        assert res.exit_code == 2 and "another granflow process" in res.output
+    finally:
+        os.close(fd)
+    res = invoke("run-chute", "--out", str(out), *CHUTE)  # the lock is gone with its run
+    assert res.exit_code == 2 and "already holds a chute run" in res.output
+
+
+def test_a_run_chute_refused_before_any_file_leaves_no_directory(tmp_path):
+    from granular_cg.dem.chute import run_chute
+    from granular_cg.dem.params import ChuteParams
+    from granular_cg.errors import GranflowError
+
+    with pytest.raises(GranflowError, match="at least 3 mean diameters"):
+        run_chute(ChuteParams(length=2, width=5, height=4, tc=0.05), tmp_path / "a" / "run",
+                  dry_run=True)
+    assert list(tmp_path.iterdir()) == []

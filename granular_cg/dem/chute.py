@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import os
 import re
 import shutil
@@ -31,6 +32,7 @@ from granular_cg.dem.manifest import (
 from granular_cg.dem.params import ChuteParams
 from granular_cg.dem.runner import run_engine
 from granular_cg.errors import EngineError, GranflowError, InputError
+from granular_cg.io.atomic import make_folders, remove_folders
 from granular_cg.io.output import write_text
 
 DECK = "in.chute"
@@ -38,8 +40,6 @@ _RESTART = re.compile(r"^restart\.(\d+)$")
 
 
 def _check_fresh_directory(out: Path) -> None:
-    if out.exists() and not out.is_dir():
-        raise GranflowError("exists and is not a directory", path=str(out), where="--out")
     if (out / MANIFEST).exists() or (out / DECK).exists():
         raise GranflowError("already holds a chute run; use --resume to continue it or "
                             "choose another --out", path=str(out))
@@ -102,10 +102,47 @@ def run_chute(p: ChuteParams, out: str | Path, *, dry_run: bool = False, quiet: 
               command_line: list[str] | None = None) -> dict:
     """Write deck and manifest into ``out`` and (unless ``dry_run``) run the engine."""
     out = Path(out)
-    engine, manifest = prepare(p, out, command_line or [])
-    if dry_run:
-        return manifest
-    return _execute(engine, p, out, manifest, DECK, engine.log_name, 0, quiet)
+    with run_directory(out):
+        engine, manifest = prepare(p, out, command_line or [])
+        if dry_run:
+            return manifest
+        return _execute(engine, p, out, manifest, DECK, engine.log_name, 0, quiet)
+
+
+@contextlib.contextmanager
+def run_directory(out: Path) -> Iterator[None]:
+    """``out`` made if missing (removed again if the block fails while it is still empty)
+    and locked for the block (:func:`locked`)."""
+    if out.exists() and not out.is_dir():
+        raise GranflowError("exists and is not a directory", path=str(out), where="--out")
+    created = make_folders(out)
+    try:
+        with locked(out):
+            yield
+    except BaseException:
+        remove_folders(created)
+        raise
+
+
+@contextlib.contextmanager
+def locked(out: Path) -> Iterator[None]:
+    """An exclusive lock on the run directory ``out`` for the block (flock on the folder,
+    released when the process ends however it ends): a second run-chute or ``--resume`` on
+    the same run meanwhile exits 2 instead of replacing its dumps. A file system without
+    locks (some network file systems) runs unlocked."""
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise GranflowError("another granflow process is preparing or running this run "
+                                "(run-chute or --resume); wait for it to end or choose another "
+                                "--out", path=str(out)) from None
+        except OSError:
+            pass
+        yield
+    finally:
+        os.close(fd)
 
 
 def params_from_manifest(manifest: dict, path: Path) -> ChuteParams:
@@ -139,6 +176,14 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     if p.drive is not None and p.base == "flat":
         raise InputError("a vibrated bed on a flat base cannot be resumed: fix wall/gran "
                          "wiggle restarts its phase when it is defined again", path=str(out))
+    with locked(out):
+        return _resume_newest(out, manifest, p, quiet, command_line)
+
+
+def _resume_newest(out: Path, manifest: dict, p: ChuteParams, quiet: bool,
+                   command_line: list[str] | None) -> dict:
+    """Resume from the newest restart file that the engine reads (the next older one when a
+    restart is half-written)."""
     restarts = restarts_newest_first(out)
     if not restarts:
         raise InputError("no restart.<timestep> file to resume from; run without --resume",
