@@ -131,7 +131,7 @@ runs:
     t_end: 1000.0
     seed: 1
     restart_every: 25.0
-    steady: [600, 1000]
+    steady: [700, 1000]              # from its kept restart at t = 700 (steady from 600)
     wscan: [1.0, 5.0]
     minutes: null
   unsteady_s2_r1:
@@ -422,6 +422,118 @@ runs:
     steady: [300, 500]
     cg_z: "-2 14"
     minutes: 4.2
+  mono_t30_H8:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 30, H = 8 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t24_H20:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 20 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 20.0
+    length: 10.0
+    width: 5.0
+    t_end: 600.0
+    seed: 1
+    steady: [400, 600]
+    cg_z: "-2 26"
+    minutes: null
+  mono_t27_H12:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 27, H = 12 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.0
+    height: 12.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 22"
+    minutes: null
+  mono_t25_H6:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 6 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t29_H6:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 29, H = 6 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
+  mono_t22_H24:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 24 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.0
+    height: 24.0
+    length: 10.0
+    width: 5.0
+    t_end: 600.0
+    seed: 1
+    steady: [400, 600]
+    cg_z: "-2 30"
+    minutes: null
+  mono_t26_H30:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 26, H = 30 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 30.0
+    length: 10.0
+    width: 5.0
+    t_end: 600.0
+    seed: 1
+    steady: [400, 600]
+    cg_z: "-2 36"
+    minutes: null
+  mono_t23_H10:
+    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 23, H = 10 (friction campaign II)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 23.0
+    height: 10.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 14"
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
