@@ -8,14 +8,17 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
 import signal
 import threading
 import warnings
+from collections.abc import Callable
+from typing import Any
 
 import click
 
 from granular_cg import __version__
-from granular_cg.errors import GranflowError
+from granular_cg.errors import GranflowError, InputError
 
 
 class _Exit(click.ClickException):
@@ -26,14 +29,38 @@ class _Exit(click.ClickException):
         self.exit_code = error.exit_code
 
 
+def file_error(exc: OSError) -> InputError | None:
+    """A system error on a named file (unreadable, a directory, a dangling link or a loop of
+    links, a read-only folder) as the bad input it is, naming the file; None for an error
+    that names no file (an internal one: left as it is)."""
+    if exc.filename is None:
+        return None
+    path = os.fsdecode(exc.filename)
+    what = exc.strerror or type(exc).__name__
+    if os.path.islink(path) and not os.path.exists(path):
+        what += ": a symbolic link to nothing, or a loop of links"
+    return InputError(f"cannot be read or written ({what})", path=path)
+
+
+def _invoke(invoke: Callable[[click.Context], Any], ctx: click.Context) -> Any:
+    """Run ``invoke``: granflow errors become their exit codes, file errors exit 2."""
+    try:
+        return invoke(ctx)
+    except GranflowError as exc:
+        raise _Exit(exc) from exc
+    except OSError as exc:
+        error = file_error(exc)
+        if error is None:
+            raise
+        raise _Exit(error) from exc
+
+
 class Command(click.Command):
-    """A command whose granflow errors become their exit codes (2 bad input, 1 engine)."""
+    """A command whose granflow errors become their exit codes (2 bad input, 1 engine), and
+    system errors on a named file exit 2 naming it (:func:`file_error`)."""
 
     def invoke(self, ctx: click.Context):
-        try:
-            return super().invoke(ctx)
-        except GranflowError as exc:
-            raise _Exit(exc) from exc
+        return _invoke(super().invoke, ctx)
 
 
 class Group(click.Group):
@@ -42,10 +69,7 @@ class Group(click.Group):
     command_class = Command
 
     def invoke(self, ctx: click.Context):
-        try:
-            return super().invoke(ctx)
-        except GranflowError as exc:
-            raise _Exit(exc) from exc
+        return _invoke(super().invoke, ctx)
 
 
 Group.group_class = Group
