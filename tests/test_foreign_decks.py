@@ -139,6 +139,36 @@ def test_pour_with_binary_dumps_reads_as_its_text_dumps(foreign, tmp_path):
     assert mass[-1] == pytest.approx(800 * np.pi / 6, rel=1e-4)
 
 
+def test_pour_dump_atom_gives_the_fields_positions_give(foreign, tmp_path):
+    """The deck's own 'dump id all atom 1000 dump.pour' (id type xs ys zs: no size, mass or
+    velocity): sizes from 'fix pour' (diam one 1, dens 1 by default), the fields that need
+    no velocity, the same density as the custom dumps; a velocity field is refused; and
+    --diameters wins over the log."""
+    run = foreign("pour", "in.pour")
+    out = tmp_path / "atom.nc"
+    res = invoke("coarse-grain", str(run / "dump.pour"), "--stattype", "Z", "--tmax", "24",
+                 "-o", str(out))
+    assert res.exit_code == 0, res.output
+    assert "type 1: diameter 1, density 1" in res.output and "no velocities" in res.output
+    custom = tmp_path / "custom.nc"
+    assert invoke("coarse-grain", str(run / "dump.[0-9]*"), "--stattype", "Z", "--tmax", "24",
+                  "-q", "-o", str(custom)).exit_code == 0
+    with xr.open_dataset(out) as a, xr.open_dataset(custom) as b:
+        assert "velocity" not in a and "stress" not in a and "contact_stress" in a
+        ma = a.density.sel(species="bulk").integrate("z").values
+        mb = b.density.sel(species="bulk").integrate("z").values
+        np.testing.assert_allclose(ma, mb, rtol=1e-5)  # six printed digits of xs ys zs
+    res = invoke("coarse-grain", str(run / "dump.pour"), "--stattype", "Z", "--tmax", "24",
+                 "--fields", "velocity", "-q", "-o", str(tmp_path / "v.nc"))
+    assert res.exit_code == 2 and "no velocity columns" in res.output
+    res = invoke("coarse-grain", str(run / "dump.pour"), "--stattype", "Z", "--tmax", "24",
+                 "--diameters", "1:2.0", "-q", "-o", str(tmp_path / "d2.nc"))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(tmp_path / "d2.nc") as d2:
+        m2 = d2.density.sel(species="bulk").integrate("z").values
+    np.testing.assert_allclose(m2, 8.0 * ma, rtol=1e-3)
+
+
 def test_pour_reports_what_it_read_from_the_log(foreign, tmp_path):
     run = foreign("pour", "in.pour")
     res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-o",

@@ -160,6 +160,7 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          **_reader_options(fmt, files, reader_opts))
     report_inferred(source, quiet, dt=dt, gravity=gravity, boundary_types=boundary_types)
     si = _run_units(source, si, units_system)
+    field_list = _position_fields(source, field_list, quiet)
     aot.ensure(None if quiet else lambda line: click.echo(line, err=True))  # once per machine
     real_manifest = getattr(source, "manifest", None) if getattr(
         source, "inferred", None) is None else None  # a log's facts: the log is the source
@@ -209,6 +210,32 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+#: fields that need the particles' velocities (not made from position-only dumps)
+VELOCITY_FIELDS = ("momentum_density", "momentum_flux", "velocity", "kinetic_stress", "stress",
+                   "granular_temperature", "pressure")
+
+
+def _position_fields(source, field_list: str | None, quiet: bool) -> str | None:
+    """Dumps without velocities give the fields that need none; asking for one that needs
+    them is refused."""
+    if not getattr(source, "positions_only", False):
+        return field_list
+    from granular_cg.cg.fields import field_names
+
+    asked = [f.strip() for f in field_list.split(",")] if field_list else None
+    need = sorted(set(asked or ()) & set(VELOCITY_FIELDS))
+    if need:
+        raise InputError(f"the dumps have no velocity columns (vx vy vz): {', '.join(need)} "
+                         "cannot be made from them", path=source.inputs[0])
+    if asked is not None:
+        return field_list
+    keep = [f for f in field_names() if f not in VELOCITY_FIELDS]
+    if not quiet:
+        click.echo("coarse-grain: the dumps have no velocities: writing the fields that need "
+                   f"none ({', '.join(keep)})", err=True)
+    return ",".join(keep)
 
 
 def _run_units(source, si, units_system: str | None):

@@ -38,7 +38,7 @@ COHESIVE = ("jkr", "dmt", "sjkr", "sjkr2", "cohesion")
 _UNRESOLVED = re.compile(r"\$\{|\$\(|\$[A-Za-z]")
 _WORDS = {"units", "dimension", "timestep", "fix", "unfix", "run", "group", "pair_style",
           "pair_coeff", "compute", "uncompute", "dump", "undump", "dump_modify", "create_box",
-          "read_data", "read_restart", "reset_timestep", "boundary", "atom_style"}
+          "read_data", "read_restart", "reset_timestep", "boundary", "atom_style", "set"}
 
 
 @dataclass(frozen=True)
@@ -95,6 +95,8 @@ class RunDirectory:
     pair_coeffs: list[Command] = field(default_factory=list)
     segments: list[Segment] = field(default_factory=list)
     dumps_ever: dict[str, Command] = field(default_factory=dict)
+    pours: list[Command] = field(default_factory=list)
+    sets: list[Command] = field(default_factory=list)
     #: the state after the last command (a deck that never ran: what it would run)
     final: Segment | None = None
 
@@ -331,6 +333,8 @@ def _apply(rd: RunDirectory, st: _State, c: Command) -> None:
         st.step = int(_number(a[0], c))
     elif c.word == "fix" and len(a) >= 3:
         st.fixes[a[0]] = c
+        if a[2] == "pour" and len(a) >= 5:
+            rd.pours.append(c)
     elif c.word == "unfix" and a:
         st.fixes.pop(a[0], None)
     elif c.word == "compute" and len(a) >= 3:
@@ -347,6 +351,8 @@ def _apply(rd: RunDirectory, st: _State, c: Command) -> None:
         rd.pair, rd.pair_coeffs = c, []
     elif c.word == "pair_coeff":
         rd.pair_coeffs.append(c)
+    elif c.word == "set":
+        rd.sets.append(c)
     elif c.word == "run" and a:
         steps = int(_number(a[0], c))
         end = steps if "upto" in a else st.step + steps
@@ -466,6 +472,44 @@ def _gravity_vector(c: Command, dimension: int) -> tuple[float, float, float]:
     return tuple(0.0 if abs(x) < 1e-15 else mag * x for x in d)  # type: ignore[return-value]
 
 
+# ------------------------------------------------------------------------- per-type sizes
+
+
+def type_sizes(rd: RunDirectory) -> tuple[dict[int, float], dict[int, float], list[Fact]]:
+    """Per-type diameters and densities where the log fixes them for every atom of a type
+    (for dumps without radius or mass columns, such as ``dump atom``): ``fix pour`` with
+    ``diam one D`` (its default: 1) and one density (default 1), ``set type T diameter D``,
+    ``set type T density RHO``. A type whose atoms may differ is left out."""
+    diam: dict[int, float] = {}
+    dens: dict[int, float] = {}
+    facts: list[Fact] = []
+    for c in rd.pours:
+        t, a = int(_number(c.args[4], c)), list(c.args)
+        d, rho = 1.0, 1.0
+        if "diam" in a:
+            k = a.index("diam")
+            if a[k + 1] != "one":
+                continue  # a range or distribution: sizes differ within the type
+            d = _number(a[k + 2], c)
+        if "dens" in a:
+            k = a.index("dens")
+            lo, hi = _number(a[k + 1], c), _number(a[k + 2], c)
+            if lo != hi:
+                continue
+            rho = lo
+        diam[t], dens[t] = d, rho
+        facts.append(Fact(f"type {t}", f"diameter {d:g}, density {rho:g}",
+                          f"{c.where}: {c.text}"))
+    for c in rd.sets:
+        a = c.args
+        if len(a) >= 4 and a[0] == "type" and a[2] in ("diameter", "density"):
+            table = diam if a[2] == "diameter" else dens
+            for t in _type_list((a[1],), rd.ntypes) or ():
+                table[t] = _number(a[3], c)
+            facts.append(Fact(f"types {a[1]}", f"{a[2]} {a[3]}", f"{c.where}: {c.text}"))
+    return diam, dens, facts
+
+
 # ------------------------------------------------------------------------------ contacts
 
 _COLUMN = re.compile(r"^c_([^\[\]]+)(?:\[(\d+)\])?$")
@@ -582,6 +626,8 @@ class Inference:
     manifest: dict[str, Any] = field(default_factory=dict)
     boundary_by_atom: bool = False
     per_processor: bool = False
+    type_diameter: dict[int, float] = field(default_factory=dict)
+    type_density: dict[int, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     rd: RunDirectory | None = None
 
@@ -636,6 +682,9 @@ def infer(rd: RunDirectory, dump: Command | None, columns: list[str], steps: lis
     _gravity(inf, rd, segs)
     _boundary(inf, rd, segs)
     _walls(inf, rd, segs[-1], columns)
+    if not {"radius", "diameter"} & set(columns) or not {"mass", "density"} & set(columns):
+        inf.type_diameter, inf.type_density, facts = type_sizes(rd)
+        inf.facts += facts
     if contact_dump is not None and contact_columns is not None:
         layout, facts = contact_layout(rd, contact_dump, contact_columns)
         inf.manifest.setdefault("dumps", {})["contact_columns"] = layout

@@ -128,6 +128,17 @@ class LammpsDumpSource(SnapshotSource):
         types[hit] = WALL_TYPE
         return replace(snap, types=types)
 
+    @property
+    def positions_only(self) -> bool:
+        """The dumps hold no velocity column (``dump atom``, a position-only ``dump
+        custom``): only the fields that need no velocity can be made."""
+        if not self.refs:
+            return False
+        ref = self.refs[0]
+        block = self._particles.read(ref.path, ref.offset, ref.end)
+        cols = parse_header(block, path=ref.path, index=ref.index).columns
+        return not any(c in cols for c in VELOCITY)
+
     def _unmoved_ids(self) -> np.ndarray:
         """The ids of the atoms at the same place in the first and the last snapshot (a
         group the log freezes by atom, not by type: 'fix freeze' on a group never
@@ -154,7 +165,8 @@ class LammpsDumpSource(SnapshotSource):
         missing = [c for c in ("id", "type") if c not in cols]
         if pos is None:
             missing.append("x y z (or xu yu zu, xs ys zs)")
-        missing += [c for c in VELOCITY[:2 if flat else 3] if c not in cols]
+        if any(c in cols for c in VELOCITY):  # no velocity at all: positions only (v = 0)
+            missing += [c for c in VELOCITY[:2 if flat else 3] if c not in cols]
         size = "radius" if "radius" in cols else "diameter" if "diameter" in cols else None
         if size is None and not self._diameter:
             missing.append("radius or diameter (or per-type diameters in the manifest)")
@@ -361,7 +373,9 @@ def _index_particles(files: list[str], dt: float | None, *, time_of=None,
 
 
 def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
-                     require: bool) -> list[SnapshotRef]:
+                     require: bool, window: tuple | None = None) -> list[SnapshotRef]:
+    """Each snapshot with its contact snapshot of the same timestep; a snapshot inside the
+    caller's time window (all, without one) that has none is an error once any has."""
     table: dict[int, tuple[str, int, int, int]] = {}
     for f in files:
         for r in scan_snapshots(f):
@@ -375,7 +389,9 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
                          f"snapshot among the dumps read", path=path,
                          where=f"snapshot {index} (timestep {orphans[0]})")
     if table or require:
-        lacking = [r for r in refs if r.timestep not in table]
+        lo, hi = window or (None, None)
+        lacking = [r for r in refs if r.timestep not in table
+                   and (lo is None or r.time >= lo) and (hi is None or r.time <= hi)]
         if lacking:
             r = lacking[0]
             hint = ("expected contacts.<step> beside dump.<step>" if auto
@@ -410,7 +426,9 @@ def can_open(path: str) -> bool:
 
 
 def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None = None,
-                boundary_ids: str | None = None, log: str | None = None) -> LammpsDumpSource:
+                boundary_ids: str | None = None, log: str | None = None,
+                diameters: str | None = None, densities: str | None = None
+                ) -> LammpsDumpSource:
     """Index LAMMPS/LIGGGHTS dumps and their contact dumps (docs/formats.md); ``wall_fix``
     names the ``fix wall/gran ... contacts`` whose per-atom columns hold wall contacts
     (default: the manifest's ``dumps.wall_fixes``). Without a manifest, what the run's log
@@ -442,7 +460,7 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
     else:
         cfiles = expand_paths([contacts], what="contact")
     refs = _attach_contacts(refs, cfiles, auto=contacts == "auto",
-                            require=request.require_contacts)
+                            require=request.require_contacts, window=request.window)
     spec = (request.contact_columns if request.contact_columns is not None
             else mf.manifest_contact_columns(man))
     fixes = _wall_fixes(wall_fix, man)
@@ -453,7 +471,33 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
     if time_of is not None and not has_time:
         source.time_source = f"timestep x each run's time step ({inferred.log})"
     source.inferred = inferred
+    if inferred is not None:  # sizes the log fixes per type, under what a manifest gives
+        source._diameter = {**inferred.type_diameter, **source._diameter}
+        source._density = {**inferred.type_density, **source._density}
+    _type_sizes_option(source, "diameter", diameters)
+    _type_sizes_option(source, "density", densities)
     return source.with_type_map(_type_map(source, request))
+
+
+def _type_sizes_option(source: LammpsDumpSource, what: str, spec: str | None) -> None:
+    """--diameters / --densities 'T:VALUE,...' (atom types, or ranges 1-3): win over the
+    manifest and the log."""
+    if spec is None:
+        return
+    table = source._diameter if what == "diameter" else source._density
+    for item in spec.split(","):
+        types, sep, value = item.partition(":")
+        lo, _, hi = types.strip().partition("-")
+        try:
+            v = float(value)
+            ts = range(int(lo), int(hi or lo) + 1)
+        except ValueError:
+            raise InputError(f"--{what}s: expected TYPE:VALUE items such as '1:1.0,2:1.4', "
+                             f"got {spec!r}") from None
+        if not sep or not (math.isfinite(v) and v > 0):
+            raise InputError(f"--{what}s: expected a positive {what} per type, got {item!r}")
+        for t in ts:
+            table[t] = v
 
 
 def _from_log(request: OpenRequest, files: list[str], log: str | None):
@@ -615,6 +659,13 @@ FORMAT = DumpFormat(
                      "columns when no manifest.json is beside the dumps; 'auto': the log or "
                      "deck beside the dumps; 'none': read nothing from it.",
                      metavar="PATH|auto|none"),
+        ReaderOption("diameters", "LAMMPS: particle diameter per atom type, for dumps "
+                     "without a radius or diameter column (dump atom): '1:1.0,2:1.4' (wins "
+                     "over the manifest and over what the log fixes: fix pour diam one, "
+                     "set type T diameter).", metavar="T:D[,...]"),
+        ReaderOption("densities", "LAMMPS: intrinsic density per atom type, for dumps "
+                     "without a mass or density column: '1:1.0' (m = rho 4/3 pi a^3).",
+                     metavar="T:RHO[,...]"),
         ReaderOption("boundary_ids", "LAMMPS: particles that are boundary by id, not by type "
                      "(a frozen group): a list '1-400,512', a file of ids, or 'static' (at "
                      "rest in the first snapshot).", metavar="LIST|FILE|static"),
