@@ -115,8 +115,21 @@ def test_column_map_errors():
         parse_contact_columns("id1=a,id2=b,fn=x:y:z")
     with pytest.raises(InputError, match="KEY=NAME"):
         parse_contact_columns("id1=a,id2")
-    with pytest.raises(InputError, match="unknown or unsupported keyword"):
+    with pytest.raises(InputError, match="as many values as the pair style keeps"):
         parse_contact_columns("liggghts:id,force,history")
+    with pytest.raises(InputError, match="unknown or unsupported keyword"):
+        parse_contact_columns("liggghts:id,force,colour")
+
+
+def test_liggghts_contact_point_and_torque_parts_are_placed():
+    """LIGGGHTS 3.8 writes pos, vel, id, force, force_normal, force_tangential, torque,
+    torque_normal, torque_tangential, contactArea, delta, contactPoint in that order."""
+    lay = liggghts_layout("contactPoint,id,force")
+    assert (lay.id1, lay.id2, lay.force) == (0, 1, (3, 4, 5))
+    lay = liggghts_layout("id torque_tangential force_normal force_tangential contactPoint")
+    assert (lay.id1, lay.id2, lay.force) == (0, 1, (3, 4, 5, 6, 7, 8))
+    with pytest.raises(InputError, match="heatFlux and contactPoint"):
+        liggghts_layout("id,force,heatFlux,contactPoint")
 
 
 def _bad(tmp_path, rows, *patterns, names=("id1", "id2", "fx", "fy", "fz"), step=0):

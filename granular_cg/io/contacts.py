@@ -31,8 +31,9 @@ from granular_cg.io.snapshot import Contacts
 #: values per keyword of LIGGGHTS ``compute pair/gran/local``, in output order
 LIGGGHTS_KEYWORDS: tuple[tuple[str, int], ...] = (
     ("pos", 6), ("vel", 6), ("id", 3), ("force", 3), ("force_normal", 3),
-    ("force_tangential", 3), ("torque", 3), ("contactArea", 1), ("delta", 1), ("heatFlux", 1),
-)
+    ("force_tangential", 3), ("torque", 3), ("torque_normal", 3), ("torque_tangential", 3),
+    ("contactArea", 1), ("delta", 1), ("contactPoint", 3), ("heatFlux", 1),
+)  # LIGGGHTS 3.8 compute_pair_gran_local.cpp, add_pair: this order whatever the keywords'
 
 
 @dataclass(frozen=True)
@@ -87,12 +88,20 @@ def liggghts_layout(keywords: str) -> ContactLayout:
     keys = [k for k in keywords.replace(",", " ").split() if k]
     order = {k: i for i, (k, _) in enumerate(LIGGGHTS_KEYWORDS)}
     unknown = [k for k in keys if k not in order]
+    if "history" in keys:
+        raise InputError("--contact-columns liggghts: 'history' has as many values as the "
+                         "pair style keeps, so the columns after it cannot be placed; name "
+                         "the columns with a map 'id1=...,id2=...,f=...'")
     if unknown:
         raise InputError(f"--contact-columns liggghts: unknown or unsupported keyword(s) "
                          f"{unknown}; supported, in output order: "
                          f"{' '.join(k for k, _ in LIGGGHTS_KEYWORDS)}")
     if "id" not in keys:
         raise InputError("--contact-columns liggghts: the compute must include 'id'")
+    if "heatFlux" in keys and "contactPoint" in keys:
+        raise InputError("--contact-columns liggghts: heatFlux and contactPoint together: "
+                         "their order in the compute's output is not known; name the "
+                         "columns with a map 'id1=...,id2=...,f=...'")
     start: dict[str, int] = {}
     pos = 0
     for k, size in LIGGGHTS_KEYWORDS:

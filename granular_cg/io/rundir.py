@@ -581,7 +581,10 @@ _LIGGGHTS_PARTS = {"pos": ["x1", "y1", "z1", "x2", "y2", "z2"],
                    "id": ["id1", "id2", "periodic"], "force": ["fx", "fy", "fz"],
                    "force_normal": ["fnx", "fny", "fnz"],
                    "force_tangential": ["ftx", "fty", "ftz"], "torque": ["tx", "ty", "tz"],
-                   "contactArea": ["area"], "delta": ["delta"], "heatFlux": ["heat"]}
+                   "torque_normal": ["tnx", "tny", "tnz"],
+                   "torque_tangential": ["ttx", "tty", "ttz"], "contactArea": ["area"],
+                   "delta": ["delta"], "contactPoint": ["cx", "cy", "cz"],
+                   "heatFlux": ["heat"]}
 
 
 def _liggghts_key(keys: list[str], k: int) -> str:
