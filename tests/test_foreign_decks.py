@@ -7,6 +7,7 @@ virial (compute pressure NULL virial)."""
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 from pathlib import Path
@@ -167,6 +168,17 @@ def test_pour_dump_atom_gives_the_fields_positions_give(foreign, tmp_path):
     with xr.open_dataset(tmp_path / "d2.nc") as d2:
         m2 = d2.density.sel(species="bulk").integrate("z").values
     np.testing.assert_allclose(m2, 8.0 * ma, rtol=1e-3)
+
+
+def test_contacts_from_a_list_file(foreign, tmp_path):
+    run = foreign("pour", "in.pour")
+    (tmp_path / "c.txt").write_text("".join(f"{run}/contacts.{s}\n" for s in (20000, 21000)))
+    res = invoke("coarse-grain", str(run / "dump.20000"), str(run / "dump.21000"), "--stattype",
+                 "Z", "--contacts", f"@{tmp_path / 'c.txt'}", "-q", "-o", str(tmp_path / "z.nc"))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(tmp_path / "z.nc") as ds:
+        assert float(ds.contact_stress.sel(species="bulk", i="z", j="z").max()) > 0
+        assert len(json.loads(ds.attrs["contact_inputs"])) == 2
 
 
 def test_pour_reports_what_it_read_from_the_log(foreign, tmp_path):

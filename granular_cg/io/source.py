@@ -12,7 +12,8 @@ import copy
 import glob
 import os
 import re
-from collections.abc import Iterator, Sequence
+import sys
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -21,6 +22,30 @@ import numpy as np
 from granular_cg.errors import InputError
 from granular_cg.io import manifest as mf
 from granular_cg.io.snapshot import WALL_TYPE, Snapshot, TypeMap
+
+
+def _lines(text: str) -> list[str]:
+    return [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
+
+
+def expand_arguments(args: Iterable[str]) -> list[str]:
+    """Paths and patterns from arguments, ``@file`` lists (one per line) and ``-`` (stdin)."""
+    out: list[str] = []
+    for arg in args:
+        if arg == "-":
+            out.extend(_lines(sys.stdin.read()))
+        elif arg.startswith("@"):
+            try:
+                with open(arg[1:]) as fh:
+                    out.extend(_lines(fh.read()))
+            except OSError as exc:
+                raise InputError(f"cannot read the path list ({exc.strerror})",
+                                 path=arg[1:]) from exc
+        else:
+            out.append(arg)
+    if not out:
+        raise InputError("no input paths given (arguments, @list.txt or - for stdin)")
+    return out
 
 
 @dataclass(frozen=True)

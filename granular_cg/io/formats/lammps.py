@@ -37,7 +37,7 @@ from granular_cg.io.lammps_dump import (
     scan_snapshots,
 )
 from granular_cg.io.snapshot import WALL_TYPE, Contacts, Snapshot, TypeMap
-from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_paths
+from granular_cg.io.source import SnapshotRef, SnapshotSource, expand_arguments, expand_paths
 from granular_cg.io.walls import WallFix, with_walls
 
 POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
@@ -457,8 +457,8 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
     elif contacts == "auto":
         cfiles = [c for c in (_contacts_beside(f) for f in files) if c is not None]
         cfiles = list(dict.fromkeys(cfiles))
-    else:
-        cfiles = expand_paths([contacts], what="contact")
+    else:  # a pattern, a path, or @list.txt of paths
+        cfiles = expand_paths(expand_arguments([contacts]), what="contact")
     refs = _attach_contacts(refs, cfiles, auto=contacts == "auto",
                             require=request.require_contacts, window=request.window)
     spec = (request.contact_columns if request.contact_columns is not None
@@ -554,7 +554,7 @@ def _contact_dump(rd, request: OpenRequest, files: list[str], folder: str):
     columns), or (None, None, None) to keep the usual search."""
     if request.contacts != "auto" or request.contact_columns is not None:
         if request.contacts not in (None, "auto") and request.contact_columns is None:
-            cfiles = expand_paths([request.contacts], what="contact")
+            cfiles = expand_paths(expand_arguments([request.contacts]), what="contact")
             hit = rd.dump_of(cfiles[0])
             if hit is not None and hit[0].args[2] == "local":
                 return hit[0], None, _columns_of(scan_snapshots(cfiles[0])[0], True)
