@@ -64,3 +64,31 @@ def test_missing_radius_and_unreadable_input(dump, tmp_path):
     bad = write(tmp_path / "bad.xyz", "not an xyz file\n")
     with pytest.raises(InputError, match="MDAnalysis cannot read"):
         open_source([str(bad)], manifest=None, boundary_types="none")
+
+
+def test_several_files_no_topology_keep_every_frame_and_the_box_origin(tmp_path):
+    """One snapshot per file, as LAMMPS writes dump.*: without a topology the first file is
+    the topology and a frame too (it was taken as topology only: 3 files, 2 frames); the box
+    origin comes back from the dump's header (MDAnalysis moves it to 0); the manifest's dt
+    gives the times; --mda-format names the topology's format too (the ending '.*' says
+    nothing)."""
+    import json
+
+    files = []
+    base = particles(30, seed=0, n_base=4)
+    for s in range(3):
+        moved = particles(30, seed=s, n_base=4)
+        cols = {**base, **{k: moved[k] for k in ("x", "y", "z", "vx", "vy", "vz")}}
+        files.append(write(tmp_path / f"dump.{100 * s}", snapshot_text(100 * s, cols,
+                                                                      fmt="%.6g")))
+    (tmp_path / "manifest.json").write_text(json.dumps({"dt": 0.01, "boundary": {"types": [3]},
+                                                        "species": [], "dumps": {}}))
+    native = open_source([str(tmp_path / "dump.*")], boundary_types="3")
+    src = open_source([str(tmp_path / "dump.*")], format="mdanalysis", mda_format="LAMMPSDUMP",
+                      boundary_types="3", radius=0.5, mass=1.0, periodic="xy")
+    assert len(src) == len(native) == 3
+    for a, b in zip(src, native, strict=True):
+        order = np.argsort(a.ids)
+        assert np.allclose(a.x[order], b.x, rtol=1e-6, atol=1e-6)  # z not shifted
+        assert np.allclose(a.box_lo, BOX_LO) and a.time == pytest.approx(b.time)
+    assert [r.time for r in src.refs] == pytest.approx([0.0, 1.0, 2.0])  # manifest dt

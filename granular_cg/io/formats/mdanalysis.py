@@ -10,10 +10,11 @@ Frames need positions and velocities. Atom types come from the topology's ``type
 ``source.type_names``). Radii: ``radius=`` (a number, or ``{type: radius}``), else the
 topology's ``radii``. Masses: ``mass=`` (number or per type), else ``density=`` (number or
 per type; m = rho 4/3 pi a^3), else per-type densities of the manifest, else the topology's
-masses. The box is ``[0, L)`` from the frame dimensions, positions relative to its
-origin as MDAnalysis reports them; ``box_lo=`` translates both (the origin of LAMMPS boxes).
+masses. MDAnalysis puts the box at ``[0, L)``; granflow moves it back to its origin, read
+from a LAMMPS dump's header or the manifest's box (``box_lo=`` gives it by hand). Without a
+``topology`` the first file is both the topology and the first frames.
 ``periodic=`` (e.g. ``"xy"``) defaults to the manifest's, else all three directions. Times
-are the frames' times, or step x ``dt`` when ``dt`` is given.
+are step x ``dt`` when ``dt`` is given or the manifest has one, else the frames' times.
 
 MDAnalysis keeps coordinates in single precision (about 7 significant digits) and converts
 units to its own (Angstrom, ps); granflow takes the numbers as they come.
@@ -174,10 +175,17 @@ def open_mdanalysis(request: OpenRequest, *, topology: str | None = None,
                     box_lo: Sequence[float] | None = None,
                     periodic: str | Sequence[bool] | None = None) -> MDAnalysisSource:
     """Open a trajectory with MDAnalysis (``mda_format`` forces its format, e.g. ``"TRR"``)."""
-    files, manifest, dt = request.files, request.manifest, request.dt
-    args = (topology, *files) if topology else tuple(files)
+    files, manifest = request.files, request.manifest
+    dt = request.dt if request.dt is not None else mf.manifest_dt(manifest)
+    # without a topology the first file is the topology and every file a frame source
+    # (Universe(a, b, c) would take a as topology only and drop its frames)
+    args = (topology or files[0], list(files) if len(files) > 1 else files[0])
     kwargs = {"format": mda_format} if mda_format else {}
+    if mda_format and topology is None:
+        kwargs["topology_format"] = mda_format  # not guessed from the file ending
     u = _universe(args, kwargs)
+    if box_lo is None:
+        box_lo = _box_origin(files[0], manifest)
     refs = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -200,6 +208,24 @@ def open_mdanalysis(request: OpenRequest, *, topology: str | None = None,
 #: file endings MDAnalysis reads that granflow hands to it
 SUFFIXES = (".xtc", ".trr", ".dcd", ".gro", ".pdb", ".xyz", ".nc", ".ncdf", ".h5md", ".tpr",
             ".psf", ".crd", ".mol2", ".trz", ".lammpsdata")
+
+
+def _box_origin(path: str, manifest: dict | None) -> tuple[float, float, float] | None:
+    """The box's lower corner, which MDAnalysis moves to 0: from a LAMMPS dump's own
+    header, else the manifest's box."""
+    from granular_cg.io.lammps_dump import BlockReader, parse_header, scan_snapshots
+
+    try:
+        with open(path, "rb") as fh:
+            is_dump = fh.read(64).lstrip().startswith(b"ITEM:")
+    except OSError:
+        is_dump = False
+    if is_dump:
+        ref = scan_snapshots(path)[0]
+        head = parse_header(BlockReader().read(path, ref.offset, ref.end), path=path, index=0)
+        return tuple(float(v) for v in head.box_lo)  # type: ignore[return-value]
+    lo = ((manifest or {}).get("box") or {}).get("lo")
+    return tuple(float(v) for v in lo) if lo is not None else None  # type: ignore[return-value]
 
 
 def can_open(path: str) -> bool:
