@@ -241,8 +241,9 @@ def bench_chute(tmp_path_factory):
 
 
 def test_benchmark_chute_per_processor_dumps_merge(bench_chute, tmp_path):
-    """bench/in.chute on 2 ranks with 'dump ... dump.%.*': every step's two files are one
-    snapshot; the frozen base is the type of 'fix 2 bottom freeze' (group by type 2)."""
+    """bench/in.chute on 2 ranks with 'dump ... dump.%.*' and 'dump local ... contacts.%.*':
+    every step's two files are one snapshot; the frozen base is the type of 'fix 2 bottom
+    freeze' (group by type 2)."""
     run = bench_chute
     assert len(list(run.glob("dump.1.*"))) > 0  # one file per rank and step
     res = invoke("coarse-grain", str(run / "dump.*"), "--stattype", "Z", "-o",
@@ -260,6 +261,13 @@ def test_benchmark_chute_per_processor_dumps_merge(bench_chute, tmp_path):
         mom = ds.momentum_density.sel(species="bulk", i="x").integrate("z").values * 100.0
     snaps = particles(run)
     assert all(len(s) - (s.types == -1).sum() == n_flow + 100 for s, _ in snaps)
+    # 'dump local ... contacts.%.*': the other ranks' files hold rows without a header
+    last = snaps[-1][0]
+    rows = sum(1 for f in run.glob(f"contacts.*.{last.timestep}")
+               for ln in f.read_text().splitlines()
+               if ln.strip() and not ln.startswith("ITEM") and len(ln.split()) == 8)
+    assert len(last.contacts) == rows > 0
+    assert not (run / f"contacts.1.{last.timestep}").read_text().startswith("ITEM")
     want = np.array([(s.mass[b] * s.v[b, 0]).sum() for s, b in snaps])
     np.testing.assert_allclose(mom, want, rtol=1e-4, atol=1e-9)
     assert want[-1] > want[1] > 0  # it accelerates down the slope

@@ -70,6 +70,9 @@ class SnapshotRef:
     #: further (path, offset, end, index) blocks of the same snapshot: the files of other
     #: processors of a per-processor dump (``dump ... dump.%.*``)
     parts: tuple[tuple[str, int, int, int], ...] = ()
+    #: the contact dump files of the other processors of the same step (``dump local ...
+    #: contacts.%.*``): rows only, appended to the first file's
+    contacts_parts: tuple[str, ...] = ()
 
 
 @runtime_checkable

@@ -12,6 +12,7 @@ import copy
 import gzip
 import math
 import os
+import re
 import threading
 import warnings
 import zlib
@@ -238,6 +239,8 @@ class LammpsDumpSource(SnapshotSource):
         path = ref.contacts_path
         assert path is not None
         block = self._contacts.read(path, ref.contacts_offset, ref.contacts_end)
+        if ref.contacts_parts:
+            block = _merged_local(block, ref.contacts_parts, path, ref.contacts_index)
         header, contacts = read_contacts(block, path=path, index=ref.contacts_index,
                                          layout=self.layout)
         where = f"snapshot {ref.contacts_index} (timestep {header.timestep})"
@@ -306,6 +309,33 @@ def _present(ids: np.ndarray) -> np.ndarray:
     present = np.zeros(int(ids.max(initial=-1)) + 1, dtype=bool)
     present[ids] = True
     return present
+
+
+def _merged_local(block: bytes, others: tuple[str, ...], path: str, index: int) -> bytearray:
+    """One contact snapshot from a per-processor ``dump local``: the first processor's
+    header and rows, then every other processor's rows (LAMMPS writes no header into those
+    files; one that has one has it skipped), with the entry count of them all."""
+    head = parse_header(bytes(block), path=path, index=index, count_item="NUMBER OF ENTRIES",
+                        rows_item="ENTRIES")
+    text = bytes(block[:-1])  # without the NUL sentinel
+    rows = [text[head.body:].rstrip(b"\n")]
+    count = head.count
+    for other in others:
+        with open(other, "rb") as fh:
+            data = fh.read()
+        if data.lstrip().startswith(b"ITEM:"):
+            k = data.find(b"ITEM: ENTRIES")
+            data = data[data.find(b"\n", k) + 1:] if k >= 0 else b""
+        lines = [ln for ln in data.split(b"\n") if ln.strip()]
+        count += len(lines)
+        rows.append(b"\n".join(lines))
+    before = text[:head.body]
+    marker = b"ITEM: NUMBER OF ENTRIES\n"
+    k = before.find(marker) + len(marker)
+    before = before[:k] + str(count).encode() + before[before.find(b"\n", k):]
+    out = bytearray(before + b"\n".join(r for r in rows if r) + b"\n")
+    out.append(0)
+    return out
 
 
 def _plane_filled(table: np.ndarray, have: list[bool]) -> tuple[np.ndarray, np.ndarray]:
@@ -377,10 +407,13 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
     """Each snapshot with its contact snapshot of the same timestep; a snapshot inside the
     caller's time window (all, without one) that has none is an error once any has."""
     table: dict[int, tuple[str, int, int, int]] = {}
-    for f in files:
-        for r in scan_snapshots(f):
+    others: dict[int, tuple[str, ...]] = {}
+    for f in files:  # a path, or (processor 0's file, the others') of a per-processor dump
+        first, rest = (f, ()) if isinstance(f, str) else f
+        for r in scan_snapshots(first):
             if r.timestep not in table:
                 table[r.timestep] = (r.path, r.offset, r.end, r.index)
+                others[r.timestep] = rest
     steps = {r.timestep for r in refs}
     orphans = sorted(set(table) - steps)
     if orphans:
@@ -406,7 +439,7 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
             out.append(r)
         else:
             out.append(replace(r, contacts_path=c[0], contacts_offset=c[1], contacts_end=c[2],
-                               contacts_index=c[3]))
+                               contacts_index=c[3], contacts_parts=others[r.timestep]))
     return out
 
 
@@ -465,7 +498,9 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
             else mf.manifest_contact_columns(man))
     fixes = _wall_fixes(wall_fix, man)
     source = LammpsDumpSource(refs, layout=parse_contact_columns(spec), manifest=man,
-                              manifest_path=man_path, inputs=files, contact_inputs=cfiles,
+                              manifest_path=man_path, inputs=files,
+                              contact_inputs=[p for f in cfiles for p in (
+                                  [f] if isinstance(f, str) else [f[0], *f[1]])],
                               wall_fixes=fixes, boundary_ids=boundary_ids)
     source.time_source = _time_source(has_time, dt)
     if time_of is not None and not has_time:
@@ -562,17 +597,36 @@ def _contact_dump(rd, request: OpenRequest, files: list[str], folder: str):
     for cmd in rd.dumps_ever.values():
         if cmd.args[2] != "local":
             continue
-        if "%" in cmd.args[4]:
-            raise InputError(f"'{cmd.text}' ({cmd.where}) writes one contact file per "
-                             "processor, which is not read; write the contact dump as one "
-                             "file (no '%' in its name), or pass --contacts none",
-                             path=cmd.where)
+        per_proc = "%" in cmd.args[4]
         cfiles = sorted((os.path.join(folder, n) for n in os.listdir(folder)
-                         if rd.dump_of(os.path.join(folder, n)) == (cmd, False)),
+                         if rd.dump_of(os.path.join(folder, n)) == (cmd, per_proc)),
                         key=_natural)
+        if per_proc:
+            return cmd, _processor_files(cmd.args[4], cfiles), _columns_of(
+                scan_snapshots(_processor_files(cmd.args[4], cfiles)[0][0])[0], True)
         if cfiles:
             return cmd, cfiles, _columns_of(scan_snapshots(cfiles[0])[0], True)
     return None, [], None
+
+
+def _processor_files(pattern: str, files: list[str]) -> list[tuple[str, tuple[str, ...]]]:
+    """The files of a per-processor dump grouped by step: (processor 0's file, the other
+    processors' files) per step, from the '*' (step) and '%' (processor) of the pattern."""
+    name = re.escape(os.path.basename(pattern))
+    rx = re.compile(name.replace(r"\*", r"(?P<step>\d+)").replace("%", r"(?P<proc>\d+)"))
+    steps: dict[int, dict[int, str]] = {}
+    for f in files:
+        m = rx.fullmatch(os.path.basename(f))
+        if m:
+            steps.setdefault(int(m["step"]), {})[int(m["proc"])] = f
+    out = []
+    for step in sorted(steps):
+        procs = steps[step]
+        if 0 not in procs:
+            raise InputError(f"no processor-0 file (with the header) for step {step} of the "
+                             f"per-processor dump {pattern}", path=next(iter(procs.values())))
+        out.append((procs[0], tuple(procs[k] for k in sorted(procs) if k != 0)))
+    return out
 
 
 def _natural(path: str) -> list:
