@@ -13,6 +13,7 @@ b_ij = r_i - c_ij; each particle carries the stress along its own branch.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
@@ -54,8 +55,18 @@ class Setup:
     def n_species(self) -> int:
         return len(self.type_map.species)
 
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The shape of one snapshot's sums: species, the grid's cells, the layout's slots."""
+        return (self.n_species, *self.grid.n, self.layout.ncomp)
+
     def empty(self) -> np.ndarray:
-        return np.zeros((self.n_species, *self.grid.n, self.layout.ncomp))
+        return np.zeros(self.shape)
+
+    @property
+    def nbytes(self) -> int:
+        """The bytes of :meth:`empty`, without allocating them (the memory estimate)."""
+        return 8 * math.prod(self.shape)
 
     @cached_property
     def stencil(self) -> Stencil | None:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from granular_cg.budget import available_memory, check_processes, max_jobs, usable_cores
 from granular_cg.cg.accumulate import Prepared, Setup, force_warning, prepare, snapshot_sums
 from granular_cg.cg.fields import derive, field_names
 from granular_cg.cg.frame import Frame, Var, stack
@@ -263,18 +264,11 @@ def kernel_reach(snaps: Sequence[Snapshot], cutoff: float, type_map: TypeMap | N
 def _check_memory(setups: list[Setup], weights: Weights) -> None:
     """ValueError with the estimate when the sums of the frames open at once would not fit
     in the memory available (GRANFLOW_MAX_MEMORY, in bytes, sets another limit)."""
-    per_frame = len(setups) * setups[0].empty().nbytes
+    per_frame = len(setups) * setups[0].nbytes
     open_frames = max(1, int(np.max(np.diff(weights.indptr), initial=1)))
     need = 3 * per_frame * open_frames  # pending frames, a chunk's partial sums, one frame
-    limit = os.environ.get("GRANFLOW_MAX_MEMORY")
-    if limit is not None:
-        available = float(limit)
-    else:
-        try:
-            available = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-        except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
-            return
-    if need > available:
+    available = available_memory()
+    if available is not None and need > available:
         raise ValueError(f"the grid needs about {need / 1e9:.2f} GB for its sums "
                          f"({per_frame / 1e9:.3f} GB per frame, {open_frames} frame(s) open "
                          f"at once) and {available / 1e9:.2f} GB are available: use fewer "
@@ -648,9 +642,12 @@ def _species_from_particles(snap: Snapshot, setup: Setup, n_species: int
 
 
 def environment_jobs(jobs: int | None) -> int:
-    """``--jobs 0`` means one per core; a negative count is refused."""
+    """``--jobs 0`` means one per core this process may use; a negative count is refused,
+    and so is a count above those cores (GRANFLOW_MAX_JOBS sets another limit)."""
     if jobs is None:
         return 1
     if jobs < 0:
         raise ValueError(f"--jobs must be 0 (one per core) or a positive count, got {jobs}")
-    return jobs or (os.cpu_count() or 1)
+    limit = max_jobs()
+    check_processes(jobs, f"--jobs {jobs}", limit)
+    return jobs or min(usable_cores(), limit[0])

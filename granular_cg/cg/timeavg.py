@@ -19,6 +19,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from granular_cg.budget import check_memory
+
 _EPS = 1e-9
 
 
@@ -142,6 +144,9 @@ def frame_times(spec: TimeSpec, times: np.ndarray) -> np.ndarray:
     if spec.t_out is None:
         out = times[(times >= lo - _EPS) & (times <= hi + _EPS)]
     else:
+        frames = math.floor((hi + _EPS - lo) / spec.t_out) + 1 if hi + _EPS >= lo else 0
+        check_memory(8.0 * frames, f"--t-out {spec.t_out:g}: {frames} frames over t = "
+                     f"{lo:g} .. {hi:g}", "give a larger --t-out or a shorter window")
         out = np.arange(lo, hi + _EPS, spec.t_out)
     return np.asarray(out, float)
 

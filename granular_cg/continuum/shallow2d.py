@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from granular_cg.budget import check_memory
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.fv import get_limiter
 from granular_cg.continuum.shallow_steady import ShallowModel
@@ -38,6 +39,8 @@ from granular_cg.errors import GranflowError
 from granular_cg.progress import progress_bar
 
 H_FLOOR = 1e-12
+#: the memory estimate of a cell: the grid's and the solver's arrays, about 64 float64
+BYTES_PER_CELL = 512
 
 
 @dataclass
@@ -56,6 +59,8 @@ class Grid2D:
 
     @classmethod
     def build(cls, ch: Channel, nx: int, ny: int) -> Grid2D:
+        check_memory(BYTES_PER_CELL * (nx + 1) * (ny + 1), f"the {nx} x {ny} grid",
+                     "give fewer cells (--nx, --ny)")
         x_end = float(ch.x_end)
         xf = np.linspace(0.0, x_end, nx + 1)
         eta = np.linspace(-1.0, 1.0, ny + 1)

@@ -19,6 +19,7 @@ import time
 from collections.abc import Iterator
 from pathlib import Path
 
+from granular_cg.budget import check_processes, max_ranks
 from granular_cg.dem.engines import Engine, get_engine
 from granular_cg.dem.layout import chute_layout
 from granular_cg.dem.manifest import (
@@ -102,6 +103,8 @@ def run_chute(p: ChuteParams, out: str | Path, *, dry_run: bool = False, quiet: 
               command_line: list[str] | None = None) -> dict:
     """Write deck and manifest into ``out`` and (unless ``dry_run``) run the engine."""
     out = Path(out)
+    if not dry_run:
+        check_processes(p.np * p.omp, f"--np {p.np} x --omp {p.omp}", max_ranks())
     with run_directory(out):
         engine, manifest = prepare(p, out, command_line or [])
         if dry_run:
@@ -176,6 +179,7 @@ def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None 
     if p.drive is not None and p.base == "flat":
         raise InputError("a vibrated bed on a flat base cannot be resumed: fix wall/gran "
                          "wiggle restarts its phase when it is defined again", path=str(out))
+    check_processes(p.np * p.omp, f"--np {p.np} x --omp {p.omp}", max_ranks())
     with locked(out):
         return _resume_newest(out, manifest, p, quiet, command_line)
 
