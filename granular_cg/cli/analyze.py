@@ -9,12 +9,13 @@ from granular_cg.cli.main import Command, Group
 from granular_cg.io.output import check_outputs, provenance, write_json
 
 
-@click.group("analyze", cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.group("analyze", cls=Group, short_help="Measures of the vibrated bed (Ch. 6).",
+             context_settings={"help_option_names": ["-h", "--help"]})
 def analyze() -> None:
     """Measures of the thesis's other systems (Ch. 6)."""
 
 
-@analyze.command("vibrated", cls=Command)
+@analyze.command("vibrated", cls=Command, short_help="Packing, rise and mixing of a vibrated bed.")
 @click.argument("fields", type=click.Path(exists=True, dir_okay=False))
 @opts.output("Report JSON: segregation intensity per frame, centre-of-mass rise.")
 @opts.plot("Figure: packing density per species, I_s, centres of mass (Figs. 6.3-6.6).")

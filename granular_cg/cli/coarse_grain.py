@@ -29,7 +29,8 @@ def _range(name: str):
                         metavar="MIN MAX", help=f"Grid range along {name} (default: the box).")
 
 
-@click.command("coarse-grain", cls=Command, context_settings={"show_default": True})
+@click.command("coarse-grain", cls=Command, short_help="Dump snapshots to fields in NetCDF.",
+               context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="NetCDF file to write (written to a temporary file, then renamed).")

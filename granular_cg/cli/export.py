@@ -15,7 +15,8 @@ from granular_cg.io.atomic import discarding
 from granular_cg.io.output import check_outputs
 
 
-@click.command("export", cls=Command, context_settings={"show_default": True})
+@click.command("export", cls=Command, short_help="VTK files that ParaView opens.",
+               context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("-o", "--output", required=True, type=click.Path(),
               help="Fields: a .vti or .vtr file (one frame) or a .pvd collection (several). "

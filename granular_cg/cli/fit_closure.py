@@ -26,7 +26,8 @@ def _parse_fixed(values: tuple[str, ...]) -> dict[str, float]:
     return out
 
 
-@click.group("fit-closure", cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.group("fit-closure", cls=Group, short_help="Closure laws fitted to the fields.",
+             context_settings={"help_option_names": ["-h", "--help"]})
 def fit_closure() -> None:
     """Fit closure laws to the fields that 'granflow coarse-grain' writes.
 

@@ -101,7 +101,8 @@ def render(info: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-@click.command("info", cls=Command, context_settings={"show_default": True})
+@click.command("info", cls=Command, short_help="What a file or run directory holds.",
+               context_settings={"show_default": True})
 @click.argument("paths", nargs=-1, required=True)
 @click.option("--combined", is_flag=True,
               help="Describe the dumps (and contact dumps) of each directory together, as "

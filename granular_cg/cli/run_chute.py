@@ -63,7 +63,8 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
     return out
 
 
-@click.command("run-chute", cls=Command, context_settings={"show_default": True})
+@click.command("run-chute", cls=Command, short_help="Run the thesis chute DEM (LAMMPS, LIGGGHTS).",
+               context_settings={"show_default": True})
 @click.option("-o", "--output", "--out", "out", required=True,
               type=click.Path(file_okay=False),
               help="Run directory: deck, manifest, dumps, restarts and log go here "

@@ -44,7 +44,8 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
     return amplitude, w
 
 
-@click.command("run-vibrated", cls=Command, context_settings={"show_default": True})
+@click.command("run-vibrated", cls=Command, short_help="Run a vibrated bed DEM (Ch. 6).",
+               context_settings={"show_default": True})
 @click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False),
               help="Run directory (deck, manifest, dumps, restarts, log).")
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",

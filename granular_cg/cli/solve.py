@@ -40,7 +40,7 @@ def _model(theta: float, friction: str | None):
 
 
 @click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]},
-             short_help="Continuum solvers: segregation, shallow-layer flow, regimes.")
+             short_help="Segregation, shallow-layer flow, regimes.")
 def solve() -> None:
     """Continuum solvers: segregation (Ch. 4, 5), shallow-layer flow (Ch. 2) and regimes.
 
@@ -49,7 +49,7 @@ def solve() -> None:
     """
 
 
-@solve.command("segregation")
+@solve.command("segregation", short_help="Segregation in a chute flow (Ch. 4, 5).")
 @click.option("--size-ratio", "size_ratio", type=float, default=1.4, show_default=True,
               help="s = d2/d1.")
 @click.option("--density-ratio", "density_ratio", type=float, default=1.0, show_default=True,
@@ -245,7 +245,7 @@ def inflow_options(f):
     return geometry_options(f)
 
 
-@solve.command("shallow")
+@solve.command("shallow", short_help="Width-averaged flow through a contraction.")
 @inflow_options
 @click.option("--nx", type=int, default=501, show_default=True,
               help="Output points (steady) or cells (--unsteady).")
@@ -320,7 +320,7 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
     _write(ds, output, plot, "plot_shallow")
 
 
-@solve.command("shallow2d")
+@solve.command("shallow2d", short_help="Depth-averaged 2D flow through a contraction.")
 @inflow_options
 @click.option("--nx", type=int, default=240, show_default=True, help="Cells along x.")
 @click.option("--ny", type=int, default=16, show_default=True, help="Cells across.")
@@ -357,7 +357,7 @@ def shallow2d(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, n
     _write(ds, output, plot, "plot_shallow2d")
 
 
-@solve.command("regimes")
+@solve.command("regimes", short_help="Regime diagram in the (F0, Bc) plane.")
 @click.option("--friction", type=click.Path(exists=True, dir_okay=False), default=None,
               help="Friction-law JSON; without it only the inviscid curves are computed.")
 @click.option("--theta", type=float, default=26.0, show_default=True,

@@ -12,7 +12,7 @@ from granular_cg.errors import InputError
 from granular_cg.io.output import check_outputs, provenance, write_netcdf
 
 
-@click.command("steadiness", cls=Command)
+@click.command("steadiness", cls=Command, short_help="Is the run steady? A verdict and series.")
 @click.argument("run", type=click.Path(exists=True, file_okay=False))
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
               help="Also write the series (ke, com, d_com against time) as NetCDF.")

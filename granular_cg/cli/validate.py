@@ -11,7 +11,8 @@ from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
 
 
-@click.command("validate", cls=Command, context_settings={"show_default": True})
+@click.command("validate", cls=Command, short_help="Regenerate the validation report.",
+               context_settings={"show_default": True})
 @click.argument("directory", type=click.Path(exists=True, file_okay=False), default="validation")
 @click.option("--check", is_flag=True,
               help="Also compare with the results.json already there; exit 1 if they differ "
