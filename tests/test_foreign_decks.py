@@ -407,3 +407,36 @@ def test_liggghts_si_packing_in_its_own_units(tmp_path):
     a = np.loadtxt(text[9:], ndmin=2)
     fz = a[:, cols.index("f_force_zwalls1[3]")].sum()
     assert floor[-1] == pytest.approx(fz, rel=1e-6, abs=1e-9)
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="Debian's liggghts is absent")
+def test_liggghts_custom_vtk_dumps_read_as_their_text_dumps(tmp_path):
+    """The packing with its particles dumped by 'dump custom/vtk' (legacy VTK polydata: no
+    step, no box in the files; both from the log) gives the text dumps' fields to the
+    single precision of the VTK points; LIGGGHTS's bounding-box files are left out."""
+    from granular_cg.dem import liggghts
+
+    runs = {}
+    for kind in ("text", "vtk"):
+        run = tmp_path / kind
+        shutil.copytree(LIGGGHTS_DECKS / "packing", run)
+        if kind == "vtk":
+            deck = (run / "in.packing").read_text()
+            assert "dmp all custom 350 dump*.packing" in deck
+            (run / "in.packing").write_text(deck.replace("dmp all custom 350 dump*.packing",
+                                                         "dmp all custom/vtk 350 dump*.vtk"))
+        done = subprocess.run(liggghts.command("in.packing"), cwd=run, capture_output=True,
+                              text=True, timeout=300, env=liggghts.environment())
+        assert done.returncode == 0, done.stdout[-2000:]
+        pattern = "dump*.vtk" if kind == "vtk" else "dump*.packing"
+        res = invoke("coarse-grain", str(run / pattern), "--stattype", "Z", "-o",
+                     str(tmp_path / f"{kind}.nc"))
+        assert res.exit_code == 0, res.output
+        runs[kind] = xr.open_dataset(tmp_path / f"{kind}.nc")
+    a, b = runs["vtk"], runs["text"]
+    assert a.sizes == b.sizes and np.allclose(a.time, b.time)
+    for name in ("density", "contact_stress"):
+        ref = b[name].sel(species="bulk")
+        np.testing.assert_allclose(a[name].sel(species="bulk"), ref,
+                                   atol=1e-4 * float(abs(ref).max()))

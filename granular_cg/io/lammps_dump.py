@@ -38,7 +38,7 @@ from typing import BinaryIO
 import numpy as np
 
 from granular_cg.errors import InputError
-from granular_cg.io import lammps_binary
+from granular_cg.io import lammps_binary, liggghts_vtk
 from granular_cg.jitstart import njit
 
 MARK = b"ITEM: TIMESTEP"
@@ -161,6 +161,8 @@ def scan_snapshots(path: str | os.PathLike) -> list[RawRef]:
     if lammps_binary.is_binary_dump(path):
         return [RawRef(path, a, b, step, time, k)
                 for k, (a, b, step, time) in enumerate(lammps_binary.scan(path))]
+    if liggghts_vtk.is_vtk(path):  # one snapshot a file, its step from the log's pattern
+        return [RawRef(path, 0, os.path.getsize(path), liggghts_vtk.step_of(path), None, 0)]
     if is_gzip(path):
         with gzip_errors(path):
             refs = _scan_gzip(path)
@@ -251,8 +253,11 @@ class BlockReader:
         """Bytes ``[offset, end)`` followed by one NUL (the sentinel :func:`parse_table`
         needs, so that the rows are parsed in place without a copy)."""
         if path != self._path or self._f is None:
-            if lammps_binary.is_binary_dump(path):  # decoded to the text it encodes
-                text = lammps_binary.text_block(path, offset, end)
+            decoded = (lammps_binary.text_block(path, offset, end)
+                       if lammps_binary.is_binary_dump(path) else
+                       liggghts_vtk.text_block(path) if liggghts_vtk.is_vtk(path) else None)
+            if decoded is not None:  # read as the text dump it encodes
+                text = decoded
                 data = self._buffer(len(text) + 1)
                 data[:-1], data[-1] = text, 0
                 return data

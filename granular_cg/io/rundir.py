@@ -38,7 +38,8 @@ COHESIVE = ("jkr", "dmt", "sjkr", "sjkr2", "cohesion")
 _UNRESOLVED = re.compile(r"\$\{|\$\(|\$[A-Za-z]")
 _WORDS = {"units", "dimension", "timestep", "fix", "unfix", "run", "group", "pair_style",
           "pair_coeff", "compute", "uncompute", "dump", "undump", "dump_modify", "create_box",
-          "read_data", "read_restart", "reset_timestep", "boundary", "atom_style", "set"}
+          "read_data", "read_restart", "reset_timestep", "boundary", "atom_style", "set",
+          "region"}
 
 
 @dataclass(frozen=True)
@@ -96,6 +97,10 @@ class RunDirectory:
     segments: list[Segment] = field(default_factory=list)
     dumps_ever: dict[str, Command] = field(default_factory=dict)
     pours: list[Command] = field(default_factory=list)
+    regions: dict[str, Command] = field(default_factory=dict)
+    #: the box of create_box's block region (lo, hi), and the boundary command's styles
+    box: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    boundary: tuple[str, str, str] = ("p", "p", "p")
     sets: list[Command] = field(default_factory=list)
     #: the state after the last command (a deck that never ran: what it would run)
     final: Segment | None = None
@@ -321,7 +326,15 @@ def _apply(rd: RunDirectory, st: _State, c: Command) -> None:
         st.dt, st.dt_source = _number(a[0], c), f"{c.where}: {c.text}"
     elif c.word == "create_box" and a:
         rd.ntypes, rd.ntypes_source = int(_number(a[0], c)), f"{c.where}: {c.text}"
+        region = rd.regions.get(a[1]) if len(a) > 1 else None
+        if region is not None and region.args[1:2] == ("block",) and len(region.args) >= 8:
+            v = [_number(x, region) for x in region.args[2:8]]
+            rd.box = ((v[0], v[2], v[4]), (v[1], v[3], v[5]))
         _set_all(rd, st)
+    elif c.word == "region" and len(a) >= 2:
+        rd.regions[a[0]] = c
+    elif c.word == "boundary" and len(a) >= 3:
+        rd.boundary = (a[0], a[1], a[2])
     elif c.word == "read_data" and a:
         n = _data_types(Path(rd.path).parent / a[0])
         if n is not None:

@@ -446,8 +446,9 @@ def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
 def can_open(path: str) -> bool:
     """A LAMMPS/LIGGGHTS text dump (particles or contacts): it starts with ``ITEM:``."""
     from granular_cg.io.lammps_binary import is_binary_dump
+    from granular_cg.io.liggghts_vtk import is_vtk
 
-    if is_binary_dump(path):
+    if is_binary_dump(path) or is_vtk(path):
         return True
     try:
         with open_binary(path) as f:
