@@ -91,7 +91,8 @@ def describe(ds: xr.Dataset) -> str:
     if frames > 1:
         when = f"mean of {frames} frames, {span}"
     else:
-        lo, hi = ds.attrs.get("tmin"), ds.attrs.get("tmax")
+        lo = ds.attrs.get("t_first_used", ds.attrs.get("tmin"))  # the times covered
+        hi = ds.attrs.get("t_last_used", ds.attrs.get("tmax"))
         window = (f" (t = {float(lo):g} to {float(hi):g})" if lo not in (None, "none")
                   and hi not in (None, "none") else "")
         when = (f"time average of {n_snap} snapshots{window}" if n_snap and int(n_snap) > 1

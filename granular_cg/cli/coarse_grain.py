@@ -190,9 +190,10 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
     attrs = provenance(inputs=json.dumps(list(getattr(source, "inputs", files))),
                        contact_inputs=json.dumps(getattr(source, "contact_inputs", [])),
                        dimension_source=dim_source)
+    used = _window_coverage(source, cg.time, attrs)
     mapper, client = _dask_mapper(dask_address)
     try:
-        with progress_bar(len(source), quiet=quiet, unit="snap", desc="coarse-grain") as bar:
+        with progress_bar(used, quiet=quiet, unit="snap", desc="coarse-grain") as bar:
             summary = run(source, cg, output, jobs=jobs, progress=bar.update,
                           attrs=attrs, mapper=mapper, si=si, compress=compress)
     except ValueError as exc:
@@ -211,6 +212,19 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
         summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
                        seconds=round(_time.perf_counter() - started, 3))
         click.echo(json.dumps(summary))
+
+
+def _window_coverage(source, spec, attrs: dict) -> int:
+    """The snapshots the frames use (the progress bar counts only these); the times they
+    cover go into ``attrs``, and a window reaching beyond the run is warned of."""
+    from granular_cg.cg.coverage import beyond_run, coverage_attrs, source_coverage
+
+    cov = source_coverage(source, spec)
+    note = beyond_run(cov, spec)
+    if note is not None:
+        click.echo(f"coarse-grain: warning: {note}", err=True)
+    attrs.update(coverage_attrs(cov, spec))
+    return cov.n_used or len(source)
 
 
 #: fields that need the particles' velocities (not made from position-only dumps)
