@@ -435,7 +435,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 8.2                   # here, on 2 ranks shared with other work
   mono_t24_H20:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 20 (friction campaign II)
     friction: true
