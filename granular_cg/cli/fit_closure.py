@@ -35,6 +35,7 @@ def fit_closure() -> None:
     friction          Pouliquen/Weinhart law mu(h, F) from runs at several angles and heights
     segregation       stress fractions, B^nu and D_com of one bidisperse run
     segregation-map   D_com over (s, r) from many runs and the exponent a of s^a = r
+    rheology          local rheology mu(I), phi(I), checked on flows held out of the fit
     """
 
 
@@ -232,3 +233,13 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
         return
     click.echo(f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
                f"({report['method']}, {len(report['points'])} runs)")
+
+
+def _register() -> None:
+    """Subcommands that live in modules of their own."""
+    from granular_cg.cli.fit_rheology import rheology
+
+    fit_closure.add_command(rheology)
+
+
+_register()

@@ -1,0 +1,99 @@
+"""mu(I) rheology (GDR MiDi 2004; Jop et al. 2006): fitted back from synthetic steady flows
+made with a known law, the Bagnold solution it implies, and the command on real profiles."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from test_cli_manners import invoke
+
+from granular_cg.closures import rheology as rh
+
+LAW = {"mu_s": 0.38, "mu_2": 0.64, "i0": 0.28}
+PHI = (0.60, 0.20)  # phi_max, b
+RHO_P = 6.0 / math.pi
+
+
+def bagnold_profile(theta: float, h: float, *, n: int = 200, slip: float = 0.0) -> xr.Dataset:
+    """The steady uniform flow of the law above: mu = tan(theta) everywhere, I constant,
+    sigma_zz = phi rho_p g cos(theta) (h - z), u the Bagnold profile (module docstring)."""
+    tan = math.tan(math.radians(theta))
+    inertial = rh.inertial_number(tan, LAW["mu_s"], LAW["mu_2"], LAW["i0"])
+    phi = PHI[0] - PHI[1] * inertial
+    gn = math.cos(math.radians(theta))
+    z = np.linspace(-1.0, h + 2.0, n)
+    inside = (z >= 0) & (z <= h)
+    depth = np.clip(h - z, 0.0, None)
+    u = np.where(z >= 0, slip + 2 / 3 * inertial * math.sqrt(phi * gn)
+                 * (h ** 1.5 - depth ** 1.5), 0.0)
+    szz = np.where(inside, phi * RHO_P * gn * depth, 0.0)
+    stress = np.zeros((1, n, 3, 3))
+    stress[0, :, 2, 2] = szz
+    stress[0, :, 0, 2] = stress[0, :, 2, 0] = -tan * szz
+    vel = np.zeros((1, n, 3))
+    vel[0, :, 0] = u
+    vf = np.where(inside, phi, 0.0)
+    g = [math.sin(math.radians(theta)), 0.0, -gn]
+    return xr.Dataset(
+        {"volume_fraction": (("species", "z"), vf[None]),
+         "density": (("species", "z"), RHO_P * vf[None]),
+         "velocity": (("species", "z", "i"), vel),
+         "momentum_density": (("species", "z", "i"), RHO_P * vf[None, :, None] * vel),
+         "stress": (("species", "z", "i", "j"), stress)},
+        coords={"species": ["bulk"], "z": z, "i": list("xyz"), "j": list("xyz")},
+        attrs={"gravity": g, "source": f"theta{theta}_h{h}"})
+
+
+def test_the_law_is_fitted_back_from_flows_it_made():
+    points = [q for theta in (22.0, 24.0, 26.0, 28.0, 30.0)
+              for q in rh.local_points(bagnold_profile(theta, 20.0), rho_p=RHO_P)]
+    fit = rh.fit_rheology(points)
+    assert fit.mu_s == pytest.approx(LAW["mu_s"], rel=1e-3)
+    assert fit.mu_2 == pytest.approx(LAW["mu_2"], rel=1e-2)
+    assert fit.I0 == pytest.approx(LAW["i0"], rel=1e-2)
+    assert (fit.phi_max, fit.b) == pytest.approx(PHI, rel=1e-3)
+    assert fit.n_flows == 5 and set(fit.correlation) >= {"mu_2,I0", "phi_max,b"}
+    # the layers near the base and the surface are left out (stated rule)
+    assert min(q.z for q in points) >= rh.EXCLUDE and max(q.z for q in points) <= 20 - 2
+
+
+def test_the_bagnold_mean_velocity_is_the_profile_average():
+    prof = bagnold_profile(26.0, 16.0, n=4000)
+    z = prof.z.values
+    u = prof.velocity.sel(species="bulk", i="x").values
+    inside = (z >= 0) & (z <= 16.0)
+    mean = float(np.trapezoid(u[inside], z[inside])) / 16.0
+    rheo = rh.Rheology(LAW["mu_s"], LAW["mu_2"], LAW["i0"], *PHI, {}, {}, 0, 0, 0, 0)
+    _, phi, u_mean = rh.bagnold_mean_velocity(rheo, 26.0, 16.0)
+    assert u_mean == pytest.approx(mean, rel=1e-4)
+    pred = rh.predict_flow(rheo, prof)
+    assert pred.h == pytest.approx(16.0, rel=2e-3) and abs(pred.error) < 5e-3
+    # no steady flow below mu_s or above mu_2
+    assert math.isnan(rh.inertial_number(0.3, LAW["mu_s"], LAW["mu_2"], LAW["i0"]))
+
+
+def test_fit_closure_rheology_on_the_committed_steady_flows(tmp_path):
+    """The command on the committed monodisperse runs: arrested runs left out, a
+    leave-one-out prediction per flow, finite parameters with uncertainties."""
+    import json
+
+    files = sorted(str(p) for p in (Path(__file__).parents[1] / "validation" / "data"
+                                    / "steady").glob("mono_*.nc"))
+    if len(files) < 6:
+        pytest.skip("the committed steady profiles are not here")
+    out = tmp_path / "rheo.json"
+    res = invoke("fit-closure", "rheology", *files, "-o", str(out))
+    assert res.exit_code == 0, res.output
+    rep = json.loads(out.read_text())
+    assert any("t22" in f for f in rep["arrested"])  # jammed at 22 degrees
+    r = rep["rheology"]
+    assert 0.3 < r["mu_s"] < tan_deg(24.0) and r["uncertainty"]["mu_s"] < 0.01
+    assert len(rep["held_out"]) >= 6 and rep["held_out_rms_error"] is not None
+
+
+def tan_deg(theta: float) -> float:
+    return math.tan(math.radians(theta))
