@@ -97,3 +97,25 @@ def test_fit_closure_rheology_on_the_committed_steady_flows(tmp_path):
 
 def tan_deg(theta: float) -> float:
     return math.tan(math.radians(theta))
+
+
+def test_friction_fit_leaves_out_flows_that_are_not_steady():
+    """--steady-tolerance 0.01: a flow whose depth-averaged friction is off tan(theta) by
+    more than 1 % (accelerating or slowing) is left out and listed; without it every run
+    is kept."""
+    from granular_cg.closures.pipelines import fit_friction_from_files
+
+    files = sorted(str(p) for p in (Path(__file__).parents[1] / "validation" / "data"
+                                    / "steady").glob("mono_*.nc"))
+    if len(files) < 6:
+        pytest.skip("the committed steady profiles are not here")
+    every = fit_friction_from_files(files, hstop_estimate="bracket")
+    strict = fit_friction_from_files(files, hstop_estimate="bracket", steady_tolerance=0.01)
+    left = strict.law.extra["not_steady"]
+    assert left and every.law.extra["not_steady"] == []
+    assert all(abs(x["mu_depth_over_tan_theta"] - 1) > 0.01 for x in left)
+    kept = {p.source for p in strict.flow}
+    assert kept.isdisjoint(x["source"] for x in left) and len(kept) == len(every.flow) - len(left)
+    for p in strict.flow:
+        mu = p.extra["mu_depth"] / math.tan(math.radians(p.theta_deg))
+        assert abs(mu - 1) <= 0.01

@@ -60,6 +60,10 @@ def fit_closure() -> None:
               default=None, help="CSV table of h_stop points, columns theta (deg), h_stop.")
 @click.option("--fix", multiple=True, metavar="NAME=VALUE",
               help="Hold a parameter (delta1, delta2, A, beta, gamma) fixed. Repeatable.")
+@click.option("--steady-tolerance", type=float, default=None, metavar="TOL",
+              help="Leave out flowing runs whose depth-averaged friction differs from "
+                   "tan(theta) by more than TOL (relative; 0.01: within 1 %): they are not "
+                   "steady (thesis Eq. 2.3); they are listed in the JSON [default: keep all].")
 @click.option("--d", "grain_d", type=opts.POSITIVE_LENGTH, default=None,
               help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
                    "coordinate of the first file, else 1].")
@@ -67,7 +71,7 @@ def fit_closure() -> None:
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
              hstop_estimate: str, hstop_csv: str | None, fix: tuple[str, ...],
-             grain_d: float | None, quiet: bool) -> None:
+             steady_tolerance: float | None, grain_d: float | None, quiet: bool) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -86,7 +90,7 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
     res = fit_friction_from_files(
         fields, tmin=tmin, tmax=tmax, z_base=z_base, surface_fraction=surface_fraction,
         arrest_froude=arrest_froude, hstop_estimate=hstop_estimate, hstop_csv=hstop_csv,
-        fixed=_parse_fixed(fix), d=grain_d)
+        fixed=_parse_fixed(fix), d=grain_d, steady_tolerance=steady_tolerance)
     law, fit, flow, hstop = res.law, res.fit, res.flow, res.hstop
     save_friction_law(law, output)
     if plot:

@@ -11,6 +11,7 @@ Each returns what the command writes; the command only parses options and writes
 from __future__ import annotations
 
 import csv
+import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -59,8 +60,15 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                             surface_fraction: float = 0.5, arrest_froude: float = 0.02,
                             hstop_estimate: str = "arrested", hstop_csv: str | None = None,
                             fixed: dict[str, float] | None = None,
-                            d: float | None = None) -> FrictionResult:
-    """Fit (delta1, delta2, A, beta, gamma) of Eq. 2.5-2.7 jointly to steady runs."""
+                            d: float | None = None,
+                            steady_tolerance: float | None = None) -> FrictionResult:
+    """Fit (delta1, delta2, A, beta, gamma) of Eq. 2.5-2.7 jointly to steady runs.
+
+    A flowing run is steady when its depth-averaged friction -int sigma_xz dz/int sigma_zz
+    dz equals tan(theta) to ``steady_tolerance`` (the momentum balance of a steady uniform
+    flow, thesis Eq. 2.3; the base layer's own value, read at z_base inside the kernel's
+    reach of the base, is not used for it); runs that are not are left out of the fit and
+    listed (None: keep every run)."""
     from granular_cg.closures.fields import open_fields, steady_profile
     from granular_cg.closures.friction_fit import (
         FlowPoint,
@@ -82,6 +90,7 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                  if k not in ("theta_deg", "h", "F", "source")}
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
+    points, unsteady = _steady_only(points, arrest_froude, steady_tolerance)
     flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
     bounds = hstop_lower_bounds(points, arrest_froude) if hstop_estimate == "bracket" else []
     if hstop_csv:
@@ -92,10 +101,32 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                       "h_stop_lower_bounds": [{"theta_deg": b.theta_deg, "h_stop_above": b.h_stop,
                                                "source": b.source} for b in bounds],
                       "arrest_froude": arrest_froude,
+                      "steady_rule": (None if steady_tolerance is None else
+                                      f"flowing runs with |mu_depth / tan(theta) - 1| <= "
+                                      f"{steady_tolerance:g} (depth-averaged friction)"),
+                      "not_steady": unsteady,
                       "definitions": {"h": "mass hold-up / mass-weighted mean density",
                                       "F": "u / sqrt(g cos(theta) h)",
                                       "u": "mass flux / mass hold-up"}})
     return FrictionResult(law, fit, flow, hstop)
+
+
+def _steady_only(points: list, arrest_froude: float, tolerance: float | None
+                 ) -> tuple[list, list[dict]]:
+    """The points of arrested runs and of steady flowing ones, and the flowing runs left
+    out as not steady (their depth-averaged friction against tan(theta))."""
+    if tolerance is None:
+        return points, []
+    keep, out = [], []
+    for p in points:
+        mu = p.extra.get("mu_depth")
+        ratio = mu / math.tan(math.radians(p.theta_deg)) if mu is not None else math.nan
+        if p.F > arrest_froude and not abs(ratio - 1.0) <= tolerance:
+            out.append({"source": p.source, "theta_deg": p.theta_deg, "h": p.h, "F": p.F,
+                        "mu_depth_over_tan_theta": ratio})
+        else:
+            keep.append(p)
+    return keep, out
 
 
 def com_from_dumps(pattern: str, manifest: str | None = "auto",
