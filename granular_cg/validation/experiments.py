@@ -421,6 +421,46 @@ def friction_law(c: Campaign) -> dict[str, Entry]:
     return out
 
 
+#: Jop, Forterre & Pouliquen (2006), Nature 441:727: mu(I) of glass beads (d = 0.5 mm) on a
+#: rough incline, for context only (another material and contact model than the campaign's)
+JOP_2006 = {"mu_s": math.tan(math.radians(20.9)), "mu_2": math.tan(math.radians(32.76)),
+            "I0": 0.279}
+
+
+def rheology(c: Campaign) -> dict[str, Entry]:
+    """mu(I) and phi(I) fitted to the steady monodisperse flows, and the mean velocity of
+    each flow predicted from a fit without it (validation/data/rheology/rheology.json,
+    ``granflow fit-closure rheology``)."""
+    path = c.data / "rheology" / "rheology.json"
+    if not path.is_file():
+        return {}
+    import json
+
+    rep = json.loads(path.read_text())
+    r, unc = rep["rheology"], rep["rheology"]["uncertainty"]
+    corr = r["correlation"].get("mu_2,I0")
+    where = (f"{r['n_points']} points of {r['n_flows']} steady flows "
+             f"({path.relative_to(c.data.parent.parent)}; {r['rule']})")
+    out = {f"rheology_{k}": Entry(
+        f"{k} of mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1)", None, float(r[k]),
+        unc.get(k), "1", c.tc,
+        f"{where}; correlation of mu_2 and I0 {corr:.3f}" if corr is not None else where,
+        f"{ref:.3g}: Jop, Forterre & Pouliquen 2006 (glass beads; context, not a target)")
+        for k, ref in JOP_2006.items()}
+    held = rep.get("held_out") or []
+    rms = rep.get("held_out_rms_error")
+    if rms is not None:
+        worst = max(held, key=lambda h: abs(h["error"]))
+        out["rheology_holdout_error"] = Entry(
+            "rms relative error of the mean velocity predicted for flows held out of the "
+            "mu(I) fit (Bagnold solution of mu(I) = tan theta)", None, 100 * float(rms), None,
+            "%", c.tc,
+            f"leave-one-out over {len(held)} flows; the aim of 5 % is not met: the largest "
+            f"error {100 * worst['error']:+.0f} % ({Path(worst['source']).stem}); thin flows "
+            "near arrest shear less than local mu(I) predicts (no h_stop in mu(I))", None)
+    return out
+
+
 def box_label_of(c: Campaign) -> str:
     return f"{c.small_box[0]:g} x {c.small_box[1]:g}"
 
@@ -542,7 +582,8 @@ def wt_plateau(c: Campaign) -> dict[str, Entry]:
 
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
                                        table_5_1, closure_direction, segregation_map,
-                                       friction_law, w_plateaus, wt_plateau, closure_rate)
+                                       friction_law, rheology, w_plateaus, wt_plateau,
+                                       closure_rate)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:
