@@ -69,9 +69,23 @@ def test_huge_grids_and_frame_counts_are_refused_with_the_estimate(tmp_path, mon
           "--wt", "1", "--t-out", "1e-9", "-q"], "--t-out 1e-09: 198000000001 frames"),
         (["solve", "shallow2d", "--froude", "3", "--bc", "0.6", "--nx", "1000000", "--ny",
           "1000000", "-q"], "the 1000000 x 1000000 grid needs about"),
+        (["solve", "shallow", "--froude", "3", "--bc", "0.6", "--unsteady", "--nx",
+          "10000000000000", "-q"], "--nx 10000000000000 with 20 frames needs about"),
+        (["solve", "segregation", "--unsteady", "--frames", "10000000000000", "-q"],
+         "the --nx 200 x --nz 100 grid with 10000000000001 frames needs about"),
     ]
     for args, words in cases:
         res = invoke(*args, "-o", str(tmp_path / "o.nc"))
         assert res.exit_code == 2, res.output
         assert words in res.output and "GB are available" in res.output
     assert not (tmp_path / "o.nc").exists()
+
+
+def test_the_steady_segregation_grid_is_estimated_before_the_march(monkeypatch):
+    """(Through the solver's own check: a build without it marches for minutes.)"""
+    from granular_cg.continuum.segregation_solve import check_grid_memory
+
+    monkeypatch.setenv("GRANFLOW_MAX_MEMORY", str(10**9))
+    check_grid_memory(200, 100)
+    with pytest.raises(InputError, match=r"the --nx 1000000 x --nz 1000000 grid needs about"):
+        check_grid_memory(10**6, 10**6)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from granular_cg.budget import check_memory
 from granular_cg.continuum.output import finish
 from granular_cg.continuum.segregation_analytic import HomogeneousShocks, shocks_in_z
 from granular_cg.continuum.segregation_flux import (
@@ -27,6 +28,9 @@ from granular_cg.continuum.segregation_species import (
 )
 from granular_cg.errors import GranflowError
 
+#: the memory estimate of an (x, z) solve: working arrays of the grid's size (phi, its
+#: slopes, face states and fluxes, the Runge-Kutta stages, the output and its analytic twin)
+ARRAYS_PER_CELL = 24
 PHI_ATTRS = {"long_name": "volume fraction of species 1", "units": "1",
              "standard_name_hint": "phi = phi^1, species 2 fills 1 - phi"}
 
@@ -118,6 +122,7 @@ def _psi_coords(profile: VelocityProfile, x: np.ndarray, nz: int) -> dict:
 def solve_segregation_steady(p: SegregationProblem, method: str = "numerical",
                              quiet: bool = True) -> xr.Dataset:
     """Steady solution on nz cells uniform in psi (Eq. 4.13) and nx x-cells."""
+    check_grid_memory(p.nx, p.nz)
     closure, profile = p.build()
     length = p.domain_length()
     pe, _ = _edges_z(profile, p.nz)
@@ -172,9 +177,19 @@ def _add_analytic(ds: xr.Dataset, exact: HomogeneousShocks, x: np.ndarray, pe: n
     ds.attrs["x_triple_equation"] = "x_t = (phi0 + (1 - phi0) s^a)/|S_r|, psi = phi0"
 
 
+def check_grid_memory(nx: int, nz: int, frames: int = 0) -> None:
+    """The memory estimate of an (x, z) solve: :data:`ARRAYS_PER_CELL` working arrays and
+    ``frames`` stored frames of the grid, refused when over the budget."""
+    check_memory(8.0 * nx * nz * (ARRAYS_PER_CELL + frames),
+                 f"the --nx {nx} x --nz {nz} grid" + (f" with {frames} frames" if frames
+                                                       else ""),
+                 "give fewer cells (--nx, --nz)" + (" or --frames" if frames else ""))
+
+
 def solve_segregation_unsteady(p: SegregationProblem, t_end: float, frames: int,
                                phi_initial: float, quiet: bool = True) -> xr.Dataset:
     """The (x, z, t) problem on a uniform grid, from phi = phi_initial."""
+    check_grid_memory(p.nx, p.nz, frames + 1)
     closure, profile = p.build()
     length = p.domain_length()
     phi_in = inflow_profile_z(p.inflow, p.phi0, p.nz, profile, p.size_ratio)

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from granular_cg.budget import check_memory
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.fv import get_limiter, limited_slopes
 from granular_cg.continuum.shallow_steady import ShallowModel
@@ -30,6 +31,9 @@ from granular_cg.errors import GranflowError
 from granular_cg.progress import progress_bar
 
 H_FLOOR = 1e-12
+#: the memory estimate: working arrays of the grid's size (states, slopes, face states,
+#: fluxes, the Runge-Kutta stages); each stored frame holds four
+ARRAYS_PER_CELL = 48
 
 
 @dataclass
@@ -92,6 +96,8 @@ def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: 
                             f"t_end={t_end}, n_out={n_out}, K={K}")
     if not 0 < cfl <= 0.5:
         raise GranflowError(f"CFL number must be in (0, 0.5], got {cfl}")
+    check_memory(8.0 * nx * (ARRAYS_PER_CELL + 4 * (n_out + 1)),
+                 f"--nx {nx} with {n_out} frames", "give fewer cells (--nx) or frames")
     lim = get_limiter(limiter)
     x_end = float(ch.x_end)
     faces = np.linspace(0.0, x_end, nx + 1)
