@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import xarray as xr
 from test_cli_manners import invoke, write_run
@@ -45,5 +47,103 @@ def test_command_writes_series_and_figure(tmp_path):
     with xr.open_dataset(out) as ds:
         np.testing.assert_allclose(ds.ke.values, [0, 10, 20, 30])
         assert ds.sizes["time_dumps"] == 3 and "d_com" in ds
-    res = invoke("steadiness", str(run[0].parent), "-q")
-    assert res.exit_code == 2 and "--plot" in res.output
+    res = invoke("steadiness", str(run[0].parent), "--boundary-types", "none", "--dt",
+                 "0.001")
+    assert res.exit_code == 0, res.output  # a verdict needs no figure and no file
+    assert res.output.startswith("not judged: too few samples")  # 3 snapshots, 4 log lines
+
+
+def _series(t: np.ndarray, ke: np.ndarray, dcom: np.ndarray) -> tuple[xr.Dataset, xr.Dataset]:
+    """A log's kinetic energy and a bidisperse run's centres of mass with the given D_com
+    of species 2 (the bulk at height 5)."""
+    thermo = xr.Dataset({"ke": ("time", ke)}, coords={"time": t})
+    com = np.stack([np.full_like(t, 5.0), 5 * (1 - dcom), 5 * (1 + dcom)], axis=1)
+    d = np.stack([np.zeros_like(t), -dcom, dcom], axis=1)
+    return thermo, xr.Dataset({"com": (("time", "species"), com),
+                               "d_com": (("time", "species"), d)},
+                              coords={"time": t, "species": ["bulk", "1", "2"]})
+
+
+def test_verdict_finds_where_the_drift_stops():
+    """D_com and the kinetic energy rise to t = 40 and are flat (with noise) after: steady
+    from shortly before t = 40 (the fitted drift over [t, 200] of what is left of the rise
+    is within the limit 0.01 of D_com), not from the start of the rise."""
+    from granular_cg.closures.verdict import judge
+
+    rng = np.random.default_rng(1)
+    t = np.arange(0.0, 200.5, 1.0)
+    ramp = np.minimum(t / 40.0, 1.0)
+    thermo, com = _series(t, 1000 * (0.7 + 0.3 * ramp) + rng.normal(0, 5, t.size),
+                          0.13 * ramp + rng.normal(0, 0.003, t.size))
+    v = judge(thermo, com)
+    assert v.steady_from is not None and 25 <= v.steady_from <= 45, v.text()
+    assert v.text().startswith(f"steady from t = {v.steady_from:g}")
+    assert "kinetic energy" in v.text() and "D_com" in v.text()
+
+
+def test_verdict_of_the_readme_demo_window_is_not_steady():
+    """The drift of the README demo (D_com 0.05 -> 0.13, kinetic energy +30 % over t = 50 to
+    100): not steady, and the series that drift are named."""
+    from granular_cg.closures.verdict import judge, window_drifts
+
+    t = np.arange(0.0, 100.5, 1.0)
+    thermo, com = _series(t, 1000 + 6 * t, 0.13 * t / 100)
+    v = judge(thermo, com)
+    assert v.steady_from is None and v.text().startswith("not steady")
+    assert "D_com of species 2" in v.text() and "kinetic energy" in v.text()
+    drifts = {d.name: d for d in window_drifts(thermo, com, 50, 100)}
+    assert drifts["D_com of species 2"].significant
+    assert abs(drifts["D_com of species 2"].drift - 0.065) < 1e-9
+
+
+def test_command_prints_the_verdict_as_json(tmp_path):
+    import json
+
+    run = write_run(tmp_path / "run", 3)
+    rows = "".join(f"{1000 * k} {k} 300 {10 * k}\n" for k in range(30))  # ke grows
+    (run[0].parent / "log.lammps").write_text(f"   Step Time Atoms KinEng\n{rows}Loop time\n")
+    res = invoke("steadiness", str(run[0].parent), "--boundary-types", "none", "--dt",
+                 "0.001", "--dumps", "none", "--json", "--window", "1", "3")
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    assert out["steady"] is False and out["drifts"]["kinetic energy"]["significant"]
+    assert out["window"]["steady"] is False
+    res = invoke("steadiness", str(run[0].parent), "--dumps", "none", "-q")
+    assert res.exit_code == 0 and res.output == ""
+
+
+def test_coarse_grain_warns_of_a_window_whose_kinetic_energy_drifts(tmp_path):
+    """The log beside the dumps is judged over the averaging window (cheap: no snapshot
+    read); a window over which nothing drifts is not warned of."""
+    run = write_run(tmp_path / "run", 12)  # t = 0 .. 0.11 with --dt 0.001
+    rows = "".join(f"{10 * k} {0.001 * 10 * k:g} 3 {100 + 30 * min(k, 5)}\n"
+                   for k in range(12))  # ke grows to t = 0.05, then flat
+    (run[0].parent / "log.lammps").write_text(f"Step Time Atoms KinEng\n{rows}Loop time\n")
+    base = ["coarse-grain", str(run[0].parent / "dump.*"), "--dt", "0.001", "--n", "8",
+            "--boundary-types", "none", "-q", "-o"]
+    res = invoke(*base, str(tmp_path / "a.nc"), "--tmin", "0", "--tmax", "0.11")
+    assert res.exit_code == 0, res.output
+    assert "the window t = 0 .. 0.11 is not steady: kinetic energy +" in res.output
+    res = invoke(*base, str(tmp_path / "b.nc"), "--tmin", "0.06", "--tmax", "0.11")
+    assert res.exit_code == 0 and "not steady" not in res.output, res.output
+
+
+def test_fit_closure_segregation_warns_of_a_drifting_window(tmp_path):
+    from test_closures_segregation import synthetic_fields, write_dump
+
+    fields = tmp_path / "steady.nc"
+    synthetic_fields().to_netcdf(fields)
+    z = np.array([1.0, 2.0, 3.0, 6.0, 8.0, -1.0])
+    types = np.array([1, 1, 1, 2, 2, 3])
+    mass = np.array([1.0, 1, 1, 2, 2, 50])
+    for step in range(0, 1200, 100):  # species 2 rises by 0.1 a time unit
+        write_dump(tmp_path / f"dump.{step}",
+                   [(step, z + np.where(types == 2, 0.001 * step, 0.0), types, mass)])
+    (tmp_path / "manifest.json").write_text(json.dumps({
+        "dt": 0.01, "species": [{"label": "1", "types": [1]}, {"label": "2", "types": [2]}],
+        "boundary": {"types": [3]}}))
+    res = invoke("fit-closure", "segregation", str(fields), "-o", str(tmp_path / "s.json"),
+                 "--dumps", str(tmp_path / "dump.*"), "--tmin", "2")
+    assert res.exit_code == 0, res.output
+    assert "the window t = 2 .. 11 is not steady: " in res.output
+    assert "D_com of species 2 +" in res.output

@@ -224,7 +224,30 @@ def _window_coverage(source, spec, attrs: dict) -> int:
     if note is not None:
         click.echo(f"coarse-grain: warning: {note}", err=True)
     attrs.update(coverage_attrs(cov, spec))
+    if spec.mode == "window" and cov.n_used > 2:
+        note = _log_drift(source, float(cov.used[0]), float(cov.used[-1]))
+        if note is not None:
+            click.echo(f"coarse-grain: warning: {note}", err=True)
     return cov.n_used or len(source)
+
+
+def _log_drift(source, tmin: float, tmax: float) -> str | None:
+    """The kinetic energy of the log beside the dumps (log.lammps), where there is one,
+    judged over the averaging window (closures.verdict): a cheap check of steadiness."""
+    import os
+
+    from granular_cg.closures.steadiness import thermo_series
+    from granular_cg.closures.verdict import unsteady_warning
+
+    inputs = list(getattr(source, "inputs", []))
+    log = os.path.join(os.path.dirname(inputs[0]), "log.lammps") if inputs else ""
+    if not os.path.isfile(log):
+        return None
+    try:
+        thermo = thermo_series(log)
+    except InputError:  # not a thermo log granflow reads: nothing to judge
+        return None
+    return unsteady_warning(thermo, None, tmin, tmax, log)
 
 
 #: fields that need the particles' velocities (not made from position-only dumps)

@@ -168,6 +168,12 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                                      boundary_types=boundary_types, dt=dt)
     result, prof, series = res.report, res.profile, res.series
     labels = result["species"]
+    if series is not None and "d_com" in series:
+        from granular_cg.closures.verdict import unsteady_warning
+
+        note = unsteady_warning(None, series, tmin, tmax, "the dumps' centres of mass")
+        if note is not None:
+            click.echo(f"granflow: warning: {note}", err=True)
     if com_output:
         write_netcdf(series, com_output)
     write_json(result, output)

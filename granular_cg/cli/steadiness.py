@@ -23,23 +23,27 @@ from granular_cg.io.output import check_outputs, provenance, write_netcdf
               help="Particle dumps inside RUN for the centres of mass ('none': skip).")
 @click.option("--window", type=(opts.TIME, opts.TIME), default=None, metavar="TMIN TMAX",
               callback=opts.ordered,
-              help="Shade a candidate steady window.")
+              help="Also judge a candidate steady window (and shade it in --plot).")
 @opts.dump_types
-@opts.quiet
+@click.option("--json", "as_json", is_flag=True,
+              help="Print the verdict as JSON to stdout (as every command's --json).")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar and no verdict line.")
 def steadiness(run, output, plot, log_name, dumps, window, species_types, boundary_types, dt,
-               quiet):
-    """Is the run steady? The kinetic energy (from the log) and the centres of mass of every
-    species and D_com (from the dumps) against time.
+               as_json, quiet):
+    """Is the run steady? Prints a verdict, 'steady from t = X' by the criterion it states
+    (no significant drift of the kinetic energy, the bulk centre of mass and D_com to the
+    end of the run), from the kinetic energy (the log) and the centres of mass of every
+    species and D_com (the dumps) against time; --plot draws them, -o writes them.
 
     \b
     Example:
+      granflow steadiness runs/s1.4
       granflow steadiness runs/s1.4 --plot runs/s1.4/steadiness.png --window 800 1500
     """
     from granular_cg.closures.pipelines import com_from_dumps
     from granular_cg.closures.steadiness import plot_steadiness, thermo_series
+    from granular_cg.closures.verdict import judge
 
-    if output is None and plot is None:
-        raise InputError("give --plot FIGURE and/or -o SERIES.nc", path=run)
     log = os.path.join(run, log_name)
     check_outputs([output, plot], [log],
                   runs=[run, *([] if dumps == "none" else [os.path.join(run, dumps)])])
@@ -49,6 +53,7 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
         dt=dt)
     if thermo is None and com is None:
         raise InputError(f"no log '{log_name}' and no dumps to read", path=run)
+    verdict = judge(thermo, com)
     if plot:
         plot_steadiness(thermo, com, plot, window)
     if output:
@@ -60,3 +65,26 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
                        zip(("log", "dumps"), parts, strict=False)])
         ds.attrs.update({"title": "approach to steady state", **provenance()})
         write_netcdf(ds, output)
+    _report(verdict, thermo, com, window, as_json, quiet)
+
+
+def _report(verdict, thermo, com, window, as_json: bool, quiet: bool) -> None:
+    """The verdict on stdout (JSON with --json), and that of --window when given."""
+    import json
+
+    from granular_cg.closures.verdict import window_drifts
+
+    out = verdict.as_dict()
+    if window is not None:
+        drifts = window_drifts(thermo, com, *window, verdict.criterion)
+        bad = [d.describe() for d in drifts if d.significant]
+        out["window"] = {"tmin": window[0], "tmax": window[1], "steady": not bad,
+                         "verdict": (f"window t = {window[0]:g} .. {window[1]:g}: " + (
+                             f"not steady ({'; '.join(bad)})" if bad else
+                             "no significant drift"))}
+    if as_json:
+        click.echo(json.dumps(out))
+    elif not quiet:
+        click.echo(out["verdict"])
+        if window is not None:
+            click.echo(out["window"]["verdict"])

@@ -1,0 +1,194 @@
+"""When is a run steady? A verdict from its kinetic energy and centres of mass.
+
+The thesis calls a chute flow steady when the vertical centres of mass of the species stop
+drifting (Sec. 4.3.2, Fig. 3.5a). The criterion here makes that a test a user can read:
+over a window [t, t_end], the drift of a series is its fitted linear slope times the
+window's length, and the run is steady from the earliest t at which
+
+- the kinetic energy (the engine's log) drifts by at most ``ke_rel`` of its mean,
+- the bulk centre of mass by at most ``com_rel`` of its mean height,
+- D_com = (COM^nu - COM^bulk)/COM^bulk of every species by at most ``dcom_abs``,
+
+a drift within ``sigmas`` standard errors of the fitted slope counting as no drift (noise),
+over a window of at least ``min_fraction`` of the series and ``min_samples`` samples.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """The limits of a steady window (module docstring)."""
+
+    ke_rel: float = 0.05
+    com_rel: float = 0.01
+    dcom_abs: float = 0.01
+    sigmas: float = 2.0
+    min_fraction: float = 0.2
+    min_samples: int = 10
+
+    def describe(self) -> str:
+        return (f"no significant drift (linear fit over the window; within {self.sigmas:g} "
+                f"standard errors is none) of the kinetic energy beyond "
+                f"{100 * self.ke_rel:g} % of its mean, of the bulk centre of mass beyond "
+                f"{100 * self.com_rel:g} % of its height, of D_com beyond {self.dcom_abs:g}")
+
+
+@dataclass(frozen=True)
+class Drift:
+    """The drift of one series over a window, its standard error and its limit."""
+
+    name: str
+    drift: float
+    error: float
+    limit: float
+    relative: bool
+
+    @property
+    def significant(self) -> bool:
+        return abs(self.drift) > self.limit and abs(self.drift) > self.error
+
+    def describe(self) -> str:
+        if self.relative:
+            return (f"{self.name} {100 * self.drift:+.1f} % (limit {100 * self.limit:g} %)")
+        return f"{self.name} {self.drift:+.3g} (limit {self.limit:g})"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The earliest steady start (None: not steady), the run's end and the drifts over the
+    window judged (from the steady start, else the last ``min_fraction`` of the run)."""
+
+    steady_from: float | None
+    t_start: float
+    t_end: float
+    drifts: list[Drift] = field(default_factory=list)
+    criterion: Criterion = Criterion()
+
+    def text(self) -> str:
+        """'steady from t = X by criterion C' or 'not steady ...', with the drifts."""
+        what = "; ".join(d.describe() for d in self.drifts)
+        if self.steady_from is not None:
+            return (f"steady from t = {self.steady_from:g} (to the end, t = {self.t_end:g}) "
+                    f"by the criterion: {self.criterion.describe()}. Drifts over "
+                    f"t = {self.steady_from:g} .. {self.t_end:g}: {what}")
+        if not self.drifts:
+            return (f"not judged: too few samples (at least {self.criterion.min_samples} over "
+                    f"the last {100 * self.criterion.min_fraction:g} % of the run, "
+                    f"t = {self.t_start:g} .. {self.t_end:g})")
+        bad = [d.name for d in self.drifts if d.significant]
+        return (f"not steady: over the last {100 * self.criterion.min_fraction:g} % of the run "
+                f"(t = {self.t_start:g} .. {self.t_end:g}) {', '.join(bad)} still drift "
+                f"({what}); criterion: {self.criterion.describe()}")
+
+    def as_dict(self) -> dict[str, object]:
+        return {"steady": self.steady_from is not None, "steady_from": self.steady_from,
+                "t_end": self.t_end, "criterion": self.criterion.describe(),
+                "drifts": {d.name: {"drift": d.drift, "error": d.error, "limit": d.limit,
+                                    "relative": d.relative, "significant": d.significant}
+                           for d in self.drifts},
+                "verdict": self.text()}
+
+
+def drift(t: np.ndarray, v: np.ndarray, sigmas: float = 2.0) -> tuple[float, float]:
+    """(drift, sigmas x its standard error): the least-squares slope of v(t) times the span
+    of t, and the slope's standard error from the residuals, times the span."""
+    t, v = np.asarray(t, float), np.asarray(v, float)
+    ok = np.isfinite(t) & np.isfinite(v)
+    t, v = t[ok], v[ok]
+    span = float(np.ptp(t)) if t.size else 0.0
+    if t.size < 3 or span <= 0:
+        return math.nan, math.nan
+    tc = t - t.mean()
+    slope = float(np.dot(tc, v - v.mean()) / np.dot(tc, tc))
+    res = v - v.mean() - slope * tc
+    se = math.sqrt(float(np.dot(res, res)) / (t.size - 2) / float(np.dot(tc, tc)))
+    return slope * span, sigmas * se * span
+
+
+def window_drifts(thermo: xr.Dataset | None, com: xr.Dataset | None, tmin: float,
+                  tmax: float, criterion: Criterion = Criterion()) -> list[Drift]:
+    """The drift of every judged series over [tmin, tmax] (series with fewer than three
+    samples there are left out)."""
+    out: list[Drift] = []
+    c = criterion
+    if thermo is not None:
+        ke = thermo["ke"].sel(time=slice(tmin, tmax))
+        out += _drift("kinetic energy", ke, c.ke_rel, c.sigmas, relative=True)
+    if com is not None:
+        part = com.sel(time=slice(tmin, tmax))
+        out += _drift("bulk centre of mass", part["com"].sel(species="bulk"), c.com_rel,
+                      c.sigmas, relative=True)
+        for sp in part["species"].values:
+            if str(sp) != "bulk":
+                out += _drift(f"D_com of species {sp}", part["d_com"].sel(species=sp),
+                              c.dcom_abs, c.sigmas, relative=False)
+    return out
+
+
+def _drift(name: str, series: xr.DataArray, limit: float, sigmas: float, *,
+           relative: bool) -> list[Drift]:
+    values = np.asarray(series.values, float)
+    d, err = drift(series["time"].values, values, sigmas)
+    if not math.isfinite(d):
+        return []
+    scale = abs(float(np.nanmean(values))) if relative else 1.0
+    if relative and scale == 0:
+        return []
+    return [Drift(name, d / scale, err / scale, limit, relative)]
+
+
+def judge(thermo: xr.Dataset | None, com: xr.Dataset | None,
+          criterion: Criterion = Criterion(), candidates: int = 200) -> Verdict:
+    """The earliest start t (of up to ``candidates`` sample times) from which every series
+    meets ``criterion`` to the end of the run; else the drifts of the run's last part."""
+    times = _sample_times(thermo, com)
+    t0, t1 = float(times[0]), float(times[-1])
+    latest = t1 - criterion.min_fraction * (t1 - t0)
+    starts = times[times <= latest + 1e-9]
+    if starts.size > candidates:
+        starts = starts[np.linspace(0, starts.size - 1, candidates).astype(int)]
+    for start in starts:
+        if _samples(thermo, com, float(start)) < criterion.min_samples:
+            break
+        drifts = window_drifts(thermo, com, float(start), t1, criterion)
+        if drifts and not any(d.significant for d in drifts):
+            return Verdict(float(start), float(start), t1, drifts, criterion)
+    return Verdict(None, latest, t1, window_drifts(thermo, com, latest, t1, criterion),
+                   criterion)
+
+
+def _sample_times(thermo: xr.Dataset | None, com: xr.Dataset | None) -> np.ndarray:
+    """The times judged: the dumps' (the centres of mass are the thesis's criterion), else
+    the log's."""
+    src = com if com is not None else thermo
+    if src is None:
+        raise ValueError("nothing to judge: no log and no dumps")
+    return np.sort(np.asarray(src["time"].values, float))
+
+
+def _samples(thermo: xr.Dataset | None, com: xr.Dataset | None, start: float) -> int:
+    counts = [int((np.asarray(s["time"].values) >= start).sum()) for s in (thermo, com)
+              if s is not None]
+    return min(counts)
+
+
+def unsteady_warning(thermo: xr.Dataset | None, com: xr.Dataset | None,
+                     tmin: float | None, tmax: float | None, where: str) -> str | None:
+    """The warning for an averaging window [tmin, tmax] over which a series drifts (the
+    criterion of :class:`Criterion`), naming the drifts and ``where`` they come from; None
+    when nothing drifts or nothing can be judged."""
+    times = _sample_times(thermo, com)
+    lo = float(times[0]) if tmin is None else tmin
+    hi = float(times[-1]) if tmax is None else tmax
+    bad = [d.describe() for d in window_drifts(thermo, com, lo, hi) if d.significant]
+    if not bad:
+        return None
+    return (f"the window t = {lo:g} .. {hi:g} is not steady: {'; '.join(bad)} over it "
+            f"({where}); 'granflow steadiness' gives the run's steady start")
