@@ -85,7 +85,7 @@ def plot_shallow(ds: xr.Dataset, path: str) -> None:
     a1.set_ylabel(r"depth $h$ ($d$)")
     a2.set_ylabel(r"Froude number $F$")
     a2.set_xlabel(r"$x$ ($d$)")
-    a1.set_title(str(ds.attrs.get("regime", ds.attrs.get("steady_regime", ""))), fontsize=9)
+    fig.suptitle(_shallow_title(ds), fontsize=9)
     if unsteady:
         for ax, name, label in ((axes[0, 1], "h", r"$h$ ($d$)"),
                                 (axes[1, 1], "froude", r"$F$")):
@@ -97,6 +97,22 @@ def plot_shallow(ds: xr.Dataset, path: str) -> None:
         axes[0, 1].set_title("x-t: every frame", fontsize=9)
     _save(fig, path)
     plt.close(fig)
+
+
+def _shallow_title(ds: xr.Dataset) -> str:
+    """The inflow and the state shown: a steady solve's regime, an unsteady one's state
+    reached at its last frame (the steady ODE's regime beside it)."""
+    a = ds.attrs
+    head = (f"theta = {a.get('theta_deg', '?')} deg, F0 = {a.get('froude_inflow', '?')}, "
+            f"Bc = {a.get('bc', '?')}")
+    if "state_reached" in a:
+        import textwrap
+
+        t = float(ds["t"][-1]) if "t" in ds.coords else float("nan")
+        text = (f"{head}; at t = {t:.4g}: {a['state_reached']} (steady ODE: "
+                f"{a.get('steady_regime', '-')})")
+        return "\n".join(textwrap.wrap(text, 110))
+    return f"{head}; {a.get('regime', '')}"
 
 
 def plot_shallow2d(ds: xr.Dataset, path: str) -> None:

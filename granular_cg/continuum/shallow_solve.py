@@ -189,7 +189,10 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
         ds["froude_steady"] = _var("froude", np.interp(res.x, st.x, st.F),
                                    equation="Eq. 2.11 (RK4)")
         ds.attrs.update({"steady_regime": st.regime, "steady_shock_x": st.shock_x})
+    state = reached_state(res.x, F[-1], p.froude, float(p.channel.x_m),
+                          float(res.residual), steady_tol)
     ds.attrs.update({**p.attrs(), "method": "unsteady", "equation": eq + " (thesis Eq. 2.2)",
+                     "state_reached": state, "t_final": float(res.t[-1]),
                      "initial_state": (f"h = {h_init if h_init is not None else 'h0/2'}, "
                                        f"u = {u_init if u_init is not None else 'u0/2'}"),
                      "scheme": "well-balanced HLL finite volumes, MUSCL, SSP-RK2",
@@ -198,7 +201,34 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
                      "boundaries": "inflow h0, u0 at x = 0; free outflow (zero gradient if "
                                    "supercritical, critical free overfall if subcritical)"})
     return finish(ds, "unsteady width-averaged shallow granular flow through a contraction "
-                      "(thesis Eq. 2.2)")
+                      f"(thesis Eq. 2.2): at t = {float(res.t[-1]):.4g}, {state}")
+
+
+def reached_state(x: np.ndarray, F: np.ndarray, froude_inflow: float, x_m: float,
+                  residual: float, steady_tol: float = 0.0) -> str:
+    """The state an unsteady solve (Eq. 2.2) reached, in the labels of the steady states
+    (Sec. 2.2, Fig. 2.6), from its last frame's Froude numbers F(x): a jump is a change from
+    supercritical to subcritical downstream (a shock, Eq. 2.17-2.19); a supercritical inflow
+    whose first cell is subcritical has its jump at the inflow (the bore reached x = 0).
+    A residual above ``steady_tol`` (> 0) adds that the flow is still changing."""
+    sup = np.asarray(F) > 1.0
+    jumps = np.flatnonzero(sup[:-1] & ~sup[1:])
+    if froude_inflow > 1 and not sup[0]:
+        state = "subcritical, with a jump at the inflow (the bore reached x = 0)"
+    elif jumps.size:
+        xj = float(0.5 * (x[jumps[0]] + x[jumps[0] + 1]))
+        state = (f"shock in the contraction (iv) at x = {xj:.4g}" if xj >= x_m
+                 else f"shock upstream of the contraction (iii) at x = {xj:.4g}")
+    elif sup.all():
+        state = "supercritical smooth (i)"
+    elif not sup.any():
+        state = "subcritical smooth (ii)"
+    else:
+        state = "subcritical, nozzle-controlled (choked)"
+    if steady_tol > 0 and residual > steady_tol:
+        state += (f"; still changing (residual max|d(hW)/dt|/max(hW) = {residual:.2g} > "
+                  f"{steady_tol:g})")
+    return state
 
 
 def solve_shallow2d_problem(p: ShallowProblem, nx: int, ny: int, t_end: float, *,
