@@ -440,3 +440,27 @@ def test_liggghts_custom_vtk_dumps_read_as_their_text_dumps(tmp_path):
         ref = b[name].sel(species="bulk")
         np.testing.assert_allclose(a[name].sel(species="bulk"), ref,
                                    atol=1e-4 * float(abs(ref).max()))
+
+
+def test_without_the_log_per_processor_files_and_two_dump_commands_are_refused(
+        bench_chute, foreign, tmp_path):
+    """Without the log, a per-processor dump's files of one step (different atom counts)
+    and two dump commands' files (different columns) are refused, naming both files: the
+    repeat was skipped, halving the density with exit 0."""
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    for f in bench_chute.glob("dump.*.2000"):
+        shutil.copy(f, bare)
+    res = invoke("coarse-grain", str(bare / "dump.*"), "--stattype", "Z", "--boundary-types",
+                 "2", "--contacts", "none", "-o", str(tmp_path / "a.nc"))
+    assert res.exit_code == 2 and "per-processor" in res.output, res.output
+    pour = foreign("pour", "in.pour")
+    both = tmp_path / "both"
+    both.mkdir()
+    shutil.copy(pour / "dump.pour", both)
+    shutil.copy(pour / "dump.25000", both)
+    res = invoke("coarse-grain", str(both / "dump.*"), "--stattype", "Z", "--boundary-types",
+                 "none", "--contacts", "none", "--diameters", "1:1", "--densities", "1:1",
+                 "-o", str(tmp_path / "b.nc"))
+    assert res.exit_code == 2 and "two dump commands" in res.output, res.output
+    assert not (tmp_path / "a.nc").exists() and not (tmp_path / "b.nc").exists()

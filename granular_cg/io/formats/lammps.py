@@ -383,23 +383,48 @@ def _index_particles(files: list[str], dt: float | None, *, time_of=None,
     raw = [r for f in files for r in scan_snapshots(f)]
     raw.sort(key=lambda r: r.timestep)  # stable: file order, then position, breaks ties
     refs: list[SnapshotRef] = []
-    seen: dict[int, tuple[str, int]] = {}
+    seen: dict = {}
     for r in raw:
         if r.timestep in seen and per_processor:
             last = refs[-1]
             refs[-1] = replace(last, parts=(*last.parts, (r.path, r.offset, r.end, r.index)))
             continue
         if r.timestep in seen:
-            p, i = seen[r.timestep]
+            first = seen[r.timestep]
+            _repeat_is_the_same_snapshot(first, r)
             warnings.warn(f"{r.path}: snapshot {r.index}: timestep {r.timestep} already read "
-                          f"from {p} snapshot {i}; skipping the repeat", stacklevel=3)
+                          f"from {first.path} snapshot {first.index}; skipping the repeat",
+                          stacklevel=3)
             continue
-        seen[r.timestep] = (r.path, r.index)
+        seen[r.timestep] = r
         # no ITEM: TIME and no dt: times are the timesteps (time_source says so)
         time = (r.time if r.time is not None else r.timestep * dt if dt is not None
                 else time_of(r.timestep) if time_of is not None else float(r.timestep))
         refs.append(SnapshotRef(r.path, r.offset, r.end, r.timestep, float(time), r.index))
     return refs, bool(raw) and raw[0].time is not None
+
+
+def _repeat_is_the_same_snapshot(first, again) -> None:
+    """A timestep read twice is a repeat (a resumed run's overlap) only when both hold the
+    same atoms and columns; otherwise the files are parts of one snapshot (a per-processor
+    dump, 'dump.%.*') or the files of two dump commands, and skipping one would give wrong
+    fields: refuse, naming both."""
+    if first.path == again.path:
+        return
+    reader = BlockReader()
+    a, b = (parse_header(reader.read(r.path, r.offset, r.end), path=r.path, index=r.index)
+            for r in (first, again))
+    if a.count != b.count:
+        raise InputError(f"timestep {again.timestep} is also in {first.path} with {a.count} "
+                         f"atoms (here {b.count}): the files of a per-processor dump "
+                         "('dump.%.*') are parts of one snapshot; put the run's log beside "
+                         "the dumps so that granflow merges them, or read one processor's "
+                         "files", path=again.path, where=f"snapshot {again.index}")
+    if a.columns != b.columns:
+        raise InputError(f"timestep {again.timestep} is also in {first.path} with other "
+                         f"columns ({' '.join(a.columns)}): the pattern matches the files of "
+                         "two dump commands; give a pattern of one (or the run's log beside "
+                         "the dumps)", path=again.path, where=f"snapshot {again.index}")
 
 
 def _attach_contacts(refs: list[SnapshotRef], files: list[str], *, auto: bool,
@@ -491,6 +516,10 @@ def open_lammps(request: OpenRequest, *, wall_fix: tuple[str, ...] | str | None 
     elif contacts == "auto":
         cfiles = [c for c in (_contacts_beside(f) for f in files) if c is not None]
         cfiles = list(dict.fromkeys(cfiles))
+        if not cfiles and inferred is None:
+            warnings.warn(f"no contact dumps found (contacts.<step> beside {files[0]}): "
+                          "the contact stress is zero; pass --contacts PATTERN, or "
+                          "--contacts none to say there are none", stacklevel=2)
     else:  # a pattern, a path, or @list.txt of paths
         cfiles = expand_paths(expand_arguments([contacts]), what="contact")
     refs = _attach_contacts(refs, cfiles, auto=contacts == "auto",
