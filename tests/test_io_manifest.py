@@ -89,3 +89,36 @@ def test_a_zero_gravity_vector_is_a_valid_manifest(tmp_path):
     (tmp_path / "manifest.json").write_text(json.dumps({**MANIFEST, "gravity": [0, 0, 0]}))
     man, _ = mf.load_manifest("auto", beside=tmp_path)
     assert mf.manifest_gravity(man) == (0.0, 0.0, 0.0)
+
+
+def test_a_manifest_nested_too_deeply_exits_2_naming_it(tmp_path):
+    from test_cli_manners import invoke, write_run
+
+    run = write_run(tmp_path / "run", 2)[0].parent
+    deep = run / "manifest.json"
+    deep.write_text('{"a":' * 100_000 + "1" + "}" * 100_000)
+    for args in (["coarse-grain", str(run / "dump.*"), "-q", "-o", str(tmp_path / "f.nc")],
+                 ["info", str(deep)], ["run-chute", "--out", str(run), "--resume", "-q"]):
+        res = invoke(*args)
+        assert res.exit_code == 2, res.output
+        assert f"{deep}: " in res.output and "nested too deeply" in res.output
+
+
+@pytest.mark.parametrize("key, value, kind", [
+    ("theta", "26", "a finite number"), ("seed", "1", "a whole number"),
+    ("np", 1.5, "a whole number"), ("engine", 3, "a text"),
+    ("species", [["a", 1, 0.5]], "a list of [diameter, density, volume fraction]"),
+])
+def test_a_resume_with_parameters_of_the_wrong_kind_exits_2_naming_them(tmp_path, key, value,
+                                                                          kind):
+    from test_cli_manners import invoke
+
+    out = tmp_path / "run"
+    assert invoke("run-chute", "--out", str(out), "--length", "8", "--width", "5", "--height",
+                  "4", "--tc", "0.05", "--t-end", "1", "--dry-run", "-q").exit_code == 0
+    man = json.loads((out / "manifest.json").read_text())
+    man["parameters"][key] = value
+    (out / "manifest.json").write_text(json.dumps(man))
+    res = invoke("run-chute", "--out", str(out), "--resume", "--t-end", "2", "-q")
+    assert res.exit_code == 2, res.output
+    assert f"'parameters.{key}' is" in res.output and f"expected {kind}" in res.output

@@ -253,3 +253,8 @@ def test_a_run_chute_refused_before_any_file_leaves_no_directory(tmp_path):
         run_chute(ChuteParams(length=2, width=5, height=4, tc=0.05), tmp_path / "a" / "run",
                   dry_run=True)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_an_output_folder_where_no_file_can_be_made_is_refused_before_work(run):
+    res = invoke("coarse-grain", str(run / "dump.*"), *CG, "-o", "/proc/granflow-x.nc")
+    assert res.exit_code == 2 and "no file can be made in /proc" in res.output

@@ -117,6 +117,8 @@ def load_friction_law(path: str | os.PathLike) -> FrictionLaw:
     except UnicodeDecodeError:
         raise InputError("not a text file: expected friction-law JSON (as 'fit-closure "
                          "friction' writes)", path=str(path)) from None
+    except RecursionError:
+        raise InputError("JSON nested too deeply to be a friction law", path=str(path)) from None
     if not isinstance(data, dict):
         raise InputError("expected a JSON object", path=str(path))
     return FrictionLaw.from_dict(data, source=str(path))

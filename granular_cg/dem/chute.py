@@ -10,7 +10,10 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import fcntl
+import json
+import math
 import os
 import re
 import shutil
@@ -149,13 +152,47 @@ def locked(out: Path) -> Iterator[None]:
 
 
 def params_from_manifest(manifest: dict, path: Path) -> ChuteParams:
+    """The run's parameters from its manifest; InputError naming the key when one is not
+    of its kind (a number, a text, species as lists of three numbers)."""
     try:
         values = dict(manifest["parameters"])
         values["species"] = [tuple(s) for s in values.get("species", [])]
-        return ChuteParams(**values)
-    except (KeyError, TypeError) as exc:
+        params = ChuteParams(**values)
+    except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"parameters unreadable ({exc}); expected the manifest written "
                          "by granflow run-chute", path=str(path / MANIFEST)) from None
+    _check_kinds(params, path / MANIFEST)
+    return params
+
+
+#: parameters that are a number or None
+_OPTIONAL_NUMBERS = ("restart_every", "wall_friction")
+
+
+def _check_kinds(params: ChuteParams, path: Path) -> None:
+    """InputError naming 'parameters.KEY' when a value is not of its default's kind: whole
+    numbers (seed, np, omp), finite numbers, texts, species of three numbers."""
+    defaults = ChuteParams()
+    for f in dataclasses.fields(ChuteParams):
+        value, default = getattr(params, f.name), getattr(defaults, f.name)
+        if f.name == "species":
+            ok, kind = (all(len(s) == 3 and all(_is_finite(v) for v in s) for s in value),
+                        "a list of [diameter, density, volume fraction]")
+        elif isinstance(default, int):
+            ok, kind = isinstance(value, int) and not isinstance(value, bool), "a whole number"
+        elif isinstance(default, float) or f.name in _OPTIONAL_NUMBERS:
+            ok, kind = (_is_finite(value) or (value is None and default is None),
+                        "a finite number")
+        else:
+            ok, kind = isinstance(value, str), "a text"
+        if not ok:
+            raise InputError(f"'parameters.{f.name}' is {json.dumps(value, default=str)[:60]}, "
+                             f"expected {kind}", path=str(path))
+
+
+def _is_finite(value: object) -> bool:
+    return (isinstance(value, int | float) and not isinstance(value, bool)
+            and math.isfinite(value))
 
 
 def resume_chute(out: str | Path, *, t_end: float | None = None, np: int | None = None,

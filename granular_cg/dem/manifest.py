@@ -172,6 +172,8 @@ def read_manifest(directory: Path) -> dict:
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON ({exc.msg})", path=str(path),
                          where=f"line {exc.lineno}") from None
+    except RecursionError:
+        raise InputError("nested too deeply to be a manifest", path=str(path)) from None
 
 
 def base_count_from_log(text: str) -> int | None:

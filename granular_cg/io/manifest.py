@@ -59,6 +59,9 @@ def load_manifest(manifest: str | os.PathLike | dict | None, *,
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON (line {exc.lineno}, column {exc.colno}): {exc.msg}",
                          path=path) from None
+    except RecursionError:
+        raise InputError("nested too deeply to be a manifest (expected the flat JSON object "
+                         "run-chute writes)", path=path) from None
     if not isinstance(data, dict):
         raise InputError("expected a JSON object at the top level", path=path)
     check_manifest(data, path)

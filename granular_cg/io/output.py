@@ -14,6 +14,7 @@ import os
 import resource
 import shutil
 import sys
+import tempfile
 from collections.abc import Iterable
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
@@ -214,6 +215,13 @@ def _check_directory(out: str) -> None:
         raise InputError(f"cannot be written: {probe} is a file, not a directory", path=out)
     if not os.access(probe, os.W_OK | os.X_OK):
         raise InputError(f"cannot be written: no permission to write in {probe}", path=out)
+    try:  # what access() cannot tell: a read-only or pseudo file system (/proc), root's limits
+        fd, trial = tempfile.mkstemp(prefix=".granflow-probe.", dir=probe)
+    except OSError as exc:
+        raise InputError(f"cannot be written: no file can be made in {probe} "
+                         f"({exc.strerror})", path=out) from None
+    os.close(fd)
+    os.unlink(trial)
 
 
 @contextlib.contextmanager

@@ -55,6 +55,8 @@ def load_json(path: str) -> Any:
     except UnicodeDecodeError as exc:
         raise InputError(f"not valid JSON: byte {exc.start} is not UTF-8 text", path=path
                          ) from None
+    except RecursionError:
+        raise InputError("JSON nested too deeply to be a granflow file", path=path) from None
 
 
 def looks_like_manifest(path: str) -> bool:
