@@ -36,6 +36,7 @@ def fit_closure() -> None:
     segregation       stress fractions, B^nu and D_com of one bidisperse run
     segregation-map   D_com over (s, r) from many runs and the exponent a of s^a = r
     rheology          local rheology mu(I), phi(I), checked on flows held out of the fit
+    diffusion         self-diffusivity D(z) per species from the particle trajectories
     """
 
 
@@ -247,9 +248,11 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
 
 def _register() -> None:
     """Subcommands that live in modules of their own."""
+    from granular_cg.cli.fit_diffusion import diffusion
     from granular_cg.cli.fit_rheology import rheology
 
     fit_closure.add_command(rheology)
+    fit_closure.add_command(diffusion)
 
 
 _register()
