@@ -6,6 +6,7 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command, Group
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.io.output import check_outputs, provenance, write_json
 
 
@@ -25,8 +26,10 @@ def analyze() -> None:
               help="With --dumps: the random-mix baseline of I_s from this many permutations "
               "of the grains' species labels (0: none).")
 @opts.dump_types
-@opts.quiet
-def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_types, dt, quiet):
+@json_flag
+@quiet_flag
+def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_types, dt,
+             as_json, quiet):
     """A vibrated bed from its depth profile (coarse-grain --stattype Z, time-averaged or
     phase-resolved with --phase-bins) and, with --dumps, its particles: the centres of mass
     and, beside I_s, what a random mix of the same grains gives (their species labels
@@ -65,7 +68,6 @@ def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_type
     write_json(report, output)
     if plot:
         plot_vibrated(ds, report, series, plot)
-    if not quiet:
-        from granular_cg.closures.vibrated import describe_intensity
+    from granular_cg.closures.vibrated import describe_intensity
 
-        click.echo(describe_intensity(report))
+    emit(report, describe_intensity(report), as_json=as_json, quiet=quiet)

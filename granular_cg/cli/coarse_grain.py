@@ -11,6 +11,7 @@ from granular_cg.cg.kernels import AVERAGING, FAMILIES
 from granular_cg.cli import options as opts
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.errors import GranflowError, InputError
 from granular_cg.io import formats
 from granular_cg.io.output import check_outputs, provenance
@@ -107,8 +108,8 @@ def _range(name: str):
 @click.option("--compress", is_flag=True,
               help="Deflate the fields (level 1, shuffle): about a third smaller, several "
               "times slower to write; without it the fields are stored raw.")
-@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@json_flag
+@quiet_flag
 def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species_types,
                  boundary_types, fmt, kernel, w, cutoff, stattype, n, nx, ny, nz, x_range,
                  y_range, z_range, values, averaging, tmin, tmax, wt, t_out, time_kernel,
@@ -208,10 +209,13 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
 
         with xr.open_dataset(output) as ds:
             plot_fields(ds, plot_path)
-    if as_json:
-        summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
-                       seconds=round(_time.perf_counter() - started, 3))
-        click.echo(json.dumps(summary))
+    summary.update(output=output, n_inputs=len(getattr(source, "inputs", files)),
+                   seconds=round(_time.perf_counter() - started, 3))
+    frames = summary["n_frames"]
+    emit(summary, f"{output}: {frames} frame{'s' if frames != 1 else ''} from "
+         f"{summary['n_snapshots_used']} snapshots (stattype {summary['stattype']}, "
+         f"{attrs.get('time_average', 'one frame per snapshot').split(';')[-1].strip()})",
+         as_json=as_json, quiet=quiet)
 
 
 def _window_coverage(source, spec, attrs: dict) -> int:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import click
@@ -10,6 +9,7 @@ import click
 from granular_cg.cli import options as opts
 from granular_cg.cli.inputs import expand_cli_paths
 from granular_cg.cli.main import Command
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.errors import InputError
 from granular_cg.io.atomic import discarding
 from granular_cg.io.output import check_outputs
@@ -29,8 +29,8 @@ from granular_cg.io.output import check_outputs
               help="Export only these fields (default all).")
 @opts.dump_sources
 @opts.dump_types
-@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary to stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@json_flag
+@quiet_flag
 def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest, dt,
            species_types, boundary_types, as_json, quiet):
     """Write VTK files that ParaView opens.
@@ -85,5 +85,6 @@ def export(paths, output, w, wt, field_list, contacts, contact_columns, manifest
                 summary = vtk_export.export_particles(source, target,
                                                       contacts=contacts != "none",
                                                       progress=bar.update)
-    if as_json:
-        click.echo(json.dumps(summary))
+    emit(summary, f"{output}: " + ", ".join(f"{k} {v}" for k, v in summary.items()
+                                             if isinstance(v, int | float | str)),
+         as_json=as_json, quiet=quiet)

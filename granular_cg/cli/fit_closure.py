@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Group
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.io.output import check_outputs, write_json, write_netcdf
 from granular_cg.io.source import expand_paths
 
@@ -68,11 +68,13 @@ def fit_closure() -> None:
 @click.option("--d", "grain_d", type=opts.POSITIVE_LENGTH, default=None,
               help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
                    "coordinate of the first file, else 1].")
-@click.option("-q", "--quiet", is_flag=True, help="No summary line.")
+@json_flag
+@quiet_flag
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
              hstop_estimate: str, hstop_csv: str | None, fix: tuple[str, ...],
-             steady_tolerance: float | None, grain_d: float | None, quiet: bool) -> None:
+             steady_tolerance: float | None, grain_d: float | None, as_json: bool,
+             quiet: bool) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -98,12 +100,14 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
         from granular_cg.closures.plots import plot_friction
 
         plot_friction(law, flow, hstop, plot)
-    if quiet:
-        return
     u = law.uncertainty
-    click.echo(" ".join(f"{k}={getattr(law, k):.6g}+-{_fmt(u.get(k))}"
-                        for k in ("delta1", "delta2", "A", "beta", "gamma"))
-               + f" rms={fit.rms:.3g} ({len(flow)} flowing, {len(hstop)} h_stop points)")
+    names = ("delta1", "delta2", "A", "beta", "gamma")
+    summary = {"output": output, **{k: getattr(law, k) for k in names},
+               "uncertainty": {k: u.get(k) for k in names}, "rms": fit.rms,
+               "n_flowing": len(flow), "n_hstop": len(hstop)}
+    emit(summary, " ".join(f"{k}={getattr(law, k):.6g}+-{_fmt(u.get(k))}" for k in names)
+         + f" rms={fit.rms:.3g} ({len(flow)} flowing, {len(hstop)} h_stop points)",
+         as_json=as_json, quiet=quiet)
 
 
 def _fmt(v: float | None) -> str:
@@ -131,12 +135,13 @@ def _fmt(v: float | None) -> str:
               help="Inclination (degrees) [default: from FIELDS: its theta_deg, its "
                    "manifest, or the angle of its gravity vector].")
 @opts.dump_types
-@opts.quiet
+@json_flag
+@quiet_flag
 def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                 tmax: float | None, z_base: float, vf_fraction: float, dumps: str | None,
                 manifest: str, com_output: str | None, theta: float | None,
                 species_types: str | None, boundary_types: str | None, dt: float | None,
-                quiet: bool) -> None:
+                as_json: bool, quiet: bool) -> None:
     """Stress fractions, B^nu (Eq. 5.13-5.16) and D_com (Sec. 4.3.2) of one run.
 
     FIELDS is a steady profile (stattype Z) with contact_stress and kinetic_stress. B is
@@ -188,7 +193,8 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
                     for p in STRESS_PARTS)
     if "D_com" in result:
         line += f" D_com={result['D_com']:.4g}"
-    click.echo(line + f" D_com_fields={result['D_com_fields']:.4g}")
+    emit({"output": output, **result}, line + f" D_com_fields={result['D_com_fields']:.4g}",
+         as_json=as_json, quiet=quiet)
 
 
 @fit_closure.command("segregation-map",
@@ -197,9 +203,8 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
 @opts.output("The map: NetCDF (.nc) or JSON (.json).")
 @click.option("--report", "json_out", type=click.Path(dir_okay=False), default=None,
               help="Also write the fit (a, its uncertainty, the points) as a JSON file.")
-@click.option("--json", "as_json", is_flag=True,
-              help="Print the fit as JSON to stdout (as every command's --json).")
-@click.option("-q", "--quiet", is_flag=True, help="No summary line.")
+@json_flag
+@quiet_flag
 @opts.plot("Figure of D_com over (s, r) with the line s^a = r.")
 @click.option("--method", type=click.Choice(["tanh", "linear"]), default="tanh",
               show_default=True, help="Model of D_com(s, r) whose zero set is s^a = r.")
@@ -235,15 +240,8 @@ def segregation_map(runs: tuple[str, ...], output: str, json_out: str | None,
         from granular_cg.closures.plots import plot_map
 
         plot_map(ds, plot)
-    if as_json:
-        from granular_cg.io.output import jsonable
-
-        click.echo(json.dumps(jsonable(report)))
-        return
-    if quiet:
-        return
-    click.echo(f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
-               f"({report['method']}, {len(report['points'])} runs)")
+    emit(report, f"a={report['a']:.4g}+-{_fmt(report['uncertainty']['a'])} "
+         f"({report['method']}, {len(report['points'])} runs)", as_json=as_json, quiet=quiet)
 
 
 def _register() -> None:

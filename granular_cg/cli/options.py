@@ -124,7 +124,9 @@ def plot(what: str = "Figure (.png, .pdf or .svg).") -> Decorator:
                         callback=figure_path)
 
 
-quiet = click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+quiet = click.option("-q", "--quiet", is_flag=True,
+                     help="No progress bar and no summary line (warnings and errors still go "
+                          "to stderr).")
 
 time_window = _apply([
     click.option("--tmin", type=TIME, default=None,

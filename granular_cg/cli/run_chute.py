@@ -9,6 +9,7 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.dem.params import SIDE_WALLS, ChuteParams
 from granular_cg.errors import GranflowError
 
@@ -57,7 +58,7 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
             d, rho, phi = (float(x) for x in parts)
         except ValueError:
             raise click.BadParameter(
-                f"species {k}: expected DIAMETER,DENSITY,VOLUME_FRACTION, got {text!r}",
+                f"species {k}: expected DIAMETER:DENSITY:VOLUME_FRACTION, got {text!r}",
                 param_hint="--species") from None
         out.append((d, rho, phi))
     return out
@@ -75,10 +76,11 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 @click.option("--size-ratio", type=opts.RATIO, default=1.4, help="s = d2/d1.")
 @click.option("--density-ratio", type=opts.RATIO, default=1.0, help="r = rho2/rho1.")
 @click.option("--phi", type=opts.FRACTION, default=0.5, help="Volume fraction of species 1.")
-@click.option("--species", multiple=True, metavar="D,RHO,PHI",
-              help="A species as diameter,density,volume fraction; repeat for n species "
-                   "(overrides --size-ratio/--density-ratio/--phi). Normalised to mean "
-                   "diameter 1 and mean density 6/pi.")
+@click.option("--species", multiple=True, metavar="D:RHO:PHI",
+              help="A species as diameter:density:volume fraction, as solve segregation "
+                   "--species (commas are taken too); repeat for n species (overrides "
+                   "--size-ratio/--density-ratio/--phi). Normalised to mean diameter 1 and "
+                   "mean density 6/pi.")
 @click.option("--length", type=opts.POSITIVE_LENGTH, default=20.0,
               help="Box length in x (mean diameters).")
 @click.option("--width", type=opts.POSITIVE_LENGTH, default=10.0,
@@ -105,10 +107,12 @@ def parse_species(values: tuple[str, ...]) -> list[tuple[float, float, float]]:
 @click.option("--resume", is_flag=True,
               help="Continue the run in --out from its newest restart file up to --t-end "
                    "(physics options are taken from its manifest).")
-@click.option("--quiet", "-q", is_flag=True, help="No progress bar.")
+@json_flag
+@quiet_flag
 @click.pass_context
 def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...],
-              nprocs: int, dry_run: bool, resume: bool, quiet: bool, **options) -> None:
+              nprocs: int, dry_run: bool, resume: bool, as_json: bool, quiet: bool,
+              **options) -> None:
     """Run the inclined periodic chute DEM of the thesis and write its dumps.
 
     \b
@@ -139,8 +143,17 @@ def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...
         params = ChuteParams(engine=engine, species=parse_species(species), np=nprocs,
                              **options)
         manifest = run(params, out, dry_run=dry_run, quiet=quiet, command_line=command_line)
-    if not quiet:
-        status = manifest.get("status", "")
-        counts = ", ".join(f"{s['label']}: {s['count']}" for s in manifest["species"])
-        click.echo(f"{out}: {status}; flowing particles {counts}; "
-                   f"base {manifest['boundary']['count']}", err=True)
+    emit(*run_summary(out, manifest), as_json=as_json, quiet=quiet)
+
+
+def run_summary(out: str, manifest: dict) -> tuple[dict, str]:
+    """The summary of a run (run-chute, run-vibrated): its folder, status, the particles
+    of every species and of the base (a dry run has not built the base yet)."""
+    status = manifest.get("status", "")
+    species = {str(s["label"]): s.get("count") for s in manifest["species"]}
+    base = (manifest.get("boundary") or {}).get("count")
+    counts = ", ".join(f"{k}: {v}" for k, v in species.items())
+    line = (f"{out}: {status}; flowing particles {counts}; "
+            + (f"base {base}" if base is not None else "base: built when the run starts"))
+    return {"output": out, "status": status, "species_counts": species,
+            "base_count": base}, line

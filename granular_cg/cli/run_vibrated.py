@@ -9,7 +9,8 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
-from granular_cg.cli.run_chute import parse_species, side_walls
+from granular_cg.cli.run_chute import parse_species, run_summary, side_walls
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.dem.params import ChuteParams
 from granular_cg.errors import GranflowError
 
@@ -46,8 +47,10 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
 
 @click.command("run-vibrated", cls=Command, short_help="Run a vibrated bed DEM (Ch. 6).",
                context_settings={"show_default": True})
-@click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False),
-              help="Run directory (deck, manifest, dumps, restarts, log).")
+@click.option("-o", "--output", "--out", "out", required=True,
+              type=click.Path(file_okay=False),
+              help="Run directory (deck, manifest, dumps, restarts, log); --out is the same "
+                   "option, as in run-chute.")
 @click.option("--engine", type=click.Choice(["lammps", "liggghts"]), default="lammps",
               help="DEM engine (LIGGGHTS: a rough base only).")
 @click.option("--base", type=click.Choice(["rough", "flat"]), default="rough",
@@ -62,9 +65,9 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
 @click.option("--size-ratio", type=opts.RATIO, default=1.4, help="s = d2/d1.")
 @click.option("--density-ratio", type=opts.RATIO, default=1.0, help="r = rho2/rho1.")
 @click.option("--phi", type=opts.FRACTION, default=0.5, help="Volume fraction of species 1.")
-@click.option("--species", multiple=True, metavar="D,RHO,PHI",
-              help="A species as diameter,density,volume fraction (repeat; overrides the "
-              "ratios).")
+@click.option("--species", multiple=True, metavar="D:RHO:PHI",
+              help="A species as diameter:density:volume fraction (repeat; overrides the "
+              "ratios; commas are taken too).")
 @click.option("--length", type=opts.POSITIVE_LENGTH, default=10.0,
               help="Box length in x (periodic).")
 @click.option("--width", type=opts.POSITIVE_LENGTH, default=10.0,
@@ -79,11 +82,12 @@ def _amplitude_and_omega(gamma: float | None, frequency: float | None,
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
 @click.option("--np", "nprocs", type=opts.COUNT, default=1, help="MPI ranks.")
 @click.option("--dry-run", is_flag=True, help="Write deck and manifest only.")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@json_flag
+@quiet_flag
 def run_vibrated(out: str, gamma: float | None, frequency: float | None,
                  amplitude: float | None, shaking_strength: float | None,
-                 species: tuple[str, ...], nprocs: int, dry_run: bool, quiet: bool,
-                 dump_every: float | None, **options) -> None:
+                 species: tuple[str, ...], nprocs: int, dry_run: bool, as_json: bool,
+                 quiet: bool, dump_every: float | None, **options) -> None:
     """A bed of a (bi)disperse mixture on a base that oscillates vertically (thesis Sec.
     6.3.1), in a box periodic in x and y (or with --side-walls).
 
@@ -112,8 +116,9 @@ def run_vibrated(out: str, gamma: float | None, frequency: float | None,
                          **options)
     command_line = ["granflow", *sys.argv[1:]] if sys.argv else []
     manifest = run_chute(params, out, dry_run=dry_run, quiet=quiet, command_line=command_line)
-    if not quiet:
-        d = manifest["drive"]
-        click.echo(f"{out}: {manifest.get('status', '')}; A = {d['amplitude']:.4g}, "
-                   f"f = {d['frequency']:.4g}, Gamma = {d['gamma']:.4g}, "
-                   f"S = {d['shaking_strength']:.4g}", err=True)
+    summary, line = run_summary(out, manifest)
+    d = manifest["drive"]
+    summary["drive"] = d
+    emit(summary, f"{line}; A = {d['amplitude']:.4g}, f = {d['frequency']:.4g}, "
+         f"Gamma = {d['gamma']:.4g}, S = {d['shaking_strength']:.4g}", as_json=as_json,
+         quiet=quiet)

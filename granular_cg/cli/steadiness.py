@@ -8,6 +8,7 @@ import click
 
 from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 from granular_cg.errors import InputError
 from granular_cg.io.output import check_outputs, provenance, write_netcdf
 
@@ -25,9 +26,8 @@ from granular_cg.io.output import check_outputs, provenance, write_netcdf
               callback=opts.ordered,
               help="Also judge a candidate steady window (and shade it in --plot).")
 @opts.dump_types
-@click.option("--json", "as_json", is_flag=True,
-              help="Print the verdict as JSON to stdout (as every command's --json).")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar and no verdict line.")
+@json_flag
+@quiet_flag
 def steadiness(run, output, plot, log_name, dumps, window, species_types, boundary_types, dt,
                as_json, quiet):
     """Is the run steady? Prints a verdict, 'steady from t = X' by the criterion it states
@@ -70,8 +70,6 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
 
 def _report(verdict, thermo, com, window, as_json: bool, quiet: bool) -> None:
     """The verdict on stdout (JSON with --json), and that of --window when given."""
-    import json
-
     from granular_cg.closures.verdict import window_drifts
 
     out = verdict.as_dict()
@@ -82,9 +80,5 @@ def _report(verdict, thermo, com, window, as_json: bool, quiet: bool) -> None:
                          "verdict": (f"window t = {window[0]:g} .. {window[1]:g}: " + (
                              f"not steady ({'; '.join(bad)})" if bad else
                              "no significant drift"))}
-    if as_json:
-        click.echo(json.dumps(out))
-    elif not quiet:
-        click.echo(out["verdict"])
-        if window is not None:
-            click.echo(out["window"]["verdict"])
+    line = out["verdict"] + (f"\n{out['window']['verdict']}" if window is not None else "")
+    emit(out, line, as_json=as_json, quiet=quiet)
