@@ -258,3 +258,50 @@ def test_a_run_chute_refused_before_any_file_leaves_no_directory(tmp_path):
 def test_an_output_folder_where_no_file_can_be_made_is_refused_before_work(run):
     res = invoke("coarse-grain", str(run / "dump.*"), *CG, "-o", "/proc/granflow-x.nc")
     assert res.exit_code == 2 and "no file can be made in /proc" in res.output
+
+
+def _full_disk_for_figures(monkeypatch) -> None:
+    import errno
+
+    import matplotlib.figure
+
+    def full(*args: object, **kwargs: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+
+
+@pytest.mark.parametrize("before", [None, b"the previous result"])
+def test_a_command_that_fails_after_one_output_leaves_none(tmp_path, monkeypatch, before):
+    """The NetCDF is written, then the figure fails (a full disk): the NetCDF goes too, or
+    the file it replaced comes back as it was."""
+    out = tmp_path / "seg.nc"
+    if before is not None:
+        out.write_bytes(before)
+    _full_disk_for_figures(monkeypatch)
+    res = invoke("solve", "segregation", "--nx", "10", "--nz", "10", "-q", "-o", str(out),
+                 "--plot", str(tmp_path / "seg.png"))
+    assert res.exit_code == 2 and "seg.png: could not be written" in res.output
+    assert sorted(os.listdir(tmp_path)) == ([] if before is None else ["seg.nc"])
+    assert before is None or out.read_bytes() == before
+
+
+def test_a_command_that_succeeds_keeps_no_old_versions(tmp_path):
+    out = tmp_path / "seg.nc"
+    out.write_bytes(b"the previous result")
+    res = invoke("solve", "segregation", "--nx", "10", "--nz", "10", "-q", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    assert os.listdir(tmp_path) == ["seg.nc"] and out.read_bytes().startswith(b"\x89HDF")
+
+
+def test_a_failed_run_keeps_its_manifest_saying_so(tmp_path, monkeypatch):
+    from granular_cg.dem import chute
+
+    def failed(*args: object, **kwargs: object) -> None:
+        raise chute.EngineError("lmp: ERROR: something")
+
+    monkeypatch.setattr(chute, "run_engine", failed)
+    res = invoke("run-chute", "--out", str(tmp_path / "run"), *CHUTE[:-2], "-q")
+    assert res.exit_code == 1
+    manifest = json.loads((tmp_path / "run" / "manifest.json").read_text())
+    assert manifest["status"] == "failed"

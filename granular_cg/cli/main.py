@@ -42,10 +42,22 @@ def file_error(exc: OSError) -> InputError | None:
     return InputError(f"cannot be read or written ({what})", path=path)
 
 
+def _exited_cleanly(exc: BaseException) -> bool:
+    """Whether ``exc`` ends a command successfully (an exit with status 0)."""
+    if isinstance(exc, click.exceptions.Exit):
+        return exc.exit_code == 0
+    return isinstance(exc, SystemExit) and exc.code in (0, None)
+
+
 def _invoke(invoke: Callable[[click.Context], Any], ctx: click.Context) -> Any:
-    """Run ``invoke``: granflow errors become their exit codes, file errors exit 2."""
+    """Run ``invoke`` with all-or-nothing outputs (a failed command leaves none of them, and
+    the files they would replace as they were); granflow errors become their exit codes,
+    file errors exit 2."""
+    from granular_cg.io.atomic import all_or_nothing
+
     try:
-        return invoke(ctx)
+        with all_or_nothing(_exited_cleanly):
+            return invoke(ctx)
     except GranflowError as exc:
         raise _Exit(exc) from exc
     except OSError as exc:

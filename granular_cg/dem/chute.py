@@ -36,7 +36,7 @@ from granular_cg.dem.manifest import (
 from granular_cg.dem.params import ChuteParams
 from granular_cg.dem.runner import run_engine
 from granular_cg.errors import EngineError, GranflowError, InputError
-from granular_cg.io.atomic import make_folders, remove_folders
+from granular_cg.io.atomic import final_writes, make_folders, remove_folders
 from granular_cg.io.output import write_text
 
 DECK = "in.chute"
@@ -132,6 +132,14 @@ def run_directory(out: Path) -> Iterator[None]:
 
 @contextlib.contextmanager
 def locked(out: Path) -> Iterator[None]:
+    """The run directory ``out`` locked (:func:`lock`) for the block, whose writes (deck,
+    manifest) are final at once: a failed run keeps its manifest saying so."""
+    with final_writes(), lock(out):
+        yield
+
+
+@contextlib.contextmanager
+def lock(out: Path) -> Iterator[None]:
     """An exclusive lock on the run directory ``out`` for the block (flock on the folder,
     released when the process ends however it ends): a second run-chute or ``--resume`` on
     the same run meanwhile exits 2 instead of replacing its dumps. A file system without

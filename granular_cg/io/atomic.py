@@ -9,6 +9,10 @@ Only a regular file or a new path is replaced: :func:`target_kind` refuses any o
 target (a device node, a FIFO, a socket, a directory, or a link to one), and ``/dev/null``
 (or a link to it) discards the output: it is written to a private temporary folder, then
 removed. Folders the write created are removed again when it fails.
+
+A command's outputs are all or nothing (:func:`all_or_nothing`, around every command): when
+it fails after some of them were written, those it made are removed and those it replaced
+are restored (the replaced file is kept as a hard link until the command ends).
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ import re
 import shutil
 import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from granular_cg.errors import InputError
@@ -41,8 +45,9 @@ def _alive(pid: int) -> bool:
 
 
 def remove_stale(target: Path) -> list[Path]:
-    """Remove temporaries of ``target`` left by processes that no longer run."""
-    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(\d+)\.[^.]+\.tmp$")
+    """Remove temporaries (and kept old versions) of ``target`` left by processes that no
+    longer run."""
+    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(\d+)\.[^.]+\.(tmp|old)$")
     removed = []
     try:
         names = os.listdir(target.parent)
@@ -177,9 +182,89 @@ def atomic_path(target: str | os.PathLike) -> Iterator[Path]:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp_path, 0o666 & ~umask)  # mkstemp makes 0600; outputs get the usual mode
-        os.replace(tmp_path, target)
+        _replace(tmp_path, target, created)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
         remove_folders(created)
         raise
+
+
+#: the outputs written in the open :func:`all_or_nothing` block: (target, the kept old
+#: version or None when the target was new, the folders made for it); None: no block open
+_WRITTEN: list[tuple[Path, Path | None, list[Path]]] | None = None
+
+
+def _replace(tmp: Path, target: Path, created: list[Path]) -> None:
+    """Rename ``tmp`` onto ``target``; inside :func:`all_or_nothing` keep what it replaces."""
+    if _WRITTEN is None:
+        os.replace(tmp, target)
+        return
+    old = None
+    if target.is_file() and not target.is_symlink():
+        old = target.parent / f".{target.name}.{os.getpid()}.{os.urandom(4).hex()}.old"
+        try:
+            os.link(target, old)
+        except OSError:  # a file system without hard links: the old version cannot be kept
+            old = None
+    try:
+        os.replace(tmp, target)
+    except BaseException:
+        if old is not None:
+            old.unlink(missing_ok=True)
+        raise
+    _WRITTEN.append((target, old, created))
+
+
+def _undo(written: list[tuple[Path, Path | None, list[Path]]]) -> None:
+    """Restore what the outputs replaced, remove those that were new, last first."""
+    for target, old, created in reversed(written):
+        with contextlib.suppress(OSError):
+            if old is not None:
+                os.replace(old, target)
+            else:
+                target.unlink()
+                remove_folders(created)
+
+
+@contextlib.contextmanager
+def all_or_nothing(succeeded: Callable[[BaseException], bool] = lambda exc: False
+                   ) -> Iterator[None]:
+    """The outputs written in the block stay only if it ends without an exception (or with
+    one ``succeeded`` calls success, e.g. an exit with status 0): otherwise those it made are
+    removed and those it replaced restored. Nested blocks belong to the outermost."""
+    global _WRITTEN
+    if _WRITTEN is not None:
+        yield
+        return
+    _WRITTEN = []
+    try:
+        yield
+    except BaseException as exc:
+        written, _WRITTEN = _WRITTEN, None
+        if not succeeded(exc):
+            _undo(written)
+            raise
+        _forget(written)
+        raise
+    written, _WRITTEN = _WRITTEN, None
+    _forget(written)
+
+
+def _forget(written: list[tuple[Path, Path | None, list[Path]]]) -> None:
+    """Remove the kept old versions: the outputs are final."""
+    for _, old, _ in written:
+        if old is not None:
+            old.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def final_writes() -> Iterator[None]:
+    """Writes in the block are final at once, outside any :func:`all_or_nothing` (a run's
+    manifest must say that the run failed)."""
+    global _WRITTEN
+    saved, _WRITTEN = _WRITTEN, None
+    try:
+        yield
+    finally:
+        _WRITTEN = saved
