@@ -38,7 +38,8 @@ def _missing_docs(text: str, where: Path) -> list[str]:
 
 
 def test_licence_matches_pyproject():
-    assert PYPROJECT["license"]["text"] == "MIT"
+    assert PYPROJECT["license"] == "MIT"  # an SPDX expression (PEP 639)
+    assert PYPROJECT["license-files"] == ["LICENSE"]
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
 
 
@@ -95,3 +96,70 @@ def test_the_package_version_is_the_projects():
     import granular_cg
 
     assert granular_cg.__version__ == PYPROJECT["version"]
+
+
+def _check_dist():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("check_dist", ROOT / ".ci" / "check_dist.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _fake_dists(dist: Path, files: set[str], version: str) -> None:
+    """An sdist and a wheel holding ``files`` (empty contents) and the metadata."""
+    import io
+    import tarfile
+    import zipfile
+
+    top = f"granflow-{version}/"
+    with tarfile.open(dist / f"granflow-{version}.tar.gz", "w:gz") as tar:
+        for name in [*files, "LICENSE", "README.md", "CITATION.cff", "pyproject.toml",
+                     "PKG-INFO"]:
+            tar.addfile(tarfile.TarInfo(top + name), io.BytesIO(b""))
+    info = f"granflow-{version}.dist-info/"
+    meta = "".join(f"{k}: x\n" for k in ("Name", "Version", "Summary", "License-Expression",
+                                           "Requires-Python", "Requires-Dist", "Classifier"))
+    with zipfile.ZipFile(dist / f"granflow-{version}-py3-none-any.whl", "w") as whl:
+        for name in files:
+            whl.writestr(name, "")
+        whl.writestr(info + "METADATA", meta)
+        whl.writestr(info + "entry_points.txt",
+                     "[console_scripts]\ngranflow = granular_cg.cli.main:cli\n")
+
+
+def test_the_distribution_check_finds_a_missing_template(tmp_path):
+    """.ci/check_dist.py (run by .ci/run after python -m build) passes complete
+    distributions and names what an incomplete one lacks (a deck template)."""
+    check = _check_dist()
+    want = check.package_files(ROOT)
+    assert "granular_cg/templates/lammps/in.chute.tmpl" in want
+    assert "granular_cg/py.typed" in want and "granular_cg/cli/main.py" in want
+    (tmp_path / "ok").mkdir()
+    _fake_dists(tmp_path / "ok", want, PYPROJECT["version"])
+    assert check.problems(tmp_path / "ok", ROOT) == []
+    (tmp_path / "bad").mkdir()
+    _fake_dists(tmp_path / "bad", want - {"granular_cg/templates/lammps/in.chute.tmpl"},
+                PYPROJECT["version"])
+    assert check.problems(tmp_path / "bad", ROOT) == [
+        "sdist lacks granular_cg/templates/lammps/in.chute.tmpl",
+        "wheel lacks granular_cg/templates/lammps/in.chute.tmpl"]
+
+
+def test_ci_builds_and_checks_the_distributions():
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert 'python -m build -q -o "$work/dist"' in ci
+    assert 'python .ci/check_dist.py "$work/dist"' in ci
+    assert any(r.startswith("build") for r in PYPROJECT["optional-dependencies"]["test"])
+    assert "prune tests" in (ROOT / "MANIFEST.in").read_text()
+
+
+def test_install_is_told_from_the_checkout():
+    """granflow is on no package index: the docs and the hints say how to install it from
+    the checkout."""
+    index = (ROOT / "docs" / "index.md").read_text()
+    assert "pip install granflow" not in index and "`pip install .`" in index
+    assert "'.[vtk]'" in index
+    for path in (ROOT / "granular_cg").rglob("*.py"):
+        assert "granflow[" not in path.read_text(), path

@@ -394,7 +394,7 @@ def _dask_mapper(address: str | None):
         from distributed import Client
     except ImportError as exc:  # pragma: no cover - optional dependency
         raise GranflowError("--dask needs the 'distributed' package: "
-                            "pip install 'granflow[dask]'") from exc
+                            "pip install '.[dask]' in the granflow checkout") from exc
     import os
     import re
 

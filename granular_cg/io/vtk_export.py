@@ -41,7 +41,8 @@ def _vtk() -> Any:
         import vtkmodules.all as vtk
         from vtkmodules.util import numpy_support
     except ImportError as exc:  # pragma: no cover - optional dependency
-        raise GranflowError("export needs VTK: pip install 'granflow[vtk]'") from exc
+        raise GranflowError("export needs VTK: pip install vtk, or pip install '.[vtk]' "
+                            "in the granflow checkout") from exc
     return vtk, numpy_support
 
 
