@@ -52,6 +52,36 @@ class ThermoParser:
         return step, t
 
 
+@dataclass
+class FlowEstimate:
+    """The run's time left for the progress bar: none while the bed is being made (base,
+    insertion, settling: how long they take is not known ahead, and the flow's time has
+    not started), then from the flow phase's own rate of simulated time per second."""
+
+    t_end: float
+    first: tuple[float, float, int] | None = None  # (t, wall clock, step) of the flow's start
+
+    def postfix(self, phase: str, row: tuple[int, float] | None, now: float) -> str:
+        if phase != "flow" or row is None:
+            return f", making the bed ({phase or 'start'}): no estimate yet"
+        step, t = row
+        if self.first is None:
+            self.first = (t, now, step)
+        t0, w0, s0 = self.first
+        if now <= w0 or t <= t0:
+            return ", flow: estimating"
+        rate = (t - t0) / (now - w0)
+        left = max(self.t_end - t, 0.0) / rate
+        return f"<{_clock(left)} left, {(step - s0) / (now - w0):.0f} steps/s"
+
+
+def _clock(seconds: float) -> str:
+    """'1:02:03' or '02:03'."""
+    s = int(round(seconds))
+    h, rest = divmod(s, 3600)
+    return f"{h}:{rest // 60:02d}:{rest % 60:02d}" if h else f"{rest // 60:02d}:{rest % 60:02d}"
+
+
 def error_message(lines: Sequence[str]) -> str | None:
     """The engine's own ERROR lines, joined, or None."""
     errors = [ln.strip() for ln in lines if ln.lstrip().startswith("ERROR")]
@@ -103,8 +133,9 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
     start = time.perf_counter()
     bar = progress_bar(total=t_end, quiet=quiet, unit="t", desc=label,
                        bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} "
-                                  "[{elapsed}<{remaining}{postfix}]")
+                                  "[{elapsed}{postfix}]")
     bar.update(t_start)
+    estimate = FlowEstimate(t_end)
     try:
         proc = subprocess.Popen(list(cmd), cwd=cwd, env=env, stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, text=True, bufsize=1,
@@ -120,7 +151,10 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
                 errors.append(line.strip())
             if on_line is not None:
                 on_line(line)
+            phase = parser.phase
             row = parser.feed(line)
+            if parser.phase != phase and parser.phase != "flow":
+                bar.set_postfix_str(estimate.postfix(parser.phase, None, 0.0), refresh=True)
             if row is None or parser.phase != "flow":
                 continue
             now = time.perf_counter()
@@ -128,9 +162,7 @@ def run_engine(cmd: Sequence[str], *, cwd: Path, env: dict[str, str], t_end: flo
                 first = (row[0], now)
             last = (row[0], now)
             bar.n = min(row[1], t_end)
-            if now > first[1]:
-                bar.set_postfix_str(f"{(row[0] - first[0]) / (now - first[1]):.0f} steps/s",
-                                    refresh=False)
+            bar.set_postfix_str(estimate.postfix("flow", row, now), refresh=False)
             bar.refresh()
         code = proc.wait()
     wall = time.perf_counter() - start
