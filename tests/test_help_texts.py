@@ -39,3 +39,13 @@ def test_every_summary_is_whole():
     listing = invoke("--help").output + invoke("solve", "--help").output
     assert "(Ch.\n" not in listing and "(thesis Fig.\n" not in listing
     assert "(thesis Eq.\n" not in listing
+
+
+def test_every_option_of_coarse_grain_and_run_chute_has_help():
+    """--nx/--ny/--nz had none; run-chute's example claimed 'a few minutes' for a run of
+    seconds."""
+    for name, cmd in _commands():
+        if name in ("coarse-grain", "run-chute", "run-vibrated", "steadiness"):
+            bare = [p.opts for p in cmd.params if isinstance(p, click.Option) and not p.help]
+            assert not bare, (name, bare)
+    assert "a few minutes" not in invoke("run-chute", "--help").output

@@ -53,9 +53,12 @@ def _range(name: str):
               help="Resolved axes; the others are averaged exactly.")
 @click.option("--n", "n", type=opts.COUNT, default=None,
               help="Cells along every resolved axis [100 for 1D, 50 for 2D, 20 for 3D].")
-@click.option("--nx", type=opts.COUNT, default=None)
-@click.option("--ny", type=opts.COUNT, default=None)
-@click.option("--nz", type=opts.COUNT, default=None)
+@click.option("--nx", type=opts.COUNT, default=None,
+              help="Cells along x, a resolved axis (overrides --n there).")
+@click.option("--ny", type=opts.COUNT, default=None,
+              help="Cells along y, a resolved axis (overrides --n there).")
+@click.option("--nz", type=opts.COUNT, default=None,
+              help="Cells along z, a resolved axis (overrides --n there).")
 @_range("x")
 @_range("y")
 @_range("z")

@@ -121,7 +121,7 @@ def run_chute(ctx: click.Context, out: str, engine: str, species: tuple[str, ...
     contact snapshots, restart.<step> files and the engine log.
 
     \b
-    Example (a small, soft chute that runs in a few minutes):
+    Example (a small, soft chute: about 15 s on 2 cores):
       granflow run-chute --out runs/small --length 10 --width 5 --height 5 \\
           --tc 0.02 --t-end 40
     """
