@@ -89,3 +89,15 @@ def test_the_steady_segregation_grid_is_estimated_before_the_march(monkeypatch):
     check_grid_memory(200, 100)
     with pytest.raises(InputError, match=r"the --nx 1000000 x --nz 1000000 grid needs about"):
         check_grid_memory(10**6, 10**6)
+
+
+def test_a_kernel_wider_than_the_box_is_refused_stating_the_bound(tmp_path):
+    run = write_run(tmp_path / "run", 3)[0].parent  # a 4 x 3 x 5 box
+    res = invoke("coarse-grain", str(run / "dump.*"), *CG, "--w", "1000",
+                 "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 2, res.output
+    assert "the kernel's cutoff 2000 (w = 1000) is wider than the box (4 x 3 x 5)" in res.output
+    assert "at most the longest edge, 5" in res.output and "dump.000000000" in res.output
+    res = invoke("coarse-grain", str(run / "dump.*"), *CG, "--w", "2.5",
+                 "-o", str(tmp_path / "o.nc"))
+    assert res.exit_code == 0, res.output  # cutoff 5: the longest edge itself

@@ -225,6 +225,7 @@ def plan(source: Any, cg: CoarseGrain) -> Plan:
         warnings.warn(note, stacklevel=2)
     if cg.gravity is None and getattr(source, "gravity", None) is not None:
         cg = replace(cg, gravity=tuple(source.gravity))
+    _check_kernel_width(cg.kernels, first)
     grid = cg.grid_for(first, _sample(source, refs, first), source.type_map)
     setups = [cg.setup(grid, source.type_map, kern) for kern in cg.kernels]
     _check_fields(cg)
@@ -259,6 +260,18 @@ def kernel_reach(snaps: Sequence[Snapshot], cutoff: float, type_map: TypeMap | N
         hi = np.maximum(hi, (snap.x[bulk] + r).max(axis=0))
     return tuple((float(lo[a] - cutoff), float(hi[a] + cutoff)) if hi[a] > lo[a] else None
                  for a in range(3))
+
+
+def _check_kernel_width(kernels: Sequence[Kernel], snap: Snapshot) -> None:
+    """InputError when a kernel reaches further than the box's longest edge: its sums would
+    run over every periodic image, all particles in every cell (the bound is stated)."""
+    edge = float(np.max(snap.box_length))
+    widest = max(kernels, key=lambda k: k.cutoff)
+    if np.isfinite(edge) and edge > 0 and widest.cutoff > edge:
+        raise InputError(f"the kernel's cutoff {widest.cutoff:g} (w = {widest.w:g}) is wider "
+                         f"than the box ({' x '.join(f'{v:g}' for v in snap.box_length)}): "
+                         f"at most the longest edge, {edge:g}; give a smaller --w or --cutoff",
+                         path=snap.source or None, where=snap.where())
 
 
 def _check_memory(setups: list[Setup], weights: Weights) -> None:
