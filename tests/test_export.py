@@ -171,3 +171,14 @@ def test_export_to_the_null_device_discards(run, tmp_path):
     assert _cli("export", nc, "-o", null, "-q").exit_code == 0
     assert _cli("export", run / "run" / "dump.*", "-o", null, "-q").exit_code == 0
     assert null.is_symlink() and sorted(os.listdir(tmp_path)) == ["null"]
+
+
+def test_a_scan_value_asked_of_fields_without_that_scan_is_refused(run):
+    nc = _coarse(run, "z_noscan.nc", "--stattype", "Z", "--n", "20", "--w", "0.5",
+                 "--tmin", "0", "--tmax", "1e9")
+    res = _cli("export", nc, "-o", run / "noscan.vti", "--w", "0.4", "-q")
+    assert res.exit_code == 2 and "--w 0.4 picks one value of a w scan" in res.output
+    assert "(w = 0.5)" in res.output and not (run / "noscan.vti").exists()
+    assert _cli("export", nc, "-o", run / "noscan.vti", "--w", "0.5", "-q").exit_code == 0
+    res = _cli("export", nc, "-o", run / "noscan2.vti", "--wt", "1", "-q")
+    assert res.exit_code == 2 and "--wt 1 picks one value of a wt scan" in res.output

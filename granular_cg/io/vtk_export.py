@@ -150,10 +150,22 @@ def _write(writer: Any, data: Any, path: str | os.PathLike) -> None:
         raise InputError("VTK could not write the file", path=str(path))
 
 
+def _check_unscanned(ds: Any, dim: str, value: float | None) -> None:
+    """InputError when --w or --wt asks for a value of a scan the fields do not have (a
+    value equal to the one the fields were made with is accepted)."""
+    made = ds.attrs.get(dim)
+    if value is None or (isinstance(made, int | float | np.number)
+                         and np.isclose(float(made), value)):
+        return
+    raise InputError(f"--{dim} {value:g} picks one value of a {dim} scan, and the fields have "
+                     f"none ({dim} = {made}); drop --{dim}", path=ds.encoding.get("source"))
+
+
 def select_frames(ds: Any, scans: dict[str, float | None]) -> Any:
     """``ds`` with scan dimensions (w, wt) reduced to the value asked for."""
     for dim, value in scans.items():
         if dim not in ds.dims:
+            _check_unscanned(ds, dim, value)
             continue
         if value is None:
             raise InputError(f"the fields have a {dim} scan ({ds.sizes[dim]} values: "
