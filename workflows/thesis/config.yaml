@@ -534,6 +534,42 @@ runs:
     steady: [300, 500]
     cg_z: "-2 14"
     minutes: null
+  traj_s1.4_r1:
+    purpose: "segregation with diffusion (Table 5.1 row 1): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
+    size_ratio: 1.4
+    density_ratio: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 700.0
+    seed: 3
+    steady: [500, 700]
+    transient: [5, 495, 5]
+    diffusion: [500, 700]
+    minutes: null
+  traj_s1_r1.4:
+    purpose: "segregation with diffusion (Table 5.1 row 2): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
+    size_ratio: 1.0
+    density_ratio: 1.4
+    length: 10.0
+    width: 5.0
+    t_end: 700.0
+    seed: 3
+    steady: [500, 700]
+    transient: [5, 495, 5]
+    diffusion: [500, 700]
+    minutes: null
+  traj_s0.5_r0.6:
+    purpose: "segregation with diffusion (Table 5.1 row 3): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
+    size_ratio: 0.5
+    density_ratio: 0.6
+    length: 10.0
+    width: 5.0
+    t_end: 700.0
+    seed: 3
+    steady: [500, 700]
+    transient: [5, 495, 5]
+    diffusion: [500, 700]
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
@@ -544,6 +580,7 @@ coarse_grain:                    # the steady depth profile of each run
 
 fit_friction:                    # runs with 'friction: true' -> the law (Eq. 2.5-2.7)
   hstop_estimate: bracket
+  steady_tolerance: 0.01         # flows whose depth-averaged mu is off tan(theta) by > 1 %: out
 
 fit_segregation:
   z_base: 0.0
