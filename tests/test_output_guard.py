@@ -305,3 +305,28 @@ def test_a_failed_run_keeps_its_manifest_saying_so(tmp_path, monkeypatch):
     assert res.exit_code == 1
     manifest = json.loads((tmp_path / "run" / "manifest.json").read_text())
     assert manifest["status"] == "failed"
+
+
+def test_an_engine_failure_on_a_full_disk_reports_the_engines_error(tmp_path, monkeypatch):
+    """The engine stops on a full disk and the manifest cannot be marked failed: the
+    engine's own message is the one reported (exit 1), the manifest's beside it."""
+    from granular_cg.dem import chute
+    from granular_cg.errors import InputError
+
+    def failed(*args: object, **kwargs: object) -> None:
+        raise chute.EngineError("lammps failed: ERROR: Cannot open dump file")
+
+    writes = []
+
+    def full_after_running(out: Path, manifest: dict) -> None:
+        writes.append(manifest["status"])
+        if manifest["status"] == "failed":
+            raise InputError("could not be written (No space left on device)",
+                             path=str(out / "manifest.json"))
+
+    monkeypatch.setattr(chute, "run_engine", failed)
+    monkeypatch.setattr(chute, "write_manifest", full_after_running)
+    res = invoke("run-chute", "--out", str(tmp_path / "run"), *CHUTE[:-2], "-q")
+    assert res.exit_code == 1 and writes[-1] == "failed"
+    assert "ERROR: Cannot open dump file" in res.output
+    assert "the manifest could not be marked failed either" in res.output

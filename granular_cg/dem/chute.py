@@ -87,11 +87,7 @@ def _execute(engine: Engine, p: ChuteParams, out: Path, manifest: dict, deck: st
         stats = run_engine(cmd, cwd=out, env=engine.environment(p.omp), t_end=p.t_end,
                            t_start=start_step * p.dt, quiet=quiet, label=engine.name)
     except BaseException as exc:  # an engine error, Ctrl-C or SIGTERM: say so in the manifest
-        state = "failed" if isinstance(exc, EngineError) else "interrupted"
-        record["status"] = state
-        manifest["runs"].append(record)
-        manifest["status"] = state
-        write_manifest(out, manifest)
+        _record_end(out, manifest, record, exc)
         raise
     record.update(stats, status="complete", end_step=manifest["derived"]["steps"])
     manifest["runs"].append(record)
@@ -100,6 +96,22 @@ def _execute(engine: Engine, p: ChuteParams, out: Path, manifest: dict, deck: st
     record_log_counts(manifest, log_text)
     write_manifest(out, manifest)
     return manifest
+
+
+def _record_end(out: Path, manifest: dict, record: dict, exc: BaseException) -> None:
+    """Mark the run failed (an engine error) or interrupted in its manifest. When that
+    cannot be written (the full disk that stopped the engine), the engine's own error is
+    still the one reported, with the manifest's."""
+    state = "failed" if isinstance(exc, EngineError) else "interrupted"
+    record["status"] = state
+    manifest["runs"].append(record)
+    manifest["status"] = state
+    try:
+        write_manifest(out, manifest)
+    except (GranflowError, OSError) as err:
+        if isinstance(exc, EngineError):
+            raise EngineError(f"{exc}; the manifest could not be marked {state} either "
+                              f"({err})") from exc
 
 
 def run_chute(p: ChuteParams, out: str | Path, *, dry_run: bool = False, quiet: bool = False,
