@@ -147,3 +147,14 @@ def test_fit_closure_segregation_warns_of_a_drifting_window(tmp_path):
     assert res.exit_code == 0, res.output
     assert "the window t = 2 .. 11 is not steady: " in res.output
     assert "D_com of species 2 +" in res.output
+
+
+def test_a_short_run_is_judged_over_its_last_ten_samples():
+    """21 snapshots (the last fifth holds 5): the drift is judged over the last ten and
+    named (it printed 'not steady ... still drift' naming none)."""
+    from granular_cg.closures.verdict import judge
+
+    t = np.arange(0.0, 20.5, 1.0)
+    v = judge(None, _series(t, np.ones_like(t), 0.004 * t)[1])
+    assert v.steady_from is None and v.t_start == 11.0
+    assert "t = 11 .. 20, D_com of species 1, D_com of species 2 still drift" in v.text()

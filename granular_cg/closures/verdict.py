@@ -79,13 +79,12 @@ class Verdict:
                     f"by the criterion: {self.criterion.describe()}. Drifts over "
                     f"t = {self.steady_from:g} .. {self.t_end:g}: {what}")
         if not self.drifts:
-            return (f"not judged: too few samples (at least {self.criterion.min_samples} over "
-                    f"the last {100 * self.criterion.min_fraction:g} % of the run, "
-                    f"t = {self.t_start:g} .. {self.t_end:g})")
+            return (f"not judged: too few samples (at least {self.criterion.min_samples} are "
+                    f"needed; t = {self.t_start:g} .. {self.t_end:g})")
         bad = [d.name for d in self.drifts if d.significant]
-        return (f"not steady: over the last {100 * self.criterion.min_fraction:g} % of the run "
-                f"(t = {self.t_start:g} .. {self.t_end:g}) {', '.join(bad)} still drift "
-                f"({what}); criterion: {self.criterion.describe()}")
+        return (f"not steady: over the last part of the run judged, t = {self.t_start:g} .. "
+                f"{self.t_end:g}, {', '.join(bad)} still drift ({what}); criterion: "
+                f"{self.criterion.describe()}")
 
     def as_dict(self) -> dict[str, object]:
         return {"steady": self.steady_from is not None, "steady_from": self.steady_from,
@@ -160,8 +159,12 @@ def judge(thermo: xr.Dataset | None, com: xr.Dataset | None,
         drifts = window_drifts(thermo, com, float(start), t1, criterion)
         if drifts and not any(d.significant for d in drifts):
             return Verdict(float(start), float(start), t1, drifts, criterion)
-    return Verdict(None, latest, t1, window_drifts(thermo, com, latest, t1, criterion),
-                   criterion)
+    if times.size < criterion.min_samples:
+        return Verdict(None, t0, t1, [], criterion)
+    tail = min(latest, float(times[-criterion.min_samples]))  # the shortest window judged
+    drifts = window_drifts(thermo, com, tail, t1, criterion)
+    steady = bool(drifts) and not any(d.significant for d in drifts)
+    return Verdict(tail if steady else None, tail, t1, drifts, criterion)
 
 
 def _sample_times(thermo: xr.Dataset | None, com: xr.Dataset | None) -> np.ndarray:
