@@ -156,11 +156,23 @@ def test_cli_truncated_snapshot_leaves_no_output(tmp_path):
 
 
 def test_cli_missing_column(tmp_path):
+    """A dump with vy vz but no vx is refused naming vx; one without any velocity gives
+    the fields that need none (and refuses a velocity field asked for)."""
     dump = tmp_path / "dump.0"
-    write_dump(dump, [(0, [r[:7] for r in ROWS])], columns="id type radius mass x y z")
+    write_dump(dump, [(0, [r[:7] + r[8:] for r in ROWS])],
+               columns="id type radius mass x y z vy vz")
     res = invoke(str(dump), "--boundary-types", "none", "-o", str(tmp_path / "f.nc"))
     assert res.exit_code == 2
     assert "vx" in res.output
+    flat = tmp_path / "p" / "dump.0"
+    flat.parent.mkdir()
+    write_dump(flat, [(0, [r[:7] for r in ROWS])], columns="id type radius mass x y z")
+    res = invoke(str(flat), "--boundary-types", "none", "-o", str(tmp_path / "g.nc"))
+    assert res.exit_code == 0, res.output
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "g.nc") as ds:
+        assert "density" in ds and "velocity" not in ds
 
 
 def test_cli_no_boundary_types_known(tmp_path):

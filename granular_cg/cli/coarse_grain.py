@@ -165,7 +165,9 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                          **_reader_options(fmt, files, reader_opts))
     report_inferred(source, quiet, dt=dt, gravity=gravity, boundary_types=boundary_types)
     si = _run_units(source, si, units_system)
-    field_list = _position_fields(source, field_list, quiet)
+    field_list = _position_fields(source, field_list, quiet,
+                                  gravity is not None or getattr(source, "gravity", None)
+                                  is not None)
     aot.ensure(None if quiet else lambda line: click.echo(line, err=True))  # once per machine
     real_manifest = getattr(source, "manifest", None) if getattr(
         source, "inferred", None) is None else None  # a log's facts: the log is the source
@@ -262,7 +264,8 @@ VELOCITY_FIELDS = ("momentum_density", "momentum_flux", "velocity", "kinetic_str
                    "granular_temperature", "pressure")
 
 
-def _position_fields(source, field_list: str | None, quiet: bool) -> str | None:
+def _position_fields(source, field_list: str | None, quiet: bool,
+                     has_gravity: bool = True) -> str | None:
     """Dumps without velocities give the fields that need none; asking for one that needs
     them is refused."""
     if not getattr(source, "positions_only", False):
@@ -276,7 +279,7 @@ def _position_fields(source, field_list: str | None, quiet: bool) -> str | None:
                          "cannot be made from them", path=source.inputs[0])
     if asked is not None:
         return field_list
-    keep = [f for f in field_names() if f not in VELOCITY_FIELDS]
+    keep = [f for f in field_names(gravity=has_gravity) if f not in VELOCITY_FIELDS]
     if not quiet:
         click.echo("coarse-grain: the dumps have no velocities: writing the fields that need "
                    f"none ({', '.join(keep)})", err=True)
