@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from typing import Any
 
 import numpy as np
@@ -47,14 +48,17 @@ def _gravity(ds: xr.Dataset) -> np.ndarray | None:
 
 
 def _units(da: xr.DataArray) -> str:
-    """The reduced unit of a variable as mathtext ('m d^-1 t^-2' -> m d^{-1} t^{-2})."""
-    u = str(da.attrs.get("reduced_units", da.attrs.get("units", "")))
+    """The unit of a variable as mathtext: its SI unit where the file is in SI ('kg m-3' ->
+    kg m^{-3}), else its reduced one ('m d^-1 t^-2' -> m d^{-1} t^{-2}); '' if none."""
+    u = str(da.attrs.get("units", ""))
+    if u in ("", "1"):
+        u = str(da.attrs.get("reduced_units", ""))
     if u in ("", "1"):
         return ""
     parts = []
     for tok in u.split():
-        base, _, power = tok.partition("^")
-        parts.append(rf"{base}^{{{power}}}" if power else base)
+        m = re.fullmatch(r"([A-Za-z]+)\^?(-?\d+)", tok)
+        parts.append(rf"{m.group(1)}^{{{m.group(2)}}}" if m else tok)
     return r" ($" + r"\,".join(parts) + "$)"
 
 
@@ -133,10 +137,52 @@ def plot_fields(ds: xr.Dataset, path: str | os.PathLike) -> Any:
         ax.plot(ds.time.values, np.atleast_1d(rho.values), "o-")
         ax.set_xlabel("time $t$ ($\\sqrt{d/g}$)")
         ax.set_ylabel("bulk density" + _units(ds.density))
-    fig.suptitle(describe(ds), fontsize=10)
+    run = run_label(ds)
+    fig.suptitle(describe(ds) + (f"\n{run}" if run else ""), fontsize=10)
     fig.tight_layout()
     save_figure(fig, path, dpi=150)
     return fig
+
+
+def _manifest(ds: xr.Dataset) -> dict[str, Any]:
+    try:
+        out = json.loads(str(ds.attrs.get("manifest", "{}")))
+    except json.JSONDecodeError:
+        return {}
+    return out if isinstance(out, dict) else {}
+
+
+def run_label(ds: xr.Dataset) -> str:
+    """What is known of the run, for a figure's title: 'theta = 26 deg, s = d2/d1 = 1.4,
+    tc = 0.02' (the inclination from the file or its manifest, the size ratio of two species
+    from their diameters, the collision time from the manifest); '' when nothing is."""
+    manifest = _manifest(ds)
+    params = manifest.get("parameters") or {}
+    parts = []
+    theta = ds.attrs.get("theta_deg", manifest.get("theta_deg"))
+    if theta is not None:
+        parts.append(f"theta = {float(theta):g} deg")
+    if "diameter" in ds.coords and ds.sizes.get("species") == 3:
+        d = ds["diameter"].values
+        if np.all(np.isfinite(d[1:])) and d[1] > 0:
+            parts.append(f"s = d2/d1 = {d[2] / d[1]:.3g}")
+    if params.get("tc") is not None:
+        parts.append(f"tc = {float(params['tc']):g}")
+    return ", ".join(parts)
+
+
+def species_label(ds: xr.Dataset, sp: Any) -> str:
+    """'bulk', or 'species 1 (d = 0.833)' with the species' diameter where the file gives
+    it (in its own unit: reduced, relative to the mean diameter, or SI)."""
+    if str(sp) == "bulk":
+        return "bulk"
+    if "diameter" not in ds.coords:
+        return f"species {sp}"
+    d = float(ds["diameter"].sel(species=sp))
+    unit = str(ds["diameter"].attrs.get("units", ""))
+    unit = "" if unit in ("", "1", "d") else unit  # reduced: relative to the mean diameter
+    return f"species {sp} (d = {d:.3g}{' ' + unit if unit else ''})" if np.isfinite(d) else (
+        f"species {sp}")
 
 
 def _profiles(plt: Any, ds: xr.Dataset, mean: xr.Dataset, ax_name: str) -> Any:
@@ -153,25 +199,45 @@ def _profiles(plt: Any, ds: xr.Dataset, mean: xr.Dataset, ax_name: str) -> Any:
             continue
         for sp in mean.species.values:
             da = _component(mean[name].sel(species=sp), comp)
-            ax.plot(da.values, coord, label="bulk" if sp == "bulk" else f"species {sp}",
+            ax.plot(da.values, coord, label=species_label(ds, sp),
                     lw=2 if sp == "bulk" else 1.2)
         ax.set_xlabel(label + _units(mean[name]))
         ax.grid(alpha=0.3)
     for ax in grid[:, 0]:
-        ax.set_ylabel(rf"${ax_name}$ ($d$)")
+        ax.set_ylabel(rf"${ax_name}$" + _units(mean[ax_name]))
     grid.flat[0].legend(fontsize=8)
     return fig
 
 
 def _map(plt: Any, mean: xr.Dataset, axes: list[str]) -> Any:
+    """The bulk density over the first two resolved axes, cropped to where there is
+    material (a chute's grid reaches far above the flow) and sized to its aspect."""
     a0, a1 = axes[0], axes[1]
     dens = mean.density.sel(species="bulk")
-    dens = dens.mean([d for d in axes[2:]]) if len(axes) > 2 else dens
-    fig, ax = plt.subplots(figsize=(8, 5))
-    mesh = ax.pcolormesh(dens[a0].values, dens[a1].values, dens.transpose(a1, a0).values,
-                         shading="auto")
-    fig.colorbar(mesh, ax=ax, label="bulk density" + _units(mean.density))
-    ax.set_xlabel(rf"${a0}$ ($d$)")
-    ax.set_ylabel(rf"${a1}$ ($d$)")
+    dens = _crop(dens.mean([d for d in axes[2:]]) if len(axes) > 2 else dens, (a0, a1))
+    x, y = dens[a0].values, dens[a1].values
+    aspect = float(np.ptp(y) / np.ptp(x)) if np.ptp(x) > 0 and np.ptp(y) > 0 else 1.0
+    fig, ax = plt.subplots(figsize=(8, float(np.clip(6.5 * aspect, 2.2, 8.0)) + 1.2))
+    mesh = ax.pcolormesh(x, y, dens.transpose(a1, a0).values, shading="auto")
+    fig.colorbar(mesh, ax=ax, label="bulk density" + _units(mean.density),
+                 fraction=0.046, pad=0.03)
+    ax.set_xlabel(rf"${a0}$" + _units(mean[a0]))
+    ax.set_ylabel(rf"${a1}$" + _units(mean[a1]))
     ax.set_aspect("equal")
     return fig
+
+
+def _crop(dens: xr.DataArray, axes: tuple[str, str], margin: int = 2) -> xr.DataArray:
+    """``dens`` on the cells along each axis where some cell holds more than MASK_FRACTION
+    of the peak density, with ``margin`` cells beside them."""
+    peak = float(dens.max())
+    if not peak > 0:
+        return dens
+    full = dens > MASK_FRACTION * peak
+    keep = {}
+    for a in axes:
+        rows = np.flatnonzero(full.any([d for d in full.dims if d != a]).values)
+        if rows.size:
+            keep[a] = slice(max(rows[0] - margin, 0), min(rows[-1] + margin + 1,
+                                                         dens.sizes[a]))
+    return dens.isel(keep)

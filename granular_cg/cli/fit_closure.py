@@ -188,7 +188,8 @@ def segregation(fields: str, output: str, plot: str | None, tmin: float | None,
 
         fr = {part: stress_fractions(prof, part, z_base=z_base, vf_fraction=vf_fraction)
               for part in STRESS_PARTS}
-        plot_segregation(fr, {p: result[f"B_{p}"] for p in STRESS_PARTS}, series, plot)
+        plot_segregation(fr, {p: result[f"B_{p}"] for p in STRESS_PARTS}, series, plot,
+                         fields=prof, window=(tmin, tmax))
     line = " ".join(f"B_{p}[{labels[0]}]={result[f'B_{p}'][labels[0]]:.4g}"
                     for p in STRESS_PARTS)
     if "D_com" in result:

@@ -41,7 +41,7 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
       granflow steadiness runs/s1.4 --plot runs/s1.4/steadiness.png --window 800 1500
     """
     from granular_cg.closures.pipelines import com_from_dumps
-    from granular_cg.closures.steadiness import plot_steadiness, thermo_series
+    from granular_cg.closures.steadiness import plot_steadiness, run_names, thermo_series
     from granular_cg.closures.verdict import judge
 
     log = os.path.join(run, log_name)
@@ -55,7 +55,11 @@ def steadiness(run, output, plot, log_name, dumps, window, species_types, bounda
         raise InputError(f"no log '{log_name}' and no dumps to read", path=run)
     verdict = judge(thermo, com)
     if plot:
-        plot_steadiness(thermo, com, plot, window)
+        names, facts = run_names(run)
+        plot_steadiness(thermo, com, plot, window, names=names, run=facts,
+                        verdict=("steady from t = " f"{verdict.steady_from:g}"
+                                 if verdict.steady_from is not None else
+                                 "not steady (see the verdict printed)"))
     if output:
         import xarray as xr
 

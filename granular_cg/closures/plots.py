@@ -60,11 +60,19 @@ def plot_friction(law: FrictionLaw, flow: list[FlowPoint], hstop: list[HStopPoin
 
 
 def plot_segregation(fractions: dict[str, xr.Dataset], B: dict[str, dict[str, float]],
-                     com: xr.Dataset | None, path: str | os.PathLike) -> None:
-    """Stress fractions against phi for each stress part with the fitted closure, and the
-    centre-of-mass time series when given."""
+                     com: xr.Dataset | None, path: str | os.PathLike, *,
+                     fields: xr.Dataset | None = None,
+                     window: tuple[float | None, float | None] = (None, None)) -> Any:
+    """Stress fractions against phi for each stress part with the fitted closure of
+    Eq. 5.12 (f = phi (1 + B (1 - phi))), and the centre-of-mass time series when given,
+    its averaging ``window`` shaded; ``fields`` (the profile) gives the species' diameters
+    for the legends and the run's inclination, size ratio and tc for the title."""
+    from granular_cg.cg.plot import run_label, species_label
+
     parts = list(fractions)
     fig, axes = _figure(len(parts) + (com is not None))
+    name = (lambda s: species_label(fields, s)) if fields is not None else (
+        lambda s: f"species {s}")
     ps = np.linspace(0, 1, 101)
     for ax, part in zip(axes, parts, strict=False):
         fr = fractions[part]
@@ -74,7 +82,7 @@ def plot_segregation(fractions: dict[str, xr.Dataset], B: dict[str, dict[str, fl
             color = f"C{k}"
             ax.plot(fr["phi"].sel(species=lab).values[used],
                     fr["fraction"].sel(species=lab).values[used], ".", color=color,
-                    label=rf"$\nu={lab}$")
+                    label=name(lab))
             b = B[part][lab]
             ax.plot(ps, ps * (1 + b * (1 - ps)), "-", color=color, label=f"B={b:.3g}")
         ax.plot(ps, ps, ":", color="0.6")
@@ -82,13 +90,27 @@ def plot_segregation(fractions: dict[str, xr.Dataset], B: dict[str, dict[str, fl
         ax.set_ylabel(rf"$\sigma^{{\nu}}_{{zz}}/\sigma_{{zz}}$ ({part})")
         ax.legend(fontsize=8)
     if com is not None:
-        ax = axes[-1]
-        for lab in com["species"].values:
-            ax.plot(com["time"].values, com["com"].sel(species=lab).values, label=str(lab))
-        ax.set_xlabel("time")
-        ax.set_ylabel("vertical centre of mass")
-        ax.legend(fontsize=8)
+        _com_panel(axes[-1], com, name, window)
+    run = run_label(fields) if fields is not None else ""
+    if run:
+        fig.suptitle(run, fontsize=9)
     _save(fig, path)
+    return fig
+
+
+def _com_panel(ax: Any, com: xr.Dataset, name: Any,
+               window: tuple[float | None, float | None]) -> None:
+    """The centres of mass against time (from the base, in d), the window shaded."""
+    t = com["time"].values
+    for lab in com["species"].values:
+        ax.plot(t, com["com"].sel(species=lab).values, lw=2 if str(lab) == "bulk" else 1.2,
+                label=name(str(lab)))
+    lo = t.min() if window[0] is None else window[0]
+    hi = t.max() if window[1] is None else window[1]
+    ax.axvspan(lo, hi, color="0.9", zorder=0, label=f"averaged: t = {lo:g} to {hi:g}")
+    ax.set_xlabel(r"time $t$ ($\sqrt{d/g}$)")
+    ax.set_ylabel(r"vertical centre of mass ($d$, from the base)")
+    ax.legend(fontsize=8)
 
 
 def plot_map(ds: xr.Dataset, path: str | os.PathLike) -> None:

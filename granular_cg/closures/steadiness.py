@@ -59,8 +59,12 @@ def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
 
 
 def plot_steadiness(thermo: xr.Dataset | None, com: xr.Dataset | None, path: str,
-                    window: tuple[float, float] | None = None) -> Any:
-    """Kinetic energy and centres of mass (and D_com) against time; the figure."""
+                    window: tuple[float, float] | None = None, *,
+                    names: dict[str, str] | None = None, run: str = "",
+                    verdict: str = "") -> Any:
+    """Kinetic energy and centres of mass (and D_com) against time; the figure. ``names``
+    labels the species ('species 1 (d = 0.833)'), ``run`` and ``verdict`` head it."""
+    names = names or {}
     import matplotlib
 
     matplotlib.use("Agg")
@@ -81,14 +85,16 @@ def plot_steadiness(thermo: xr.Dataset | None, com: xr.Dataset | None, path: str
         elif panel == "com":
             for sp in com.species.values:
                 ax.plot(com.time, com.com.sel(species=sp), lw=2 if str(sp) == "bulk" else 1,
-                        label="bulk" if str(sp) == "bulk" else f"species {sp}")
+                        label="bulk" if str(sp) == "bulk" else names.get(str(sp),
+                                                                          f"species {sp}"))
             ax.set_ylabel(r"centre of mass ($d$)")
             ax.legend(fontsize=8)
         else:
             d = com.d_com
             for k, sp in enumerate(s for s in d.species.values if str(s) != "bulk"):
                 ax.plot(com.time, d.sel(species=sp), f"C{k + 1}-", lw=1,
-                        label=f"species {sp}: (COM - COM_bulk)/COM_bulk")
+                        label=f"{names.get(str(sp), f'species {sp}')}: "
+                              "(COM - COM_bulk)/COM_bulk")
             ax.axhline(0.0, color="0.6", lw=0.8)
             ax.set_ylabel(r"$D_{com}$")
             ax.legend(fontsize=8)
@@ -96,9 +102,30 @@ def plot_steadiness(thermo: xr.Dataset | None, com: xr.Dataset | None, path: str
             ax.axvspan(*window, color="0.9", zorder=0)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel(r"time $t$ ($\sqrt{d/g}$)")
-    axes[0, 0].set_title("approach to steady state" + (f" (shaded: t = {window[0]:g} to "
-                                                       f"{window[1]:g})" if window else ""),
-                         fontsize=9)
+    head = ", ".join(p for p in ("approach to steady state", run) if p)
+    shade = f" (shaded: t = {window[0]:g} to {window[1]:g})" if window else ""
+    axes[0, 0].set_title(head + shade + (f"\n{verdict}" if verdict else ""), fontsize=9)
     fig.tight_layout()
     save_figure(fig, path, dpi=150)
     return fig
+
+
+def run_names(run: str | Path) -> tuple[dict[str, str], str]:
+    """The species labels with their diameters ('species 1 (d = 0.833)') and the run's
+    'theta = 26 deg, s = d2/d1 = 1.4, tc = 0.02' from RUN/manifest.json ({} and '' when it
+    has none)."""
+    import json
+
+    try:
+        m = json.loads((Path(run) / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return {}, ""
+    species = [s for s in m.get("species") or [] if isinstance(s, dict)]
+    names = {str(s.get("label")): f"species {s.get('label')} (d = {float(s['diameter']):.3g})"
+             for s in species if s.get("diameter") is not None}
+    facts = [f"theta = {float(m['theta_deg']):g} deg"] if m.get("theta_deg") is not None else []
+    if len(species) == 2 and all(s.get("diameter") for s in species):
+        facts.append(f"s = d2/d1 = {species[1]['diameter'] / species[0]['diameter']:.3g}")
+    tc = (m.get("parameters") or {}).get("tc")
+    facts += [f"tc = {float(tc):g}"] if tc is not None else []
+    return names, ", ".join(facts)
