@@ -28,7 +28,7 @@ S, A, PHI0 = 1.4, 3.0, 0.5
 
 def _steady(nz, nx=None, *, phi0=PHI0, r=1.0, sr=1.0, length=None, alpha=0.0):
     c = PressureScaling(S, r, A)
-    exact = HomogeneousShocks(phi0, sr * (c.sa - r), c.sa)
+    exact = HomogeneousShocks(phi0, sr * (c.sa - r), c.sa, r)
     L = length if length is not None else 2.0 * exact.x_triple
     res = march_steady(c, VelocityProfile(alpha), sr,
                        inflow_profile("homogeneous", phi0, np.linspace(0, 1, nz + 1), S),
@@ -220,37 +220,36 @@ def _species(sizes, densities, fractions, *, length=3.0, nx=6, nz=60, sr=1.0):
     return mix, march_species(mix, VelocityProfile(0.0), sr, length, nx, nz)
 
 
-def test_legacy_bidisperse_solve_is_unchanged():
-    """`solve segregation` with the bidisperse options keeps the solver of Eq. 4.9: the
-    outlet column of two small solves as the solver wrote it before n species existed
-    (identical bits on the machine that recorded them; 1e-14 leaves room for another libm)."""
+def test_legacy_bidisperse_solve_is_unchanged_at_equal_densities():
+    """At r = 1 the volume-averaged and the barycentric frames coincide: `solve segregation`
+    gives the outlet column of a small solve as the solver wrote it before the frame was
+    unified (identical bits on the machine that recorded them; 1e-14 leaves room for
+    another libm)."""
     from granular_cg.continuum.segregation_solve import SegregationProblem, solve_segregation_steady
 
-    before = {
-        (): [0.9999999999999959, 0.9999999999999917, 0.9999999999999776, 0.9999999999999437,
-             0.9999159741190505, 5.14373973065042e-05, 2.058461483772004e-05,
-             7.700060313790135e-06, 2.8692402019778568e-06, 1.4345683794253966e-06],
-        (("size_ratio", 1.26), ("density_ratio", 0.5), ("phi0", 0.6), ("alpha", 0.3)): [
-            0.9999999999925303, 0.9999999999850607, 0.9999999999613073, 0.9999999998886941,
-            0.9999999997176207, 0.9999656574258171, 2.1378555165529576e-05,
-            8.183460118504024e-06, 3.1874635093636868e-06, 1.5935501766762872e-06]}
-    for kw, outlet in before.items():
-        ds = solve_segregation_steady(SegregationProblem(nx=12, nz=10, **dict(kw)))
-        assert np.allclose(ds["phi"].values[-1], outlet, rtol=1e-14, atol=0.0)
+    outlet = [0.9999999999999959, 0.9999999999999917, 0.9999999999999776, 0.9999999999999437,
+              0.9999159741190505, 5.14373973065042e-05, 2.058461483772004e-05,
+              7.700060313790135e-06, 2.8692402019778568e-06, 1.4345683794253966e-06]
+    ds = solve_segregation_steady(SegregationProblem(nx=12, nz=10))
+    assert np.allclose(ds["phi"].values[-1], outlet, rtol=1e-14, atol=0.0)
 
 
-def test_two_species_flux_is_eq_4_9_with_the_volume_reference():
-    """For n = 2 the pair flux is J^1 = -G(phi) rho/rho_2 with G of Eq. 4.9: the thesis's
-    flux at equal densities; no segregation on s^a = r either way."""
+def test_two_species_flux_is_the_bidisperse_flux_in_the_volume_frame():
+    """For n = 2 the pair flux is J^1 = -G(phi) of the bidisperse closure, which is the
+    thesis's Eq. 4.9 flux (barycentric w = 0) times rho/rho_2 = (phi + (1 - phi) r)/r: one
+    frame for both solvers; no segregation on s^a = r either way."""
     from granular_cg.continuum.segregation_species import Mixture
 
     phi = np.linspace(0.01, 0.99, 23)
-    for s, r in ((1.4, 1.0), (1.26, 0.5), (0.7, 2.0)):
+    for s, r in ((1.4, 1.0), (1.26, 0.5), (0.7, 2.0), (1.0, 1.4)):
         mix = Mixture((1.0, s), (1.0, r), (0.5, 0.5), A)
         comp = np.stack([phi, 1 - phi])
         J1 = phi * (1 - phi) * mix.pair_velocity(comp, 0, 1)
         G = PressureScaling(s, r, A).G(phi)
-        assert np.allclose(J1, -G * (phi + (1 - phi) * r) / r, rtol=1e-13, atol=1e-15)
+        thesis = (s ** A - r) * phi * (1 - phi) / (phi + (1 - phi) * s ** A)
+        assert np.allclose(J1, -G, rtol=1e-13, atol=1e-15)
+        assert np.allclose(G, thesis * (phi + (1 - phi) * r) / r, rtol=1e-13, atol=1e-15)
+        assert mix.strength == pytest.approx(abs(PressureScaling(s, r, A).strength))
     flat = Mixture((1.0, S), (1.0, S ** A), (0.5, 0.5), A)
     assert np.all(flat.pair_velocity(np.stack([phi, 1 - phi]), 0, 1) == 0)
 
@@ -311,3 +310,184 @@ def test_bad_mixtures_are_rejected(kwargs, message):
 
     with pytest.raises(GranflowError, match=message):
         Mixture(**kwargs)
+
+
+# --- one reference frame: --species and the bidisperse options ---------------------------
+
+def _outlet_triple_point(x, psi_edges, phi, phi0):
+    """Triple point of a steady solution, tracked on the sinking species."""
+    from granular_cg.continuum.segregation_numerics import SteadyResult
+
+    if phi[-1, 0] < phi[-1, -1]:  # species 1 rises: follow species 2
+        phi, phi0 = 1.0 - phi, 1.0 - phi0
+    res = SteadyResult(x, psi_edges, phi, phi @ np.diff(psi_edges), 0)
+    return triple_point_estimate(res, phi0)
+
+
+@pytest.mark.parametrize("s, r, phi0", [(1.4, 1.0, 0.5), (1.0, 1.4, 0.5), (1.4, 2.0, 0.5),
+                                        (0.5, 0.6, 0.3), (1.26, 0.5, 0.7)])
+def test_species_and_bidisperse_options_give_one_segregation_length(s, r, phi0):
+    """The same mixture through `--species 1:1:phi0 --species s:r:1-phi0` and through
+    `--size-ratio s --density-ratio r --phi0 phi0`: the same triple point (to 1 %; the
+    schemes differ) and the same field, at the volume-frame x_t = phi0 (1 - phi0)/|S_r F|
+    (before the frames were unified, (1, 1.4) gave 2.49 against 2.90)."""
+    from granular_cg.continuum.segregation_solve import (
+        SegregationProblem,
+        solve_segregation_species,
+        solve_segregation_steady,
+    )
+    from granular_cg.continuum.segregation_species import Mixture
+
+    p = SegregationProblem(size_ratio=s, density_ratio=r, phi0=phi0, nx=60, nz=60,
+                           limiter="minmod")
+    L = p.domain_length()
+    bi = solve_segregation_steady(p)
+    sp = solve_segregation_species(Mixture((1.0, s), (1.0, r), (phi0, 1 - phi0), A), 1.0,
+                                   length=L, nx=60, nz=60)
+    edges = np.linspace(0, 1, 61)
+    x = bi["x"].values
+    xt_bi = _outlet_triple_point(x, edges, bi["phi"].values, phi0)
+    xt_sp = _outlet_triple_point(x, edges, sp["phi"].values[0], phi0)
+    assert xt_sp == pytest.approx(xt_bi, rel=0.01)
+    assert xt_bi == pytest.approx(p.segregation_length(), rel=0.03)
+    assert np.abs(bi["phi"].values - sp["phi"].values[0]).mean() < 5e-3
+
+
+def test_volume_frame_shocks_where_admissible():
+    """At r != 1 the volume-frame flux need not be concave: the shock solution is used where
+    Oleinik's chord condition holds ((1, 1.4), (1.4, 2)) and not where it fails ((2, 0.5):
+    F dips 5 % of F(phi0) below the chord of [0, phi0])."""
+    ok = HomogeneousShocks(0.5, 1.0 - 1.4, 1.0, 1.4)
+    assert ok.admissible() and ok.x_triple == pytest.approx(1.0 * 1.4 / 1.2 / 0.4)
+    assert HomogeneousShocks(0.5, 1.4 ** 3 - 2.0, 1.4 ** 3, 2.0).admissible()
+    assert not HomogeneousShocks(0.5, 8.0 - 0.5, 8.0, 0.5).admissible()
+    c = PressureScaling(1.0, 1.4, A)
+    exact = HomogeneousShocks(0.5, c.strength, c.sa, 1.4)
+    phi = np.linspace(0.02, 0.98, 9)
+    assert np.allclose(exact.characteristic_speed(phi), -c.dG(phi), rtol=1e-6, atol=1e-9)
+
+
+# --- diffusive remixing (Gray & Chugunov 2006) -------------------------------------------
+
+def _plug_outlet(closure, pe, phi0, *, nz=160, length=8.0, r=1.0, s=1.4):
+    from granular_cg.continuum.segregation_diffusion import Remixing
+    from granular_cg.continuum.segregation_solve import SegregationProblem, solve_segregation_steady
+
+    p = SegregationProblem(size_ratio=s, density_ratio=r, phi0=phi0, alpha=1.0,
+                           closure=closure, nx=4, nz=nz, length=length,
+                           remixing=Remixing("peclet", pe))
+    ds = solve_segregation_steady(p)
+    return ds, p
+
+
+def test_gray_chugunov_closed_form_steady_profile():
+    """Flux phi(1 - phi) (--closure linear) with --peclet 8 in a plug flow (psi = z): far
+    downstream the marched solution is phi = 1/(1 + exp(Pe (z - z0))) with z0 from mass
+    conservation (segregation_analytic.gray_chugunov_steady): its cell averages to 2e-5 on
+    average and 1.5e-4 in the base cell at 160 cells; the closed form itself holds
+    int phi dz = phi0."""
+    from scipy.integrate import quad
+
+    from granular_cg.continuum.segregation_analytic import gray_chugunov_steady
+
+    for pe, phi0 in ((8.0, 0.3), (3.0, 0.6)):
+        ds, _ = _plug_outlet("linear", pe, phi0)
+        edges = ds["z_edges"].values
+        fine = np.linspace(0, 1, 160 * 64 + 1)  # exact cell averages to ~1e-9
+        cum = np.concatenate([[0], np.cumsum(np.diff(fine) * gray_chugunov_steady(
+            0.5 * (fine[1:] + fine[:-1]), pe, phi0))])
+        want = np.diff(np.interp(edges, fine, cum)) / np.diff(edges)
+        err = np.abs(ds["phi"].values[-1] - want)
+        assert err.max() < 1.5e-4 and err.mean() < 2e-5, (err.max(), err.mean())
+        mass = quad(lambda zz, pe=pe, m=phi0: float(gray_chugunov_steady(np.array(zz), pe, m)),
+                    0, 1)[0]
+        assert mass == pytest.approx(phi0, abs=1e-12)
+        assert np.ptp(want) > 0.5  # it is a segregated profile, not the mixed inflow
+    assert np.allclose(ds["peclet"].values, 3.0)
+
+
+def _implicit_profile(shape, pe, phi0, z):
+    """The steady profile of d_z phi = -Pe F(phi) by quadrature: z(phi) = z_h -
+    int_{1/2}^phi dphi'/F(phi')/Pe, with z_h such that int_0^1 phi dz = phi0."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
+    levels = np.linspace(1e-9, 1 - 1e-9, 4001)
+    Phi = np.array([quad(lambda q: 1.0 / float(shape(q)), 0.5, p, limit=200)[0]
+                    for p in levels])
+
+    def profile(zh, at):
+        zl = zh - Phi / pe  # monotone in phi: decreasing for pe > 0
+        order = np.argsort(zl)
+        ends = (1.0, 0.0) if pe > 0 else (0.0, 1.0)
+        return np.interp(at, zl[order], levels[order], left=ends[0], right=ends[1])
+
+    fine = np.linspace(0, 1, 20001)
+    zh = brentq(lambda h: np.trapezoid(profile(h, fine), fine) - phi0, -2.0, 3.0, xtol=1e-13)
+    return profile(zh, z)
+
+
+@pytest.mark.parametrize("s, r, pe", [(1.4, 1.0, 6.0), (1.0, 1.4, 5.0)])
+def test_thesis_flux_with_diffusion_gives_the_implicit_profile(s, r, pe):
+    """The thesis's flux F = m phi(1 - phi)/(phi + (1 - phi) s^a) with --peclet: far
+    downstream int dphi/F(phi) = -Pe (z - z_h), checked against the profile built by
+    quadrature (to 2e-4); species 1 is at the base where it sinks (s^a > r) and at the
+    surface where it rises ((1, 1.4))."""
+    from granular_cg.continuum.segregation_flux import make_closure
+
+    ds, p = _plug_outlet("pressure-scaling", pe, 0.5, s=s, r=r)
+    c = make_closure("pressure-scaling", size_ratio=s, density_ratio=r, a=A)
+    signed = pe if c.strength > 0 else -pe
+    want = _implicit_profile(c.shape, signed, 0.5, ds["z"].values)
+    got = ds["phi"].values[-1]
+    assert np.max(np.abs(got - want)) < 2e-4
+    assert (got[0] > got[-1]) == (c.strength > 0)
+
+
+def test_diffusive_solves_conserve_every_species_to_round_off():
+    """With diffusion (implicit stages) the species-1 flux of the bidisperse march, each
+    species' flux and sum phi = 1 of the n-species march, and the unsteady volume budget
+    stay exact to round-off."""
+    from granular_cg.continuum.segregation_diffusion import Remixing
+    from granular_cg.continuum.segregation_solve import (
+        SegregationProblem,
+        solve_segregation_species,
+        solve_segregation_steady,
+        solve_segregation_unsteady,
+    )
+    from granular_cg.continuum.segregation_species import Mixture
+
+    remix = Remixing("diffusion", 0.05, depth=10.0, aspect=20.0)
+    p = SegregationProblem(nx=20, nz=40, remixing=remix, shear="bagnold")
+    flux = solve_segregation_steady(p)["species1_flux"].values
+    assert np.max(np.abs(flux - 0.5)) < 1e-13
+    mix = Mixture((1.0, 1.4, 2.0), (1.0, 2.0, 0.7), (0.3, 0.3, 0.4), A)
+    sp = solve_segregation_species(mix, 1.0, nx=10, nz=20, length=1.0,
+                                   remixing=Remixing("peclet", 4.0))
+    assert np.max(np.abs(sp["species_flux"].values - np.array(mix.fractions)[:, None])) < 1e-13
+    assert np.max(np.abs(sp["phi"].values.sum(axis=0) - 1.0)) < 1e-13
+    assert np.ptp(sp["phi"].values[:, -1], axis=1).min() > 0.1
+    ds = solve_segregation_unsteady(SegregationProblem(nx=20, nz=20, remixing=remix),
+                                    1.0, 2, 0.5)
+    budget = ds["species1_volume"] - ds["species1_volume"][0] - ds["species1_inflow"] \
+        + ds["species1_outflow"]
+    assert np.max(np.abs(budget.values)) < 1e-13
+
+
+def test_diffusion_is_d0_d2_times_the_shear_rate():
+    """--diffusion D0: D = D0 (L/H)(d/H)^2 |du/dz|, uniform 2 (1 - alpha) for linear shear
+    and ~ sqrt(1 - z) for Bagnold, as the segregation rate, so the local Peclet number is
+    uniform; the plug flow has no shear and is refused."""
+    from granular_cg.continuum.segregation_diffusion import Remixing
+    from granular_cg.continuum.segregation_solve import SegregationProblem, solve_segregation_steady
+
+    remix = Remixing("diffusion", 0.04, depth=20.0, aspect=50.0)
+    ds = solve_segregation_steady(SegregationProblem(nx=2, nz=10, alpha=0.2, remixing=remix))
+    assert np.allclose(ds["diffusivity"].values, 0.04 * 50.0 / 400.0 * 1.6)
+    bag = solve_segregation_steady(SegregationProblem(nx=2, nz=10, shear="bagnold",
+                                                      remixing=remix))
+    z = bag["z"].values
+    assert np.allclose(bag["diffusivity"].values, 0.04 * 50 / 400 * 2.5 * np.sqrt(1 - z))
+    assert np.allclose(bag["peclet"].values, bag["peclet"].values[0], rtol=1e-12)
+    with pytest.raises(GranflowError, match="--peclet"):
+        solve_segregation_steady(SegregationProblem(nx=2, nz=10, alpha=1.0, remixing=remix))

@@ -7,16 +7,37 @@ with a downslope velocity u(z) only) is written throughout as
 
 where ``S`` is the segregation-rate scale (``--sr``), ``G`` the closure's flux function and
 ``c(z)`` a shear-rate factor (1 for constant shear, sqrt(1 - z) for the Bagnold rate).
-Species 1 moves down where S G > 0. The closures:
+Species 1 moves down where S G > 0.
 
-- :class:`PressureScaling` (Eq. 4.6, 4.7, 4.9): G = (s^a - r) phi (1-phi)/(phi + (1-phi) s^a),
-  so the thesis's S_r of Eq. 4.9 is ``S * (s^a - r)``; nothing segregates on s^a = r.
+Reference frame. The thesis defines the bulk velocity as the barycentric (mass-averaged)
+one, u = (rho^1 u^1 + rho^2 u^2)/rho (Sec. 4.1 and 5.3), derives the percolation velocities
+w^nu - w relative to it (Eq. 4.6, 5.11) and then takes w = 0 (Eq. 4.10). With constant
+intrinsic densities the mass balances give div(sum_nu phi^nu u^nu) = 0: it is the
+volume-averaged velocity w_v = phi w^1 + (1 - phi) w^2 that vanishes on the impermeable
+base, not w. From rho^1 (w^1 - w) + rho^2 (w^2 - w) = 0,
+
+    w^1 - w_v = (w^1 - w) rho/rho_2 = (w^1 - w) (phi + (1 - phi) r)/r,
+
+so every closure here gives the flux phi (w^1 - w_v): the thesis's flux times
+:func:`volume_frame` (exactly 1 at r = 1, where both frames coincide). This is the frame of
+the n-species solver (:mod:`~granular_cg.continuum.segregation_species`), so the two agree.
+The closures:
+
+- :class:`PressureScaling` (Eq. 4.6, 4.7, 4.9): G = (s^a - r) m(phi) phi (1-phi)/(phi +
+  (1-phi) s^a), m = (phi + (1 - phi) r)/r, so the thesis's S_r of Eq. 4.9 is
+  ``S * (s^a - r)``; nothing segregates on s^a = r.
 - :class:`BagnoldPressureScaling` (Eq. 4.20, 4.21): the same with the shear rate of a thick
-  Bagnold flow, G = (s^a - r) phi (1-phi)/(phi + (1-phi) s^a)^2 and c(z) = sqrt(1 - z).
+  Bagnold flow, G = (s^a - r) m phi (1-phi)/(phi + (1-phi) s^a)^2 and c(z) = sqrt(1 - z).
 - :class:`StressFractionClosure` (Ch. 5, Eq. 5.10-5.12): f^1 = 1 + B^1 phi^2 gives the
   percolation velocity w1 - w = (g_n/c)(1-phi)[(r-1)(1 - B^1 phi) + B^1 r]. The thesis prints
   the density term of Eq. 5.11/5.12 with the opposite sign; the form here is the one that
-  reduces to Eq. 4.6 and lets the lighter species rise. G = -phi(1-phi)[(r-1)(1-B^1 phi) + B^1 r].
+  reduces to Eq. 4.6 and lets the lighter species rise.
+  G = -m phi(1-phi)[(r-1)(1-B^1 phi) + B^1 r].
+- :class:`LinearClosure` (Gray & Thornton 2005; Gray & Chugunov 2006, J. Fluid Mech. 569):
+  w^1 - w_v = -S (1 - phi), G = phi (1 - phi), whatever s and r.
+
+``strength`` is the closure's constant factor G/F (s^a - r for the pressure scaling, so
+S * strength is the S_r of Eq. 4.9): the segregation Peclet number is S * strength / D.
 
 The velocity profiles have unit depth-mean, so the depth-integrated coordinate
 psi = int_0^z u dz' (Eq. 4.13) runs from 0 at the base to 1 at the surface.
@@ -34,6 +55,16 @@ from granular_cg.continuum.roots import bisect
 from granular_cg.errors import GranflowError
 
 ArrayLike = float | np.ndarray
+
+
+def volume_frame(phi: ArrayLike, r: float) -> np.ndarray:
+    """m(phi) = rho/rho_2 = (phi + (1 - phi) r)/r: the factor taking a flux relative to the
+    barycentric velocity (the thesis's, Eq. 4.6, 5.11) to the volume-averaged one (module
+    docstring); exactly 1 at r = 1."""
+    phi = np.asarray(phi, dtype=float)
+    if r == 1.0:
+        return np.ones_like(phi)
+    return (phi + (1.0 - phi) * r) / r
 
 
 @dataclass(frozen=True)
@@ -62,6 +93,19 @@ class SegregationClosure:
 
     def G(self, phi: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    @property
+    def strength(self) -> float:
+        """The constant factor of G: G = strength * F with F(phi) ~ phi (1 - phi) near the
+        pure states (s^a - r for the pressure scaling: S * strength is S_r of Eq. 4.9)."""
+        return 4.0 * float(self.G(0.5))
+
+    def shape(self, phi: ArrayLike) -> np.ndarray:
+        """F = G/strength, the flux shape of the steady profile int dphi/F = -Pe z."""
+        k = self.strength
+        if k == 0.0:
+            raise GranflowError(f"the {self.name} closure does not segregate here (G = 0)")
+        return self.G(phi) / k
 
     def factor(self, z: ArrayLike) -> np.ndarray:
         """Shear-rate factor c(z) multiplying G; 1 for constant shear."""
@@ -94,19 +138,28 @@ class SegregationClosure:
 
 @dataclass(frozen=True)
 class PressureScaling(SegregationClosure):
-    """G = (s^a - r) phi(1-phi)/(phi + (1-phi) s^a) (Eq. 4.7, 4.9)."""
+    """G = (s^a - r) m phi(1-phi)/(phi + (1-phi) s^a) (Eq. 4.7, 4.9; m = volume_frame)."""
 
     name = "pressure-scaling"
-    equation = "G = (s^a - r) phi (1 - phi) / (phi + (1 - phi) s^a)  (thesis Eq. 4.7, 4.9)"
+    equation = ("G = (s^a - r) m phi (1 - phi) / (phi + (1 - phi) s^a), m = (phi + (1 - phi) "
+                "r)/r  (thesis Eq. 4.7, 4.9, relative to the volume-averaged velocity)")
+
+    @property
+    def strength(self) -> float:
+        return self.sa - self.density_ratio
 
     def G(self, phi: ArrayLike) -> np.ndarray:
         phi = np.asarray(phi, dtype=float)
-        return (self.sa - self.density_ratio) * phi * (1.0 - phi) / (phi + (1.0 - phi) * self.sa)
+        r = self.density_ratio
+        g = (self.sa - r) * phi * (1.0 - phi) / (phi + (1.0 - phi) * self.sa)
+        return g if r == 1.0 else g * volume_frame(phi, r)
 
     def shape(self, phi: ArrayLike) -> np.ndarray:
-        """F(phi) = phi(1-phi)/(phi + (1-phi) s^a), the flux of Eq. 4.9 without S_r."""
+        """F(phi) = m phi(1-phi)/(phi + (1-phi) s^a), the flux of Eq. 4.9 without S_r
+        (m = 1 at r = 1: the thesis's F)."""
         phi = np.asarray(phi, dtype=float)
-        return phi * (1.0 - phi) / (phi + (1.0 - phi) * self.sa)
+        f = phi * (1.0 - phi) / (phi + (1.0 - phi) * self.sa)
+        return f if self.density_ratio == 1.0 else f * volume_frame(phi, self.density_ratio)
 
 
 @dataclass(frozen=True)
@@ -115,13 +168,18 @@ class BagnoldPressureScaling(SegregationClosure):
     c(z) = sqrt(1 - z)."""
 
     name = "pressure-scaling-bagnold"
-    equation = ("J = -M (s^a - r) sqrt(1 - z) phi (1 - phi) / (phi + (1 - phi) s^a)^2 "
-                "(thesis Eq. 4.20, 4.21; M = --sr)")
+    equation = ("J = -M (s^a - r) sqrt(1 - z) m phi (1 - phi) / (phi + (1 - phi) s^a)^2, "
+                "m = (phi + (1 - phi) r)/r (thesis Eq. 4.20, 4.21; M = --sr)")
+
+    @property
+    def strength(self) -> float:
+        return self.sa - self.density_ratio
 
     def G(self, phi: ArrayLike) -> np.ndarray:
         phi = np.asarray(phi, dtype=float)
-        return ((self.sa - self.density_ratio) * phi * (1.0 - phi)
-                / (phi + (1.0 - phi) * self.sa) ** 2)
+        g = ((self.sa - self.density_ratio) * phi * (1.0 - phi)
+             / (phi + (1.0 - phi) * self.sa) ** 2)
+        return g if self.density_ratio == 1.0 else g * volume_frame(phi, self.density_ratio)
 
     def factor(self, z: ArrayLike) -> np.ndarray:
         return np.sqrt(np.clip(1.0 - np.asarray(z, dtype=float), 0.0, None))
@@ -129,20 +187,40 @@ class BagnoldPressureScaling(SegregationClosure):
 
 @dataclass(frozen=True)
 class StressFractionClosure(SegregationClosure):
-    """Ch. 5 closure f^1 = 1 + B^1 phi^2 (Eq. 5.10-5.12, density term sign corrected)."""
+    """Ch. 5 closure f^1 = 1 + B^1 phi^2 (Eq. 5.10-5.12, density term sign corrected),
+    relative to the volume-averaged velocity (factor m, module docstring)."""
 
     B1: float = 0.0
     name = "stress-fraction"
-    equation = ("G = -phi (1 - phi) [(r - 1)(1 - B1 phi) + B1 r], from w1 - w = "
-                "(g_n/c)(1 - phi)[(r - 1)(1 - B1 phi) + B1 r] (thesis Eq. 5.10-5.12)")
+    equation = ("G = -m phi (1 - phi) [(r - 1)(1 - B1 phi) + B1 r], m = (phi + (1 - phi) r)/r, "
+                "from w1 - w = (g_n/c)(1 - phi)[(r - 1)(1 - B1 phi) + B1 r] "
+                "(thesis Eq. 5.10-5.12)")
 
     def G(self, phi: ArrayLike) -> np.ndarray:
         phi = np.asarray(phi, dtype=float)
         r, b = self.density_ratio, self.B1
-        return -phi * (1.0 - phi) * ((r - 1.0) * (1.0 - b * phi) + b * r)
+        return (-phi * (1.0 - phi) * ((r - 1.0) * (1.0 - b * phi) + b * r)
+                * volume_frame(phi, r))
 
     def attrs(self) -> dict[str, object]:
         return {**super().attrs(), "B1": self.B1}
+
+
+@dataclass(frozen=True)
+class LinearClosure(SegregationClosure):
+    """G = phi (1 - phi): w^1 - w_v = -S (1 - phi), the flux of Gray & Thornton (2005) and
+    Gray & Chugunov (2006, J. Fluid Mech. 569, Eq. 2.5); s and r do not enter."""
+
+    name = "linear"
+    equation = "G = phi (1 - phi)  (Gray & Thornton 2005; Gray & Chugunov 2006)"
+
+    @property
+    def strength(self) -> float:
+        return 1.0
+
+    def G(self, phi: ArrayLike) -> np.ndarray:
+        phi = np.asarray(phi, dtype=float)
+        return phi * (1.0 - phi)
 
 
 def godunov_flux(closure: SegregationClosure, rate: ArrayLike, left: np.ndarray,
@@ -190,6 +268,14 @@ class VelocityProfile:
             return a + 2.0 * (1.0 - a) * z
         return a + (5.0 / 3.0) * (1.0 - a) * (1.0 - np.clip(1.0 - z, 0, None) ** 1.5)
 
+    def shear(self, z: ArrayLike) -> np.ndarray:
+        """|du/dz| (in U/H): 2 (1 - alpha) for the linear profile, (5/2)(1 - alpha)
+        sqrt(1 - z) for the Bagnold one."""
+        z = np.asarray(z, dtype=float)
+        if self.kind == "linear":
+            return np.full_like(z, 2.0 * (1.0 - self.alpha))
+        return 2.5 * (1.0 - self.alpha) * np.sqrt(np.clip(1.0 - z, 0.0, None))
+
     def psi(self, z: ArrayLike) -> np.ndarray:
         """Depth-integrated velocity coordinate psi(z) = int_0^z u dz' (Eq. 4.13)."""
         z = np.asarray(z, dtype=float)
@@ -213,7 +299,9 @@ class VelocityProfile:
 
 def make_closure(kind: str, *, size_ratio: float, density_ratio: float, a: float,
                  B1: float = 0.0, shear: str = "linear") -> SegregationClosure:
-    """The closure named ``kind`` ('pressure-scaling' or 'stress-fraction')."""
+    """The closure named ``kind`` ('pressure-scaling', 'stress-fraction' or 'linear')."""
+    if kind == "linear":
+        return LinearClosure(size_ratio, density_ratio, a)
     if kind == "pressure-scaling":
         cls = BagnoldPressureScaling if shear == "bagnold" else PressureScaling
         return cls(size_ratio, density_ratio, a)
@@ -221,5 +309,5 @@ def make_closure(kind: str, *, size_ratio: float, density_ratio: float, a: float
         if shear == "bagnold":
             raise GranflowError("the stress-fraction closure is defined for constant shear only")
         return StressFractionClosure(size_ratio, density_ratio, a, B1=B1)
-    raise GranflowError(f"unknown segregation closure {kind!r}; expected 'pressure-scaling' "
-                        "or 'stress-fraction'")
+    raise GranflowError(f"unknown segregation closure {kind!r}; expected 'pressure-scaling', "
+                        "'stress-fraction' or 'linear'")

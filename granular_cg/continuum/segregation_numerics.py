@@ -11,7 +11,12 @@ Two problems, both with no flux through the base and the surface (J = 0 at z = 0
 
 Both use MUSCL reconstruction with a TVD limiter, the exact Godunov flux of the (possibly
 non-convex) J = -S c(z) G(phi) (:func:`~granular_cg.continuum.segregation_flux.godunov_flux`),
-upwind fluxes u phi in x (u > 0) and the two-stage SSP Runge-Kutta (Heun) step.
+upwind fluxes u phi in x (u > 0) and the two-stage SSP Runge-Kutta (Heun) step. The rate
+S(z) c(z) may vary with depth. With a diffusivity (Gray & Chugunov 2006;
+:mod:`~granular_cg.continuum.segregation_diffusion`) each stage takes the diffusive flux
+implicitly, p = (I - h A)^-1 (phi + h R(phi)), which conserves each column's content, keeps
+the step's stability limit that of the segregation flux alone and has the semi-discrete
+steady state as its fixed point.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from granular_cg.continuum.fv import get_limiter, limited_slopes, muscl_faces
+from granular_cg.continuum.segregation_diffusion import diffuse, diffusion_matrix
 from granular_cg.continuum.segregation_flux import (
     SegregationClosure,
     VelocityProfile,
@@ -53,6 +59,10 @@ def inflow_profile(kind: str, phi0: float, edges_psi: np.ndarray, size_ratio: fl
     raise GranflowError(f"unknown inflow {kind!r}; expected 'homogeneous' or 'graded'")
 
 
+#: heights -> (rate S(z) c(z), diffusivity D(z)) at those heights
+Coefficients = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
 @dataclass
 class SteadyResult:
     x: np.ndarray            # station positions (cell centres in x)
@@ -72,12 +82,43 @@ def _rhs_psi(phi: np.ndarray, closure: SegregationClosure, rate_faces: np.ndarra
     return -(j[1:] - j[:-1]) / dpsi
 
 
+#: an implicit stage: (h, state) -> (I - h A)^-1 state
+Implicit = Callable[[float, np.ndarray], np.ndarray]
+
+
+def implicit_diffusion(K_faces: np.ndarray, widths: np.ndarray, axis: int = -1
+                       ) -> Implicit | None:
+    """The backward-Euler diffusion stage for face diffusivities K (None where all are 0);
+    the banded matrix is cached for the step length. The solution p of (I - h A) p = b is
+    written back in flux form, b - h (F_{i+1/2} - F_{i-1/2})/w_i with F from p, so that the
+    column content changes only by the telescoping sum of the fluxes (the solve's own
+    round-off would otherwise accumulate over the steps)."""
+    K = np.asarray(K_faces, dtype=float)
+    if not np.any(K > 0):
+        return None
+    w = np.asarray(widths, dtype=float)
+    k = K / (0.5 * (w[:-1] + w[1:]))
+    cache: dict[float, np.ndarray] = {}
+
+    def solve(h: float, state: np.ndarray) -> np.ndarray:
+        if h not in cache:
+            cache.clear()
+            cache[h] = diffusion_matrix(K_faces, widths, h)
+        p = np.moveaxis(diffuse(cache[h], state, axis=axis), axis, -1)
+        flux = np.zeros(p.shape[:-1] + (p.shape[-1] + 1,))
+        flux[..., 1:-1] = -k * np.diff(p, axis=-1)
+        out = np.moveaxis(state, axis, -1) - h * np.diff(flux, axis=-1) / w
+        return np.moveaxis(out, -1, axis)
+    return solve
+
+
 def march_stations(rhs: Callable[[np.ndarray], np.ndarray], phi: np.ndarray,
                    stations: np.ndarray, dx_max: float, *, quiet: bool = True,
-                   desc: str = "segregation (steady)") -> tuple[np.ndarray, int]:
-    """March d_x phi = rhs(phi) with two-stage SSP Runge-Kutta steps of at most dx_max from
-    x = 0 through the increasing ``stations``; phi at each station stacked on a new first
-    axis, and the number of steps."""
+                   desc: str = "segregation (steady)", implicit: Implicit | None = None
+                   ) -> tuple[np.ndarray, int]:
+    """March d_x phi = rhs(phi) (+ the implicit part) with two-stage SSP Runge-Kutta steps
+    of at most dx_max from x = 0 through the increasing ``stations``; phi at each station
+    stacked on a new first axis, and the number of steps."""
     phi = phi.copy()
     out = []
     x, steps = 0.0, 0
@@ -85,8 +126,12 @@ def march_stations(rhs: Callable[[np.ndarray], np.ndarray], phi: np.ndarray,
         for xs in stations:
             while x < xs:
                 h = min(dx_max, xs - x)
-                p1 = phi + h * rhs(phi)
-                phi = 0.5 * (phi + p1 + h * rhs(p1))
+                if implicit is None:
+                    p1 = phi + h * rhs(phi)
+                    phi = 0.5 * (phi + p1 + h * rhs(p1))
+                else:
+                    p1 = implicit(h, phi + h * rhs(phi))
+                    phi = 0.5 * (phi + implicit(h, p1 + h * rhs(p1)))
                 x = xs if h == xs - x else x + h
                 steps += 1
             out.append(phi.copy())
@@ -96,9 +141,13 @@ def march_stations(rhs: Callable[[np.ndarray], np.ndarray], phi: np.ndarray,
 
 def march_steady(closure: SegregationClosure, profile: VelocityProfile, S: float,
                  phi_in: np.ndarray, length: float, nx: int, *, cfl: float = 0.45,
-                 limiter: str = "mc", quiet: bool = True) -> SteadyResult:
+                 limiter: str = "mc", quiet: bool = True,
+                 coefficients: Coefficients | None = None) -> SteadyResult:
     """March the steady problem from x = 0 to ``length`` on len(phi_in) uniform psi cells,
-    recording the solution at the ``nx`` x-cell centres (x_j = (j + 1/2) length/nx)."""
+    recording the solution at the ``nx`` x-cell centres (x_j = (j + 1/2) length/nx).
+
+    ``coefficients(z)`` gives the rate S(z) c(z) and the diffusivity D(z) at heights z
+    (default: S c(z) and no diffusion); the diffusivity in psi is D u (d_z = u d_psi)."""
     if length <= 0 or nx < 1:
         raise GranflowError(f"need length > 0 and nx >= 1, got length={length}, nx={nx}")
     if not 0 < cfl <= 0.5:
@@ -108,14 +157,18 @@ def march_steady(closure: SegregationClosure, profile: VelocityProfile, S: float
     edges = np.linspace(0.0, 1.0, nz + 1)
     dpsi = np.diff(edges)
     z_faces = profile.z(edges[1:-1])
-    rate_faces = S * closure.factor(z_faces)
-    speed = abs(S) * closure.max_speed() * float(np.max(closure.factor(z_faces), initial=0.0))
+    if coefficients is None:
+        rate_faces, D_faces = S * closure.factor(z_faces), np.zeros_like(z_faces)
+    else:
+        rate_faces, D_faces = coefficients(z_faces)
+    speed = closure.max_speed() * float(np.max(np.abs(rate_faces), initial=0.0))
     dx_max = cfl * float(dpsi.min()) / speed if speed > 0 else length / nx
     stations = (np.arange(nx) + 0.5) * length / nx
     out, steps = march_stations(
         lambda phi: _rhs_psi(phi, closure, rate_faces, dpsi, lim),
         np.asarray(phi_in, dtype=float), stations, dx_max, quiet=quiet,
-        desc="segregation (steady)")
+        desc="segregation (steady)",
+        implicit=implicit_diffusion(D_faces * profile.u(z_faces), dpsi))
     return SteadyResult(x=stations, psi_edges=edges, phi=out, flux_integral=out @ dpsi,
                         steps=steps, info={"dx_max": dx_max, "cfl": cfl, "limiter": limiter})
 
@@ -136,9 +189,11 @@ class UnsteadyResult:
 def solve_unsteady(closure: SegregationClosure, profile: VelocityProfile, S: float,
                    phi_in_z: np.ndarray, phi_init: float, length: float, nx: int,
                    t_end: float, n_out: int, *, cfl: float = 0.45, limiter: str = "mc",
-                   quiet: bool = True) -> UnsteadyResult:
-    """Solve d_t phi + d_x(u phi) + d_z J = 0 on [0, length] x [0, 1] (uniform cells;
-    nz = len(phi_in_z)) from phi = phi_init, with phi = phi_in_z entering at x = 0."""
+                   quiet: bool = True, coefficients: Coefficients | None = None
+                   ) -> UnsteadyResult:
+    """Solve d_t phi + d_x(u phi) + d_z (J - D d_z phi) = 0 on [0, length] x [0, 1] (uniform
+    cells; nz = len(phi_in_z)) from phi = phi_init, with phi = phi_in_z entering at x = 0;
+    ``coefficients`` as in :func:`march_steady` (default: S c(z), D = 0)."""
     if length <= 0 or nx < 2 or t_end <= 0 or n_out < 1:
         raise GranflowError(f"need length > 0, nx >= 2, t_end > 0, n_out >= 1; got "
                             f"length={length}, nx={nx}, t_end={t_end}, n_out={n_out}")
@@ -150,10 +205,15 @@ def solve_unsteady(closure: SegregationClosure, profile: VelocityProfile, S: flo
     zc = (np.arange(nz) + 0.5) * dz
     xc = (np.arange(nx) + 0.5) * dx
     u = profile.u(zc)
-    rate_faces = S * closure.factor(np.arange(1, nz) * dz)
-    speed = abs(S) * closure.max_speed() * float(np.max(closure.factor(np.arange(1, nz) * dz)))
+    z_faces = np.arange(1, nz) * dz
+    if coefficients is None:
+        rate_faces, D_faces = S * closure.factor(z_faces), np.zeros_like(z_faces)
+    else:
+        rate_faces, D_faces = coefficients(z_faces)
+    speed = closure.max_speed() * float(np.max(np.abs(rate_faces), initial=0.0))
     dt_max = cfl / (float(u.max()) / dx + speed / dz)
     phi_in = np.asarray(phi_in_z, dtype=float)
+    implicit = implicit_diffusion(D_faces, np.full(nz, dz), axis=1)
 
     def fluxes(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         # x: upwind face states (u > 0), ghost cell = inflow upstream, copy downstream
@@ -178,9 +238,14 @@ def solve_unsteady(closure: SegregationClosure, profile: VelocityProfile, S: flo
             while t < tk:
                 h = min(dt_max, tk - t)
                 r1, i1, o1 = fluxes(phi)
-                p1 = phi + h * r1
-                r2, i2, o2 = fluxes(p1)
-                phi = 0.5 * (phi + p1 + h * r2)
+                if implicit is None:
+                    p1 = phi + h * r1
+                    r2, i2, o2 = fluxes(p1)
+                    phi = 0.5 * (phi + p1 + h * r2)
+                else:
+                    p1 = implicit(h, phi + h * r1)
+                    r2, i2, o2 = fluxes(p1)
+                    phi = 0.5 * (phi + implicit(h, p1 + h * r2))
                 vin += 0.5 * h * float(np.sum(i1 + i2)) * dz
                 vout += 0.5 * h * float(np.sum(o1 + o2)) * dz
                 t = tk if h == tk - t else t + h

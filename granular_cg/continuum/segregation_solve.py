@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
@@ -10,6 +10,7 @@ import xarray as xr
 from granular_cg.budget import check_memory
 from granular_cg.continuum.output import finish
 from granular_cg.continuum.segregation_analytic import HomogeneousShocks, shocks_in_z
+from granular_cg.continuum.segregation_diffusion import Remixing
 from granular_cg.continuum.segregation_flux import (
     SegregationClosure,
     VelocityProfile,
@@ -54,6 +55,7 @@ class SegregationProblem:
     nz: int = 100
     cfl: float = 0.45
     limiter: str = "mc"
+    remixing: Remixing = field(default_factory=Remixing)
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.phi0 <= 1.0:
@@ -74,28 +76,44 @@ class SegregationProblem:
         """The segregation number of Eq. 4.9 for the pressure-scaling closure: S (s^a - r)."""
         return self.sr * (self.size_ratio ** self.a - self.density_ratio)
 
+    def coefficients(self, closure: SegregationClosure, profile: VelocityProfile):
+        """heights -> (rate S(z) c(z), diffusivity D(z)) (module segregation_diffusion)."""
+        return lambda z: self.remixing.faces(closure, profile, self.sr, z)
+
     def analytic(self) -> HomogeneousShocks | None:
         """The exact shock solution when it applies (homogeneous inflow, Eq. 4.9 flux with
-        constant shear rate)."""
+        constant shear rate, no diffusion, admissible shocks)."""
         if self.inflow != "homogeneous" or self.closure != "pressure-scaling" or \
-                self.shear != "linear":
+                self.shear != "linear" or self.remixing.active:
             return None
-        return HomogeneousShocks(self.phi0, self.S_r, self.size_ratio ** self.a)
+        exact = HomogeneousShocks(self.phi0, self.S_r, self.size_ratio ** self.a,
+                                  self.density_ratio)
+        return exact if exact.admissible() else None
+
+    def segregation_length(self) -> float:
+        """phi0 (1 - phi0)/|S G(phi0)|: the triple-point distance of Eq. 4.19 without
+        diffusion (x_t = D/|S_r| for the pressure scaling); inf when nothing segregates."""
+        closure, _ = self.build()
+        rate = self.sr
+        if self.remixing.kind == "file":
+            rate = float(np.mean(self.remixing.profile.rate))
+        g = abs(rate * float(closure.G(self.phi0)))
+        return self.phi0 * (1.0 - self.phi0) / g if g > 0 else float("inf")
 
     def domain_length(self) -> float:
         if self.length is not None:
             return float(self.length)
-        exact = self.analytic()
-        if exact is not None and np.isfinite(exact.x_triple):
-            return 2.0 * exact.x_triple
-        return 2.0
+        x_t = self.segregation_length()
+        return 2.0 * x_t if np.isfinite(x_t) else 2.0
 
     def attrs(self) -> dict[str, object]:
         return {"size_ratio_s": self.size_ratio, "density_ratio_r": self.density_ratio,
                 "pressure_exponent_a": self.a, "sr": self.sr, "phi0": self.phi0,
                 "inflow": self.inflow, "shear": self.shear, "alpha": self.alpha,
                 "closure": self.closure, "B1": self.B1, "length": self.domain_length(),
-                "cfl": self.cfl, "limiter": self.limiter}
+                "cfl": self.cfl, "limiter": self.limiter, **self.remixing.attrs(),
+                "reference_frame": "volume-averaged velocity (w_v = 0; the thesis's "
+                                   "barycentric flux times (phi + (1 - phi) r)/r)"}
 
 
 def _edges_z(profile: VelocityProfile, nz: int) -> tuple[np.ndarray, np.ndarray]:
@@ -139,10 +157,12 @@ def solve_segregation_steady(p: SegregationProblem, method: str = "numerical",
     elif method == "numerical":
         res = march_steady(closure, profile, p.sr, inflow_profile(p.inflow, p.phi0, pe,
                                                                   p.size_ratio),
-                           length, p.nx, cfl=p.cfl, limiter=p.limiter, quiet=quiet)
+                           length, p.nx, cfl=p.cfl, limiter=p.limiter, quiet=quiet,
+                           coefficients=p.coefficients(closure, profile))
         phi = res.phi
-        attrs.update({"equation": "d_x phi + d_psi J(phi) = 0, J = -sr c(z) G(phi), marched in "
-                                  "x (thesis Eq. 4.10 in psi coordinates, Eq. 4.13)",
+        attrs.update({"equation": "d_x phi + d_psi (J - D u d_psi phi) = 0, J = -S(z) c(z) "
+                                  "G(phi), marched in x (thesis Eq. 4.10 in psi coordinates, "
+                                  "Eq. 4.13; diffusion: Gray & Chugunov 2006)",
                       "scheme": "MUSCL + exact Godunov flux + SSP-RK2 in x",
                       "marching_steps": res.steps, "dx_max": res.info["dx_max"]})
     else:
@@ -155,10 +175,28 @@ def solve_segregation_steady(p: SegregationProblem, method: str = "numerical",
         coords=_psi_coords(profile, x, p.nz))
     if exact is not None:
         _add_analytic(ds, exact, x, pe, profile)
+    _add_coefficients(ds, p, closure, profile)
     ds.attrs.update({**p.attrs(), **closure.attrs(), **attrs,
                      "S_r": p.S_r if p.closure == "pressure-scaling" else np.nan,
                      "units": "non-dimensional: x in L, z in H, u in U (Eq. 4.8)"})
     return finish(ds, "steady bidisperse segregation (thesis Ch. 4)")
+
+
+def _add_coefficients(ds: xr.Dataset, p: SegregationProblem, closure: SegregationClosure,
+                      profile: VelocityProfile) -> None:
+    """S(z) c(z), D(z) and the local Peclet number |S c strength|/D at the cell centres,
+    when there is diffusion."""
+    if not p.remixing.active:
+        return
+    rate, D = p.coefficients(closure, profile)(ds["z"].values)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pe = np.where(D > 0, np.abs(rate * closure.strength) / D, np.inf)
+    ds["segregation_rate"] = ("z", rate, {"long_name": "segregation rate S(z) c(z)",
+                                          "units": "H U/L"})
+    ds["diffusivity"] = ("z", D, {"long_name": "diffusivity D(z)", "units": "H^2 U/L"})
+    ds["peclet"] = ("z", pe, {"long_name": "local segregation Peclet number",
+                              "units": "1", "equation": "|S c strength|/D (strength: "
+                              "s^a - r for the pressure scaling)"})
 
 
 def _add_analytic(ds: xr.Dataset, exact: HomogeneousShocks, x: np.ndarray, pe: np.ndarray,
@@ -194,7 +232,8 @@ def solve_segregation_unsteady(p: SegregationProblem, t_end: float, frames: int,
     length = p.domain_length()
     phi_in = inflow_profile_z(p.inflow, p.phi0, p.nz, profile, p.size_ratio)
     res = solve_unsteady(closure, profile, p.sr, phi_in, phi_initial, length, p.nx, t_end,
-                         frames, cfl=p.cfl, limiter=p.limiter, quiet=quiet)
+                         frames, cfl=p.cfl, limiter=p.limiter, quiet=quiet,
+                         coefficients=p.coefficients(closure, profile))
     dz = 1.0 / p.nz
     ds = xr.Dataset(
         {"phi": (("t", "x", "z"), res.phi, {**PHI_ATTRS, "cell_average": "over z"}),
@@ -217,8 +256,9 @@ def solve_segregation_unsteady(p: SegregationProblem, t_end: float, frames: int,
             [exact.cell_average_z(xx, edges, profile) for xx in res.x]),
             {**PHI_ATTRS, "equation": "steady exact shocks (Eq. 4.16-4.19), z-cell averages"})
     ds.attrs.update({**p.attrs(), **closure.attrs(), "method": "numerical",
-                     "equation": "d_t phi + d_x(u phi) + d_z J(phi) = 0, J = -sr c(z) G(phi) "
-                                 "(thesis Eq. 4.9, 4.10, 4.21)",
+                     "equation": "d_t phi + d_x(u phi) + d_z (J - D d_z phi) = 0, J = -S(z) "
+                                 "c(z) G(phi) (thesis Eq. 4.9, 4.10, 4.21; diffusion: Gray & "
+                                 "Chugunov 2006)",
                      "scheme": "MUSCL + upwind x flux + exact Godunov z flux + SSP-RK2",
                      "phi_initial": phi_initial, "t_end": t_end, "steps": res.steps,
                      "S_r": p.S_r if p.closure == "pressure-scaling" else np.nan,
@@ -238,17 +278,35 @@ def species_length(mix: Mixture, sr: float) -> float:
     return 2.0 / slowest if slowest > 0 else 2.0
 
 
+class _MixtureClosure:
+    """What :class:`Remixing` asks of a closure, for n species: c(z) = 1 (constant shear)
+    and the strength of :attr:`Mixture.strength`."""
+
+    def __init__(self, mix: Mixture) -> None:
+        self.strength = mix.strength
+
+    @staticmethod
+    def factor(z: np.ndarray) -> np.ndarray:
+        return np.ones_like(np.asarray(z, dtype=float))
+
+
 def solve_segregation_species(mix: Mixture, sr: float, *, alpha: float = 0.0,
                               length: float | None = None, nx: int = 200, nz: int = 100,
                               cfl: float = 0.45, limiter: str = "minmod",
-                              quiet: bool = True) -> xr.Dataset:
+                              quiet: bool = True, remixing: Remixing | None = None
+                              ) -> xr.Dataset:
     """Steady segregation of n species from a homogeneous inflow with the pressure scaling
-    of Eq. 4.3 (module :mod:`~granular_cg.continuum.segregation_species`), constant shear."""
+    of Eq. 4.3 (module :mod:`~granular_cg.continuum.segregation_species`), constant shear,
+    optionally with diffusion (:mod:`~granular_cg.continuum.segregation_diffusion`)."""
     profile = VelocityProfile(alpha, "linear")
-    L = species_length(mix, sr) if length is None else float(length)
+    remixing = remixing or Remixing()
+    sr_scale = float(np.mean(remixing.profile.rate)) if remixing.kind == "file" else sr
+    L = species_length(mix, sr_scale) if length is None else float(length)
     if not L > 0:
         raise GranflowError(f"--length must be > 0, got {length}")
-    res = march_species(mix, profile, sr, L, nx, nz, cfl=cfl, limiter=limiter, quiet=quiet)
+    closure = _MixtureClosure(mix)
+    res = march_species(mix, profile, sr, L, nx, nz, cfl=cfl, limiter=limiter, quiet=quiet,
+                        coefficients=lambda z: remixing.faces(closure, profile, sr, z))
     species = np.arange(1, mix.n + 1)
     cell = "over psi (volume flux)"
     ds = xr.Dataset(
@@ -271,7 +329,8 @@ def solve_segregation_species(mix: Mixture, sr: float, *, alpha: float = 0.0,
                              {"long_name": "inflow volume fraction", "units": "1"})},
         coords={**_psi_coords(profile, res.x, nz),
                 "species": ("species", species, {"long_name": "species index"})})
-    ds.attrs.update({**mix.attrs(), "sr": sr, "alpha": alpha, "shear": "linear",
+    ds.attrs.update({**mix.attrs(), **remixing.attrs(), "sr": sr, "alpha": alpha,
+                     "shear": "linear", "reference_frame": "volume-averaged velocity",
                      "inflow": "homogeneous", "closure": "pressure-scaling (n species)",
                      "length": L, "cfl": cfl, "limiter": limiter, "method": "numerical",
                      "scheme": "MUSCL + upwinded antisymmetric pair fluxes + SSP-RK2 in x",

@@ -23,6 +23,10 @@ Eq. 4.9: the thesis's flux when the densities are equal, and the thesis's flux t
 rho/rho_2 otherwise; the no-segregation line s^a = r is the same. The species with the
 largest s^a/rho rises to the surface.
 
+With a diffusivity D(z) (:mod:`~granular_cg.continuum.segregation_diffusion`; the same for
+every species, so the diffusive fluxes sum to zero) each species also carries -D d_z phi^nu,
+taken implicitly in each Runge-Kutta stage; the rate S may vary with depth.
+
 Numerics (:func:`march_species`): the steady problem d_x phi^nu + d_psi J^nu = 0 in the
 depth-integrated coordinate psi (Eq. 4.13) on cells uniform in psi, marched in x with MUSCL
 (minmod) face states and the two-stage SSP Runge-Kutta step. Each pair (nu, k) exchanges
@@ -43,7 +47,11 @@ import numpy as np
 
 from granular_cg.continuum.fv import get_limiter, muscl_faces
 from granular_cg.continuum.segregation_flux import VelocityProfile
-from granular_cg.continuum.segregation_numerics import march_stations
+from granular_cg.continuum.segregation_numerics import (
+    Coefficients,
+    implicit_diffusion,
+    march_stations,
+)
 from granular_cg.errors import GranflowError
 
 
@@ -99,6 +107,14 @@ class Mixture:
         m = self.mobility
         return bulk * (m[i] - m[k]) / pressure
 
+    @property
+    def strength(self) -> float:
+        """The largest |(s_k/s_1)^a - rho_k/rho_1|: the S_r/S of Eq. 4.9 of the first species
+        against the most different one (for n = 2 the bidisperse s^a - r in magnitude); the
+        --peclet diffusivity is |S| strength/Pe."""
+        sa, rho = self.sa, self.rho
+        return float(np.max(np.abs(sa[1:] / sa[0] - rho[1:] / rho[0])))
+
     def max_speed(self) -> float:
         """A bound on the characteristic speeds of the pair fluxes (for the CFL step):
         twice the largest |V_ik| (sum_k phi^k = 1 bounds the sum over partners)."""
@@ -148,9 +164,11 @@ def _rhs(phi: np.ndarray, mix: Mixture, rate: np.ndarray, dpsi: np.ndarray, limi
 
 def march_species(mix: Mixture, profile: VelocityProfile, S: float, length: float, nx: int,
                   nz: int, *, cfl: float = 0.45, limiter: str = "minmod",
-                  quiet: bool = True) -> SpeciesSteadyResult:
-    """March d_x phi^nu + d_psi J^nu = 0 from the homogeneous inflow at x = 0 to ``length``
-    on nz cells uniform in psi, recording the ``nx`` x-cell centres."""
+                  quiet: bool = True, coefficients: Coefficients | None = None
+                  ) -> SpeciesSteadyResult:
+    """March d_x phi^nu + d_psi (J^nu - D u d_psi phi^nu) = 0 from the homogeneous inflow at
+    x = 0 to ``length`` on nz cells uniform in psi, recording the ``nx`` x-cell centres.
+    ``coefficients(z)`` gives the rate S(z) and D(z) at heights z (default: S, D = 0)."""
     if length <= 0 or nx < 1 or nz < 2:
         raise GranflowError(f"need length > 0, nx >= 1, nz >= 2; got {length}, {nx}, {nz}")
     if not 0 < cfl <= 0.5:
@@ -158,13 +176,19 @@ def march_species(mix: Mixture, profile: VelocityProfile, S: float, length: floa
     lim = get_limiter(limiter)
     edges = np.linspace(0.0, 1.0, nz + 1)
     dpsi = np.diff(edges)
-    rate = S * np.ones(nz - 1)  # constant shear: c(z) = 1
-    speed = abs(S) * mix.max_speed()
+    z_faces = profile.z(edges[1:-1])
+    if coefficients is None:
+        rate, D = S * np.ones(nz - 1), np.zeros(nz - 1)  # constant shear: c(z) = 1
+    else:
+        rate, D = coefficients(z_faces)
+    speed = float(np.max(np.abs(rate), initial=0.0)) * mix.max_speed()
     dx_max = cfl * float(dpsi.min()) / speed if speed > 0 else length / nx
     stations = (np.arange(nx) + 0.5) * length / nx
     phi = np.repeat(np.asarray(mix.fractions, dtype=float)[:, None], nz, axis=1)
     frames, steps = march_stations(lambda q: _rhs(q, mix, rate, dpsi, lim), phi, stations,
-                                   dx_max, quiet=quiet, desc="segregation (n species)")
+                                   dx_max, quiet=quiet, desc="segregation (n species)",
+                                   implicit=implicit_diffusion(D * profile.u(z_faces), dpsi,
+                                                               axis=1))
     out = np.moveaxis(frames, 0, 1)  # (n, nx, nz)
     return SpeciesSteadyResult(x=stations, psi_edges=edges, phi=out,
                                flux_integral=out @ dpsi, steps=steps,
