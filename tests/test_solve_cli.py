@@ -233,3 +233,134 @@ def test_segregation_of_three_species(tmp_path):
         assert int(np.argmax(top.values)) == 2  # the largest rises to the surface
         assert ds.attrs["species_count"] == 3
     assert png.stat().st_size > 1000
+
+
+def test_regime_ii_reports_its_exit_depth_and_the_overfall_state(tmp_path):
+    """F0 = 0.5, Bc = 0.95 (region ii): the steady file holds the exit depth the state needs
+    and the free-overfall state of the same flux; --h-exit with that depth gives the (ii)
+    profile back; --h-exit is refused for a supercritical inflow."""
+    ii, held = tmp_path / "ii.nc", tmp_path / "held.nc"
+    assert run("shallow", "--froude", 0.5, "--bc", 0.95, "-q", "-o", ii).exit_code == 0
+    with xr.open_dataset(ii) as a:
+        assert a.attrs["regime"] == "subcritical smooth (ii)"
+        assert float(a.froude_overfall.max()) == pytest.approx(1.0, abs=0.01)
+        assert float(a.froude[-1]) < 0.9
+        h_exit = a.attrs["h_exit"]
+        assert h_exit == pytest.approx(float(a.h[-1]))
+        h = a.h.values
+    r = run("shallow", "--froude", 0.5, "--bc", 0.95, "--h-exit", h_exit, "-q", "-o", held)
+    assert r.exit_code == 0, r.output
+    with xr.open_dataset(held) as b:
+        assert b.attrs["regime"] == "subcritical, exit depth held"
+        assert np.allclose(b.h.values, h, rtol=1e-4)  # RK4 marches, down and back up
+    r = run("shallow", "--froude", 3, "--bc", 0.95, "--h-exit", 1, "-o", tmp_path / "x.nc")
+    assert r.exit_code == 2 and "subcritical" in r.output
+
+
+# --- segregation with diffusion, coefficient files, one frame ----------------------------
+
+def _coefficient_file(tmp_path, **extra):
+    """A coefficient file in DEM units: H = 20 d, U = 2, D(z) and q(z) varying with height."""
+    z = np.linspace(0.0, 20.0, 11)
+    doc = {"format": "granflow-segregation-coefficients", "version": 1, "z": z.tolist(),
+           "depth": 20.0, "velocity": 2.0,
+           "segregation_velocity": (0.02 * (1.2 - z / 20.0)).tolist(),
+           "diffusivity": (0.004 * (1.1 - z / 20.0)).tolist(), **extra}
+    p = tmp_path / "coef.json"
+    p.write_text(json.dumps(doc))
+    return p, z, doc
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--diffusion", 0.04, "--depth", 20, "--peclet", 5], "--diffusion and --peclet"),
+    (["--peclet", 5, "--diffusion", 0.04], "--diffusion and --peclet"),
+    (["--diffusion", 0.04], "--depth"),
+    (["--depth", 20], "--depth"),
+    (["--peclet", 0], "--peclet must be > 0"),
+    (["--peclet", 5, "--method", "analytic"], "analytic"),
+    (["--peclet", 5, "--alpha", 1, "--diffusion", 0.1, "--depth", 10], "mutually exclusive"),
+    (["--diffusion", 0.04, "--depth", 20, "--alpha", 1], "--peclet"),
+    (["--species", "1:1:0.5", "--species", "1:1.4:0.5", "--peclet", 3, "--diffusion", 1,
+      "--depth", 5], "--diffusion and --peclet"),
+])
+def test_segregation_diffusion_options_refused_exit_2(tmp_path, args, message):
+    out = tmp_path / "out.nc"
+    r = run("segregation", *args, "--nx", 4, "--nz", 10, "-q", "-o", out)
+    assert r.exit_code == 2, r.output
+    assert message in r.output
+    assert not out.exists()
+
+
+def test_segregation_coefficient_file_sets_s_and_d_per_height(tmp_path):
+    """The file's q(z) and D(z) (DEM units) are scaled by L/(H U) and L/(H^2 U) (Eq. 4.8)
+    with --aspect L/H and interpolated to the cell centres; --sr and --peclet are refused
+    beside it, and a bad file is named."""
+    path, z, doc = _coefficient_file(tmp_path)
+    out = tmp_path / "c.nc"
+    r = run("segregation", "--coefficients", path, "--aspect", 5, "--nx", 4, "--nz", 20,
+            "--length", 1, "-q", "-o", out)
+    assert r.exit_code == 0, r.output
+    with xr.open_dataset(out) as ds:
+        zc = ds["z"].values
+        q = np.interp(zc * 20.0, z, doc["segregation_velocity"])
+        D = np.interp(zc * 20.0, z, doc["diffusivity"])
+        assert np.allclose(ds["segregation_rate"].values, q * 5.0 / 2.0, rtol=1e-12)
+        assert np.allclose(ds["diffusivity"].values, D * 5.0 / (20.0 * 2.0), rtol=1e-12)
+        assert np.allclose(ds["peclet"].values, q * 20.0 * (1.4 ** 3 - 1) / D, rtol=1e-12)
+        assert ds.attrs["diffusion"] == "file"
+        assert np.max(np.abs(ds["species1_flux"].values - 0.5)) < 1e-13
+    r = run("segregation", "--coefficients", path, "--sr", 2, "-q", "-o", tmp_path / "x.nc")
+    assert r.exit_code == 2 and "--sr" in r.output
+    r = run("segregation", "--coefficients", path, "--peclet", 2, "-q", "-o", tmp_path / "x.nc")
+    assert r.exit_code == 2 and "mutually exclusive" in r.output
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({**doc, "diffusivity": [1.0, 2.0]}))
+    r = run("segregation", "--coefficients", bad, "-q", "-o", tmp_path / "x.nc")
+    assert r.exit_code == 2 and "bad.json" in r.output and "one value" in r.output
+    linear, _, _ = _coefficient_file(tmp_path, closure="linear")
+    r = run("segregation", "--coefficients", linear, "--closure", "stress-fraction", "-q",
+            "-o", tmp_path / "x.nc")
+    assert r.exit_code == 2 and "'linear'" in r.output
+
+
+@pytest.mark.parametrize("s, r", [(1.0, 1.4), (1.4, 2.0), (0.5, 0.6)])
+def test_species_and_bidisperse_options_agree_with_diffusion(tmp_path, s, r):
+    """`--species 1:1:0.5 --species s:r:0.5 --peclet 4` and `--size-ratio s --density-ratio r
+    --peclet 4` (one mixture, unequal densities): the same outlet profile to 5e-3, the two
+    schemes' difference at 30 cells (2.8e-3 for (0.5, 0.6), 8.5e-4 at 60 cells); with the
+    thesis's barycentric flux in one of them the profiles differ by the factor
+    (phi + (1 - phi) r)/r in the flux, up to 1/r."""
+    common = ["--peclet", 4, "--nx", 4, "--nz", 30, "--length", 4, "-q"]
+    r1 = run("segregation", "--size-ratio", s, "--density-ratio", r, "--limiter", "minmod",
+             *common, "-o", tmp_path / "b.nc")
+    r2 = run("segregation", "--species", "1:1:0.5", "--species", f"{s}:{r}:0.5", *common,
+             "-o", tmp_path / "s.nc")
+    assert r1.exit_code == 0 and r2.exit_code == 0, r1.output + r2.output
+    with xr.open_dataset(tmp_path / "b.nc") as b, xr.open_dataset(tmp_path / "s.nc") as sp:
+        bi, species = b["phi"].values[-1], sp["phi"].values[0, -1]
+        assert np.ptp(bi) > 0.3
+        assert np.max(np.abs(bi - species)) < 5e-3
+
+
+def test_stress_fraction_closure_warns_what_it_cannot_do(tmp_path):
+    """--closure stress-fraction says that the Table 5.1 values fail and that the kinetic
+    stress carries about 1 % of the pressure; with the kinetic B^1 = 0.40 at (1.4, 1) it
+    also says that species 1 goes up where the pressure scaling sends it down."""
+    r = run("segregation", "--closure", "stress-fraction", "--size-ratio", 1.4, "--B1", 0.4,
+            "--nx", 4, "--nz", 10, "-q", "-o", tmp_path / "sf.nc")
+    assert r.exit_code == 0, r.output
+    assert "Table 5.1" in r.output and "1 % of the pressure" in r.output
+    assert "sends species 1 up" in r.output
+    quiet = run("segregation", "--nx", 4, "--nz", 10, "-q", "-o", tmp_path / "ps.nc")
+    assert "warning" not in quiet.output
+    r = run("segregation", "--closure", "stress-fraction", "--size-ratio", 1.4, "--B1",
+            -0.005, "--nx", 4, "--nz", 10, "-q", "-o", tmp_path / "sf2.nc")
+    assert "Table 5.1" in r.output and "sends species 1" not in r.output
+
+
+def test_segregation_help_names_the_diffusion_model():
+    r = CliRunner().invoke(cli, ["solve", "segregation", "--help"])
+    text = " ".join(r.output.split())
+    for phrase in ("Gray & Chugunov", "Peclet", "--diffusion", "volume-averaged",
+                   "D0 d^2 |du/dz|", "Sec. 4.3.2", "1 %"):
+        assert phrase in text, phrase

@@ -69,9 +69,14 @@ def solve() -> None:
                                       "(Eq. 4.10, 4.19), or the Bagnold rate (Eq. 4.20, 4.21).")
 @click.option("--alpha", type=float, default=0.0, show_default=True,
               help="Basal slip fraction of the velocity profile, in [0, 1].")
-@click.option("--closure", type=click.Choice(["pressure-scaling", "stress-fraction"]),
+@click.option("--closure", type=click.Choice(["pressure-scaling", "stress-fraction", "linear"]),
               default="pressure-scaling", show_default=True,
-              help="Flux of Eq. 4.9, or the Ch. 5 closure f^1 = 1 + B1 phi^2 (Eq. 5.12).")
+              help="Flux of Eq. 4.9; the Ch. 5 closure f^1 = 1 + B1 phi^2 (Eq. 5.12: it "
+                   "cannot give the DEM's direction for every Table 5.1 mixture, see "
+                   "docs/science.md; a warning says so); or linear, G = phi(1 - phi) (Gray "
+                   "& Thornton 2005, Gray & Chugunov 2006). Every flux is taken relative to "
+                   "the volume-averaged velocity: the thesis's barycentric one times "
+                   "(phi + (1 - phi) r)/r, the same at r = 1.")
 @click.option("--B1", "B1", type=float, default=0.0, show_default=True,
               help="B^1 of the stress-fraction closure (Table 5.1).")
 @click.option("--length", type=float, default=None,
@@ -99,15 +104,49 @@ def solve() -> None:
                    "(the fractions sum to 1). Steady, homogeneous inflow, linear shear, "
                    "pressure scaling of Eq. 4.3; replaces --size-ratio, --density-ratio, "
                    "--phi0.")
+@click.option("--diffusion", type=float, default=None, metavar="D0",
+              help="Diffusive remixing (Gray & Chugunov 2006), D = D0 d^2 |du/dz| (Fan et "
+                   "al. 2014 measure D0 ~ 0.04): with the shear rate of the model's own "
+                   "velocity profile (uniform for --shear linear, ~ sqrt(1 - z) for bagnold, "
+                   "as the segregation rate), scaled to D0 (L/H)(d/H)^2 |du/dz|. Needs "
+                   "--depth; not with --peclet or --coefficients.")
+@click.option("--peclet", type=float, default=None, metavar="PE",
+              help="Diffusive remixing by the segregation Peclet number PE = q H/D (Gray & "
+                   "Chugunov 2006): D = |S_r| c(z)/PE, S_r = sr (s^a - r) (sr for linear; for "
+                   "--species the first species against the most different one), uniform "
+                   "for linear shear. Not with --diffusion or --coefficients.")
+@click.option("--depth", type=float, default=None, metavar="H/D",
+              help="Flow depth in particle diameters, H/d (for --diffusion).")
+@click.option("--aspect", type=float, default=None, metavar="L/H",
+              help="Downslope scale over depth, L/H, of the scaling (Eq. 4.8) that --sr and "
+                   "x use (for --diffusion and --coefficients). [default: 1]")
+@click.option("--coefficients", type=click.Path(dir_okay=False), default=None,
+              help="JSON file of measured S(z) and D(z) (docs/formats.md, 'Segregation "
+                   "coefficients'), replacing --sr, --diffusion and --peclet.")
 @opts.outputs("NetCDF file to write.")
 def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, closure, B1,
                 length, nx, nz, method, unsteady, t_end, frames, phi_initial, cfl, limiter,
-                species, output, plot, quiet) -> None:
+                species, diffusion, peclet, depth, aspect, coefficients, output, plot,
+                quiet) -> None:
     """Segregation in a chute flow (thesis Eq. 4.9-4.21, 5.12; n species: Eq. 4.3).
 
     Writes phi (volume fraction of species 1) on x and z (and t with --unsteady), the
     analytic shocks z_shock1..3 and phi_analytic when they apply. With --species, phi of
     every species on (species, x, z) and the fully segregated limit phi_segregated.
+
+    The thesis's model has no diffusion: it segregates completely on either side of
+    s^a = r, and its Sec. 4.3.2 says that with diffusion D_com would be a function of a
+    segregation Peclet number. --diffusion, --peclet or --coefficients add the Fickian flux
+    -D d_z phi of Gray & Chugunov (2006), the same for every species (so the fractions
+    still sum to one), with no total flux through the base and the surface; the steady
+    profile then balances segregation and diffusion. Assumed: the diffusivity is
+    isotropic in the species (one D), Fickian in the volume fraction, and acts normal to
+    the base only (the x-marching neglects downslope diffusion, L >> H).
+
+    --closure stress-fraction (Ch. 5) cannot partition the segregation flux: the kinetic
+    stress carries about 1 % of the pressure, so its fraction cannot share out the total,
+    and with the thesis's own Table 5.1 values (the kinetic B^1 at (1.4, 1) and (0.5, 0.6),
+    the contact B^1 at (0.5, 0.6)) it moves species 1 against the DEM; it warns so.
 
     \b
     Example:
@@ -124,14 +163,22 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
 
     _finite(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr, phi0=phi0,
             alpha=alpha, B1=B1, t_end=t_end, cfl=cfl)
+    remixing, file_closure = _remixing(diffusion, peclet, depth, aspect, coefficients)
     if species:
         _segregation_species(species, a, sr, alpha, length, nx, nz, cfl, limiter, output,
-                             plot, quiet)
+                             plot, quiet, remixing)
         return
+    closure = _closure_choice(closure, file_closure)
+    if closure == "stress-fraction":
+        _warn_stress_fraction(size_ratio, density_ratio, B1)
     check_outputs([output, plot], [])
     p = SegregationProblem(size_ratio=size_ratio, density_ratio=density_ratio, a=a, sr=sr,
                            phi0=phi0, inflow=inflow, shear=shear, alpha=alpha, closure=closure,
-                           B1=B1, length=length, nx=nx, nz=nz, cfl=cfl, limiter=limiter)
+                           B1=B1, length=length, nx=nx, nz=nz, cfl=cfl, limiter=limiter,
+                           remixing=remixing)
+    if method == "analytic" and remixing.active:
+        raise GranflowError("--method analytic is the shock solution without diffusion; drop "
+                            "--method analytic or the diffusion options")
     if unsteady:
         if method == "analytic":
             raise GranflowError("--method analytic is the steady solution; drop --unsteady")
@@ -140,6 +187,72 @@ def segregation(size_ratio, density_ratio, a, sr, phi0, inflow, shear, alpha, cl
     else:
         ds = solve_segregation_steady(p, method, quiet)
     _write(ds, output, plot, "plot_segregation")
+
+
+def _given(name: str) -> bool:
+    """Was the option ``name`` given on the command line (not its default)?"""
+    from click.core import ParameterSource
+
+    ctx = click.get_current_context()
+    return ctx.get_parameter_source(name) not in (ParameterSource.DEFAULT, None)
+
+
+def _remixing(diffusion, peclet, depth, aspect, coefficients):
+    """The Remixing of --diffusion, --peclet or --coefficients (at most one; GranflowError
+    naming the clash) and the closure the coefficient file names, if any."""
+    from granular_cg.continuum.segregation_diffusion import Remixing, load_coefficients
+
+    given = [f for f, v in (("--diffusion", diffusion), ("--peclet", peclet),
+                            ("--coefficients", coefficients)) if v is not None]
+    if len(given) > 1:
+        raise GranflowError(f"{' and '.join(given)} are mutually exclusive: each defines the "
+                            "diffusivity; give one")
+    if depth is not None and diffusion is None:
+        raise GranflowError("--depth (H/d) is for --diffusion, which is in units of d^2 "
+                            "|du/dz|; drop it or give --diffusion")
+    if aspect is not None and diffusion is None and coefficients is None:
+        raise GranflowError("--aspect (L/H) is for --diffusion and --coefficients; drop it")
+    if coefficients is not None and _given("sr"):
+        raise GranflowError("--coefficients gives the segregation rate S(z); drop --sr")
+    aspect = 1.0 if aspect is None else aspect
+    if diffusion is not None:
+        return Remixing("diffusion", diffusion, depth=depth, aspect=aspect), None
+    if peclet is not None:
+        return Remixing("peclet", peclet), None
+    if coefficients is not None:
+        if not math.isfinite(aspect) or aspect <= 0:
+            raise GranflowError(f"--aspect must be > 0, got {aspect}")
+        prof = load_coefficients(coefficients, aspect)
+        return Remixing("file", aspect=aspect, profile=prof), prof.attrs.get("closure")
+    return Remixing(), None
+
+
+def _closure_choice(closure: str, file_closure: str | None) -> str:
+    """--closure, or the coefficient file's closure when --closure is not given."""
+    if file_closure is None:
+        return closure
+    if _given("closure") and closure != file_closure:
+        raise GranflowError(f"the coefficient file's coefficients are for the {file_closure!r} "
+                            f"closure, not --closure {closure}")
+    return file_closure
+
+
+def _warn_stress_fraction(s: float, r: float, B1: float) -> None:
+    """What the Ch. 5 closure cannot do (docs/science.md, section 5), and whether this B1
+    sends species 1 against the pressure scaling's (and the DEM's) direction."""
+    click.echo("granflow: warning: the stress-fraction closure (Ch. 5) does not give the DEM's "
+               "direction of segregation with the thesis's own Table 5.1 values: the kinetic "
+               "B^1 at (1.4, 1) and (0.5, 0.6) and the contact B^1 at (0.5, 0.6) send species "
+               "1 the wrong way; and the kinetic stress carries about 1 % of the pressure, so "
+               "its fraction cannot partition the total (docs/science.md, section 5)", err=True)
+    closure_rate = (r - 1.0) * (1.0 - 0.5 * B1) + B1 * r  # w^1 - w at phi = 1/2, over g_n/c
+    pressure = s ** 3 - r
+    if closure_rate != 0 and pressure != 0 and (closure_rate > 0) == (pressure > 0):
+        where = "up" if closure_rate > 0 else "down"
+        other = "down" if closure_rate > 0 else "up"
+        click.echo(f"granflow: warning: with --B1 {B1:g} at (s, r) = ({s:g}, {r:g}) this "
+                   f"closure sends species 1 {where}; the pressure scaling with a = 3 "
+                   f"(s^3 - r = {pressure:.3g}) sends it {other}", err=True)
 
 
 #: options of the bidisperse solver that --species does not take
@@ -173,7 +286,7 @@ def parse_species(values: tuple[str, ...], a: float):
 
 
 def _segregation_species(species, a, sr, alpha, length, nx, nz, cfl, limiter, output, plot,
-                         quiet) -> None:
+                         quiet, remixing=None) -> None:
     """`solve segregation --species ...`: the n-species steady solve."""
     from click.core import ParameterSource
 
@@ -192,7 +305,7 @@ def _segregation_species(species, a, sr, alpha, length, nx, nz, cfl, limiter, ou
         raise GranflowError(f"need --nx >= 1 and --nz >= 2, got {nx}, {nz}")
     check_outputs([output, plot], [])
     ds = solve_segregation_species(mix, sr, alpha=alpha, length=length, nx=nx, nz=nz,
-                                   cfl=cfl, limiter=limiter, quiet=quiet)
+                                   cfl=cfl, limiter=limiter, quiet=quiet, remixing=remixing)
     _write(ds, output, plot, "plot_segregation")
 
 
