@@ -67,9 +67,10 @@ def test_subcritical_width_average_matches_the_1d_scheme_with_the_same_boundarie
 @pytest.mark.slow
 def test_a_steady_shock_stands_in_the_contraction_near_the_1d_position():
     """Region (iv) with a Weinhart-type law, F0 = 1.57, Bc = 0.76 (W0 = 20): the width-
-    averaged 2D jump stands in the contraction, upstream of the 1D position by less than the
-    grid's first-order error (136.4 at 100 x 4, 146.3 at 200 x 8 against 155.0 in 1D:
-    the distance halves with the cells, so the 2D shock converges to the 1D one)."""
+    averaged 2D jump stands in the contraction just upstream of the 1D position (154.74 at
+    50 x 2, 154.91 at 100 x 4, 154.96 at 200 x 8 against 155.05 in 1D: the gap halves with
+    the cells; docs/science.md sec. 6). Before the walls stopped leaking mass it stood at
+    136.4 and 146.3 on the two coarser grids."""
     from granular_cg.continuum.friction import FrictionLaw
 
     law = FrictionLaw(17.56, 32.26, 3.84, 0.19, 0.045)
@@ -85,4 +86,22 @@ def test_a_steady_shock_stands_in_the_contraction_near_the_1d_position():
     k = int(np.argmax(np.diff(hb)))
     shock = 0.5 * (xc[k] + xc[k + 1])
     assert p.channel.x_m < shock < one.attrs["shock_x"]
-    assert one.attrs["shock_x"] - shock < 25.0  # 19 at this grid (dx = 2.2)
+    assert one.attrs["shock_x"] - shock < 2.2  # one cell; 0.14 by sub-cell interpolation
+
+
+def test_the_cross_section_flux_is_conserved():
+    """Region (i), F0 = 3, Bc = 0.6: the scheme's face-flux sums through every x-face agree
+    with the inflow's h0 u0 W0 to 1e-6 at steady state (the walls' HLL flux once let mass
+    through: 2 % lost along the contraction at 120 x 8); a subcritical inflow's face carries
+    its prescribed flux exactly at any time."""
+    p = _problem(3.0, 0.6)
+    r = solve_shallow2d(p.channel, p.model, p.inflow_depth, p.inflow_velocity, 40, 4, 40.0,
+                        n_out=1, steady_tol=1e-10)
+    assert r.residual < 1e-10
+    Q0 = p.inflow_depth * p.inflow_velocity * p.w0
+    assert np.abs(r.section_flux() / Q0 - 1).max() < 1e-6
+    sub = _problem(0.5, 0.9)
+    r = solve_shallow2d(sub.channel, sub.model, sub.inflow_depth, sub.inflow_velocity, 20, 2,
+                        5.0, n_out=1, h_init=0.5 * sub.inflow_depth)
+    Q0 = sub.inflow_depth * sub.inflow_velocity * sub.w0
+    assert r.section_flux()[0] == pytest.approx(Q0, rel=1e-13)

@@ -14,10 +14,13 @@ vertices and its edges close exactly (sum of n L = 0): a state of uniform depth 
 kept to rounding (well balanced). Edge fluxes are HLL in the frame of the edge normal
 (Harten, Lax & van Leer 1983; Toro, *Riemann Solvers and Numerical Methods for Fluid
 Dynamics*, 2009, Sec. 10.3), from MUSCL states (minmod limiter) in the two index directions,
-with two-stage SSP Runge-Kutta in time. Boundaries: the inflow state (h0, u0, 0) in a ghost
-column at x = 0; reflecting walls (the wall-normal velocity mirrored); free outflow at the
-exit as in the 1D solver (a copy when supercritical, else the critical state of a free
-overfall on the outgoing characteristic). Steady states come from marching until the
+with two-stage SSP Runge-Kutta in time. Boundaries (module shallow_boundaries, as the 1D
+solver): a supercritical inflow state (h0, u0, 0) in a ghost column at x = 0, a subcritical
+inflow holding its mass flux h0 u0 per unit width; reflecting walls, whose HLL flux sees the
+interior's reconstructed state and its mirror image (no mass crosses them, so the flux
+through each cross-section is conserved to the residual); free outflow at the exit (a copy
+when supercritical, else the critical state of a free overfall on the outgoing
+characteristic). Steady states come from marching until the
 relative residual max |dh/dt| / max h falls below ``steady_tol``.
 
 A kept 2D library (Clawpack's PyClaw) was the alternative; a scheme of its own keeps the
@@ -34,6 +37,7 @@ import numpy as np
 from granular_cg.budget import check_memory
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.fv import get_limiter
+from granular_cg.continuum.shallow_boundaries import inflow_state, outflow_state
 from granular_cg.continuum.shallow_steady import ShallowModel
 from granular_cg.errors import GranflowError
 from granular_cg.progress import progress_bar
@@ -124,13 +128,14 @@ class Shallow2D:
         hdy = (self.h[k] * dy).sum(axis=1)
         return hdy / self.grid.W, (self.h[k] * self.u[k] * dy).sum(axis=1) / hdy
 
-
-def _outflow(h: np.ndarray, u: np.ndarray, gk: float) -> tuple[np.ndarray, np.ndarray]:
-    """Ghost state at the exit, row by row (see the 1D solver)."""
-    c = np.sqrt(gk * h)
-    cg = np.maximum((u + 2.0 * c) / 3.0, 0.0)
-    sup = u >= c
-    return np.where(sup, h, cg * cg / gk), np.where(sup, u, cg)
+    def section_flux(self, k: int = -1) -> np.ndarray:
+        """The mass flux through each x-face of frame k, the sum over the face's edges of the
+        scheme's own HLL flux times the edge length (what the march conserves)."""
+        i = self.info
+        h = np.maximum(self.h[k], H_FLOOR)
+        fx, _ = edge_fluxes(h, self.u[k], self.v[k], self.grid, i["h_in"], i["u_in"],
+                            get_limiter(i["limiter"]), i["gk"])
+        return (fx[0] * self.grid.Lx).sum(axis=1)
 
 
 def solve_shallow2d(ch: Channel, model: ShallowModel, h_in: float, u_in: float, nx: int,
@@ -159,13 +164,7 @@ def solve_shallow2d(ch: Channel, model: ShallowModel, h_in: float, u_in: float, 
     def rhs(q: np.ndarray) -> tuple[np.ndarray, float]:
         h = np.maximum(q[0], H_FLOOR)
         u, v = q[1] / h, q[2] / h
-        # ghost columns (x) and rows (walls), then limited slopes in each index direction
-        hg, ug = _outflow(h[-1], u[-1], gk)
-        H = np.concatenate([np.full((1, ny), h_in), h, hg[None]], axis=0)
-        U = np.concatenate([np.full((1, ny), u_in), u, ug[None]], axis=0)
-        V = np.concatenate([np.zeros((1, ny)), v, v[-1:]], axis=0)
-        fx = _x_fluxes(H, U, V, lim, gk)
-        fe = _eta_fluxes(h, u, v, g, lim, gk)
+        fx, fe = edge_fluxes(h, u, v, g, h_in, u_in, lim, gk)
         div = [(fx[k][1:] * g.Lx[1:] - fx[k][:-1] * g.Lx[:-1]
                 + fe[k][:, 1:] * g.Le[:, 1:] - fe[k][:, :-1] * g.Le[:, :-1]) / g.area
                for k in range(3)]
@@ -209,7 +208,34 @@ def solve_shallow2d(ch: Channel, model: ShallowModel, h_in: float, u_in: float, 
     hh = Q[:, 0]
     return Shallow2D(t=times, grid=g, h=hh, u=Q[:, 1] / hh, v=Q[:, 2] / hh, steps=steps,
                      residual=res, mass=(hh * g.area).sum(axis=(1, 2)),
-                     info={"cfl": cfl, "limiter": limiter, "K": K, "nx": nx, "ny": ny})
+                     info={"cfl": cfl, "limiter": limiter, "K": K, "nx": nx, "ny": ny,
+                           "h_in": h_in, "u_in": u_in, "gk": gk})
+
+
+def edge_fluxes(h: np.ndarray, u: np.ndarray, v: np.ndarray, g: Grid2D, h_in: float,
+                u_in: float, lim, gk: float) -> tuple[tuple, tuple]:
+    """HLL fluxes per unit length across the x-faces and the eta-faces of the state (h, u, v):
+    ghost columns at the inflow and the exit, mirrored rows at the walls, MUSCL states in
+    each index direction. Each is (f_h, f_hu, f_hv, max wave speed)."""
+    ny = h.shape[1]
+    hb, ub, held = inflow_state(h_in, u_in, h[0], u[0], gk)
+    hg, ug = outflow_state(h[-1], u[-1], gk)
+    H = np.concatenate([hb[None], h, hg[None]], axis=0)
+    U = np.concatenate([ub[None], u, ug[None]], axis=0)
+    V = np.concatenate([np.zeros((1, ny)), v, v[-1:]], axis=0)
+    fx = _x_fluxes(H, U, V, lim, gk)
+    _hold_inflow_flux(fx, held, h_in * u_in, hb, ub, gk)
+    return fx, _eta_fluxes(h, u, v, g, lim, gk)
+
+
+def _hold_inflow_flux(fx, held: np.ndarray, q0: float, hb: np.ndarray, ub: np.ndarray,
+                      gk: float) -> None:
+    """On the inflow face of the rows where a subcritical inflow holds its flux, the flux of
+    the boundary state itself (mass flux q0 per unit width exactly, no cross-slope flux)."""
+    if np.any(held):
+        fx[0][0] = np.where(held, q0, fx[0][0])
+        fx[1][0] = np.where(held, q0 * ub + 0.5 * gk * hb * hb, fx[1][0])
+        fx[2][0] = np.where(held, 0.0, fx[2][0])
 
 
 def _faces(q: np.ndarray, lim, axis: int) -> tuple[np.ndarray, np.ndarray]:
@@ -234,22 +260,30 @@ def _x_fluxes(H, U, V, lim, gk):
                        1.0, 0.0, gk)
 
 
-def _eta_fluxes(h, u, v, g: Grid2D, lim, gk):
-    """Fluxes across the eta-faces, the walls (first and last) by mirrored ghost rows."""
-    n0, n1 = g.ne[0], g.ne[1]
-    # mirror states across the walls: reflect the velocity about the wall normal
-    def mirror(uc, vc, nx_, ny_):
-        un = uc * nx_ + vc * ny_
-        return uc - 2 * un * nx_, vc - 2 * un * ny_
+def _mirror(u: np.ndarray, v: np.ndarray, n0: np.ndarray, n1: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity reflected about a wall of unit normal (n0, n1)."""
+    un = u * n0 + v * n1
+    return u - 2 * un * n0, v - 2 * un * n1
 
-    ub, vb = mirror(u[:, :1], v[:, :1], n0[:, :1], n1[:, :1])
-    ut, vt = mirror(u[:, -1:], v[:, -1:], n0[:, -1:], n1[:, -1:])
+
+def _eta_fluxes(h, u, v, g: Grid2D, lim, gk):
+    """Fluxes across the eta-faces. The walls (first and last) see the interior's
+    reconstructed state and its mirror image, so the HLL mass flux through them vanishes
+    exactly (the cross-section flux is then conserved to the residual); the mirrored ghost
+    rows only give the wall rows their slopes."""
+    n0, n1 = g.ne[0], g.ne[1]
+    ub, vb = _mirror(u[:, :1], v[:, :1], n0[:, :1], n1[:, :1])
+    ut, vt = _mirror(u[:, -1:], v[:, -1:], n0[:, -1:], n1[:, -1:])
     H = np.concatenate([h[:, :1], h, h[:, -1:]], axis=1)
     U = np.concatenate([ub, u, ut], axis=1)
     V = np.concatenate([vb, v, vt], axis=1)
     hL, hR = _faces(H, lim, 1)
     uL, uR = _faces(U, lim, 1)
     vL, vR = _faces(V, lim, 1)
+    hL[:, 0], hR[:, -1] = hR[:, 0], hL[:, -1]
+    uL[:, 0], vL[:, 0] = _mirror(uR[:, 0], vR[:, 0], n0[:, 0], n1[:, 0])
+    uR[:, -1], vR[:, -1] = _mirror(uL[:, -1], vL[:, -1], n0[:, -1], n1[:, -1])
     return hll_rotated(np.maximum(hL, H_FLOOR), uL, vL, np.maximum(hR, H_FLOOR), uR, vR,
                        n0, n1, gk)
 

@@ -11,14 +11,15 @@ width W(x_f). The wall source of cell i is 1/2 g_n K <h^2>_i (W_{i+1/2} - W_{i-1
 uniform depth at rest keeps its pressure flux and wall reaction in exact balance
 (well-balanced for W(x)). Face states come from MUSCL reconstruction of h and u with a TVD
 limiter, the flux is HLL (Harten, Lax & van Leer 1983; wave speeds u -/+ sqrt(g_n K h)), time
-stepping is two-stage SSP Runge-Kutta. Boundaries: inflow h, u imposed through a ghost cell at
-x = 0, free outflow at the nozzle exit (zero gradient when supercritical, the critical
-state of a free overfall when subcritical).
+stepping is two-stage SSP Runge-Kutta. Boundaries (module shallow_boundaries): a supercritical
+inflow imposes h and u through a ghost cell at x = 0, a subcritical one holds its mass flux
+(the face flux of the boundary state, with the outgoing invariant u - 2c); free outflow at
+the nozzle exit (zero gradient when supercritical, the critical state of a free overfall, or
+a held depth, when subcritical).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +27,7 @@ import numpy as np
 from granular_cg.budget import check_memory
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.fv import get_limiter, limited_slopes
+from granular_cg.continuum.shallow_boundaries import inflow_state, outflow_state
 from granular_cg.continuum.shallow_steady import ShallowModel
 from granular_cg.errors import GranflowError
 from granular_cg.progress import progress_bar
@@ -69,26 +71,17 @@ def hll_flux(hL, uL, hR, uR, Wf, gk):
     return f1, f2, np.maximum(np.abs(sL), np.abs(sR))
 
 
-def _outflow_ghost(h: float, u: float, gk: float) -> tuple[float, float]:
-    """Free outflow at the end of the chute: a copy of the last cell when it is supercritical,
-    else the critical state (F = 1, a free overfall) on the outgoing characteristic
-    u + 2c = const, c = sqrt(g_n K h)."""
-    c = math.sqrt(gk * h)
-    if u >= c:
-        return h, u
-    cg = max((u + 2.0 * c) / 3.0, 0.0)
-    return cg * cg / gk, cg
-
-
 def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: float,
                            nx: int, t_end: float, *, K: float = 1.0, n_out: int = 20,
                            h_init: float | np.ndarray | None = None,
                            u_init: float | np.ndarray | None = None, cfl: float = 0.45,
                            limiter: str = "minmod", steady_tol: float = 0.0,
-                           quiet: bool = True) -> UnsteadyShallow:
+                           h_exit: float | None = None, quiet: bool = True) -> UnsteadyShallow:
     """March Eq. 2.2 on [0, x_end] with nx cells to t_end (or until the relative residual
     max|d(hW)/dt|/max(hW) drops below steady_tol > 0). Initial state defaults to half the
-    inflow depth and velocity (away from equilibrium)."""
+    inflow depth and velocity (away from equilibrium). A subcritical inflow holds its mass
+    flux h_in u_in W0; the exit is a free overfall, or holds the depth h_exit while the flow
+    there is subcritical (module shallow_boundaries)."""
     if not (h_in > 0 and u_in >= 0):
         raise GranflowError(f"inflow needs h > 0 and u >= 0, got h={h_in}, u={u_in}")
     if nx < 4 or t_end <= 0 or n_out < 1 or K <= 0:
@@ -96,6 +89,8 @@ def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: 
                             f"t_end={t_end}, n_out={n_out}, K={K}")
     if not 0 < cfl <= 0.5:
         raise GranflowError(f"CFL number must be in (0, 0.5], got {cfl}")
+    if h_exit is not None and not h_exit > 0:
+        raise GranflowError(f"the held exit depth must be > 0, got {h_exit}")
     check_memory(8.0 * nx * (ARRAYS_PER_CELL + 4 * (n_out + 1)),
                  f"--nx {nx} with {n_out} frames", "give fewer cells (--nx) or frames")
     lim = get_limiter(limiter)
@@ -116,9 +111,10 @@ def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: 
     def rhs(A: np.ndarray, M: np.ndarray):
         h = np.maximum(A / Wc, H_FLOOR)
         u = M / np.maximum(A, H_FLOOR * Wc)
-        hg, ug = _outflow_ghost(h[-1], u[-1], gk)
-        he = np.concatenate([[h_in], h, [hg]])
-        ue = np.concatenate([[u_in], u, [ug]])
+        hb, ub, held = inflow_state(h_in, u_in, h[0], u[0], gk)
+        hg, ug = outflow_state(h[-1], u[-1], gk, h_exit)
+        he = np.concatenate([[hb], h, [hg]])
+        ue = np.concatenate([[ub], u, [ug]])
         sh = limited_slopes(he, lim)
         su = limited_slopes(ue, lim)
         hL = np.maximum(he[:-1] + 0.5 * sh[:-1], H_FLOOR)
@@ -126,6 +122,9 @@ def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: 
         uL = ue[:-1] + 0.5 * su[:-1]
         uR = ue[1:] - 0.5 * su[1:]
         f1, f2, smax = hll_flux(hL, uL, hR, uR, Wf, gk)
+        if held:  # the boundary state's own flux: exactly the prescribed mass flux
+            f1[0] = h_in * u_in * Wf[0]
+            f2[0] = (h_in * u_in * ub + 0.5 * gk * hb * hb) * Wf[0]
         h2 = 0.5 * (hR[:-1] ** 2 + hL[1:] ** 2)  # squared face depths inside each cell
         src = 0.5 * gk * h2 * dW
         if model.law is not None:
@@ -172,7 +171,7 @@ def solve_shallow_unsteady(ch: Channel, model: ShallowModel, h_in: float, u_in: 
     return UnsteadyShallow(t=times, x=xc, W=Wc, h=H, u=U, mass=(H * Wc).sum(axis=1) * dx,
                            inflow=np.array(cin), outflow=np.array(cout), steps=steps,
                            residual=res, info={"cfl": cfl, "limiter": limiter, "K": K,
-                                               "dx": dx})
+                                               "dx": dx, "h_exit": h_exit})
 
 
 def froude(h: np.ndarray, u: np.ndarray, gn: float) -> np.ndarray:
