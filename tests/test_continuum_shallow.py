@@ -261,3 +261,81 @@ def test_the_frictional_bore_slows_as_the_unsteady_solver_says():
     plain = frictional_bore(3.0, h0, p.channel, model, positions=13, n=400, sweeps=1)
     S_plain = np.interp(xb[window], plain.x, plain.speed)
     assert np.max(np.abs(speed[window] / S_plain - 1)) > 0.05
+
+
+def test_a_subcritical_inflow_holds_its_mass_flux():
+    """Inviscid F0 = 0.4, Bc = 0.97, h0 = 1 (W0 = 20): the inflow face carries h0 u0 W0 =
+    7.58 at every step (imposing h0 and u0 both through a ghost cell let 9.5 in), and the
+    boundary state keeps the outgoing invariant u - 2c of the first cell."""
+    from granular_cg.continuum.shallow_boundaries import inflow_state
+
+    ch = channel(0.97, W0=20.0)
+    u0 = 0.4 * math.sqrt(INVISCID.gn)
+    r = solve_shallow_unsteady(ch, INVISCID, 1.0, u0, 40, 200.0, n_out=4)
+    Q = u0 * 20.0
+    assert np.allclose(np.diff(r.inflow) / np.diff(r.t), Q, rtol=1e-12, atol=0)
+    h1, u1 = r.h[-1][0], r.u[-1][0]
+    hb, ub, held = inflow_state(1.0, u0, h1, u1, INVISCID.gn)
+    assert held and hb * ub == pytest.approx(u0, rel=1e-14)
+    gn = INVISCID.gn
+    assert ub - 2 * math.sqrt(gn * hb) == pytest.approx(u1 - 2 * math.sqrt(gn * h1), rel=1e-13)
+    # a supercritical inflow imposes both
+    assert inflow_state(1.0, 3.0, h1, u1, gn)[2] == np.False_
+
+
+def _weinhart_problem(F0: float, bc: float):
+    from granular_cg.continuum.shallow_solve import ShallowProblem
+
+    return ShallowProblem(froude=F0, bc=bc, model=ShallowModel(26.0, WEINHART))
+
+
+def test_regime_ii_reaches_the_steady_state_its_exit_selects():
+    """Weinhart-type law, F0 = 0.4, Bc = 0.97 (region ii): the steady march from the inflow
+    (Fig. 2.7 (ii)) leaves the exit subcritical (F = 0.48, h = 6.76), so it is steady only with
+    that exit depth held; an open exit (free overfall) draws the flow down to the
+    nozzle-controlled state of the same mass flux (F = 1 at the critical point). From the
+    default start (h0/2, u0/2) the unsteady solver reaches each with its exit condition,
+    where before it reached the overfall state and was compared with the held one (35 % off
+    in depth at the exit)."""
+    from granular_cg.continuum.shallow_steady import depth
+
+    p = _weinhart_problem(0.4, 0.97)
+    st = steady_solution(0.4, p.inflow_depth, p.channel, p.model, nx=401, n=1000)
+    assert st.regime == "subcritical smooth (ii)" and st.info["froude_exit"] < 0.5
+    h_over = depth(st.info["overfall_froude"], st.W, st.Q, p.model.gn)
+    assert h_over[-1] < 0.75 * st.h[-1]  # the two states differ
+    for h_exit, h_ref in ((st.info["h_exit"], st.h), (None, h_over)):
+        r = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, 30,
+                                   600.0, n_out=2, steady_tol=1e-7, h_exit=h_exit)
+        assert r.residual < 1e-7
+        err = np.abs(r.h[-1] / np.interp(r.x, st.x, h_ref) - 1)
+        assert err.max() < 0.03, (h_exit, err.max())  # 30 cells: 2.4 % and 0.2 %
+    held = steady_solution(0.4, p.inflow_depth, p.channel, p.model, nx=401, n=1000,
+                           h_exit=st.info["h_exit"])
+    assert np.allclose(held.h, st.h, rtol=1e-9)  # the held exit depth gives back (ii)
+
+
+def test_the_shock_branch_at_f0_3_bc_05_is_unstable():
+    """Weinhart-type law, F0 = 3, Bc = 0.5 (the multiple-state region): the steady solver's
+    shock at x = 188.3 is a root where the depth behind the jump falls through the conjugate
+    depth, so it is reported unstable; the unsteady solver started from that state with the
+    jump nudged 5 d downstream washes it out to the smooth state (i), nudged 5 d upstream
+    runs it up as a bore (iii)."""
+    p = _weinhart_problem(3.0, 0.5)
+    st = steady_solution(3.0, p.inflow_depth, p.channel, p.model, nx=1001, n=1500,
+                         branch="shock")
+    assert st.shock_x == pytest.approx(188.3, abs=0.1)
+    assert st.info["shock_stable"] == [False] and "unstable" in st.info["shock_stability"]
+    nx = 80
+    xc = (np.arange(nx) + 0.5) * float(p.channel.x_end) / nx
+    moved = []
+    for nudge in (5.0, -5.0):
+        h0 = np.interp(xc - nudge, st.x, st.h, left=p.inflow_depth)
+        u0 = np.interp(xc - nudge, st.x, st.u, left=p.inflow_velocity)
+        r = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, nx,
+                                   100.0, n_out=1, h_init=h0, u_init=u0)
+        F = froude(r.h[-1], r.u[-1], p.model.gn)
+        jumps = np.flatnonzero((F[:-1] > 1) & (F[1:] < 1))
+        moved.append(float(xc[jumps[0]]) if jumps.size else np.inf)
+    assert moved[0] > float(p.channel.x_c)  # swept out of the contraction
+    assert moved[1] < st.shock_x - 15.0  # on its way upstream (163.7 at t = 100)

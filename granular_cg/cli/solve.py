@@ -372,6 +372,10 @@ def inflow_options(f):
               show_default=True,
               help="A choked subcritical inflow keeps its mass flux (the thesis, Sec. 2.2.2; "
               "the depth upstream rises) or its depth h0 (the mass flux drops).")
+@click.option("--h-exit", type=float, default=None,
+              help="Subcritical inflow: hold this depth at the exit (a downstream control), "
+              "steady and --unsteady. [default: a free overfall; a smooth subcritical state "
+              "(ii) reports the exit depth it needs and the free-overfall state]")
 @click.option("--unsteady", is_flag=True, help="Solve Eq. 2.2 in time instead.")
 @click.option("--h-init", type=float, default=None,
               help="--unsteady: uniform initial depth [default: h0/2].")
@@ -392,8 +396,8 @@ def inflow_options(f):
               default="minmod", show_default=True, help="Slope limiter.")
 @opts.outputs("NetCDF file to write.")
 def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx, steps,
-            branch, choke, unsteady, h_init, u_init, t_end, steady_tol, frames, K, cfl,
-            limiter, output, plot, quiet) -> None:
+            branch, choke, h_exit, unsteady, h_init, u_init, t_end, steady_tol, frames, K,
+            cfl, limiter, output, plot, quiet) -> None:
     """Width-averaged shallow granular flow through a contraction (thesis Ch. 2).
 
     Writes h, u and froude on x (and t with --unsteady), the width W(x), and the regime
@@ -414,6 +418,7 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
     _finite(froude=froude, bc=bc, theta=theta, w0=w0, cfl=cfl, h_init=h_init, u_init=u_init)
     if h_init is not None and not h_init > 0:
         raise GranflowError(f"--h-init must be > 0, got {h_init}")
+    _h_exit_allowed(h_exit, froude)
     if (h_init is not None or u_init is not None) and not unsteady:
         raise GranflowError("--h-init and --u-init set the initial state of --unsteady")
     check_outputs([output, plot], [friction])
@@ -424,13 +429,25 @@ def shallow(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, nx,
             t_end = 40.0 * float(p.channel.x_end) / max(p.inflow_velocity, 1e-12)
         ds = solve_shallow_transient(p, nx, t_end, frames, K=K, cfl=cfl, limiter=limiter,
                                      steady_tol=steady_tol, quiet=quiet, h_init=h_init,
-                                     u_init=u_init)
+                                     u_init=u_init, h_exit=h_exit)
     else:
-        ds = solve_shallow_steady(p, nx, steps, branch=branch, choke=choke)
+        ds = solve_shallow_steady(p, nx, steps, branch=branch, choke=choke, h_exit=h_exit)
     note = p.below_h_stop()
     if note is not None:
         click.echo(f"granflow: warning: {note}", err=True)
     _write(ds, output, plot, "plot_shallow")
+
+
+def _h_exit_allowed(h_exit: float | None, froude: float) -> None:
+    """GranflowError unless --h-exit is absent, or positive and finite for a subcritical
+    inflow (a supercritical inflow's exit takes no condition)."""
+    if h_exit is None:
+        return
+    _finite(h_exit=h_exit)
+    if not h_exit > 0:
+        raise GranflowError(f"--h-exit must be > 0, got {h_exit}")
+    if not froude < 1:
+        raise GranflowError("--h-exit holds the exit of a subcritical inflow (--froude < 1)")
 
 
 @solve.command("shallow2d", short_help="Depth-averaged 2D flow through a contraction.")

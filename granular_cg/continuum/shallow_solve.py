@@ -3,14 +3,14 @@ self-describing xarray Dataset."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
 
 from granular_cg.continuum.channel import Channel
 from granular_cg.continuum.output import finish
-from granular_cg.continuum.shallow_steady import ShallowModel, steady_solution
+from granular_cg.continuum.shallow_steady import ShallowModel, depth, steady_solution
 from granular_cg.continuum.shallow_unsteady import froude, solve_shallow_unsteady
 from granular_cg.errors import GranflowError
 
@@ -98,18 +98,30 @@ def _var(name: str, data, dims=("x",), **extra) -> tuple:
 
 
 def solve_shallow_steady(p: ShallowProblem, nx: int = 501, steps: int = 4000,
-                         branch: str = "smooth", choke: str = "flux") -> xr.Dataset:
+                         branch: str = "smooth", choke: str = "flux",
+                         h_exit: float | None = None) -> xr.Dataset:
     """The steady profile (RK4 of Eq. 2.11, nozzle control, steady shocks); ``branch``
     chooses the state in the multiple-state region (smooth or shock), ``choke`` what a
-    choked subcritical inflow keeps (the mass flux, as the thesis, or the depth)."""
+    choked subcritical inflow keeps (the mass flux, as the thesis, or the depth), ``h_exit``
+    a held exit depth of a subcritical inflow. A smooth subcritical state (ii) also gets the
+    free-overfall state of its mass flux (h_overfall, froude_overfall)."""
     if nx < 2 or steps < 16:
         raise GranflowError(f"need --nx >= 2 and --steps >= 16, got {nx}, {steps}")
     sol = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, n=steps,
-                          branch=branch, choke=choke)
+                          branch=branch, choke=choke, h_exit=h_exit)
     eq = "RK4 march of dF/dx (thesis Eq. 2.11, A.25), h = (Q/(W F sqrt(g_n)))^(2/3) (Eq. 2.10)"
     ds = xr.Dataset({"h": _var("h", sol.h, equation=eq), "u": _var("u", sol.u, equation=eq),
                      "froude": _var("froude", sol.F, equation=eq)},
                     coords=_coords(sol.x, sol.W))
+    over = sol.info.pop("overfall_froude", None)
+    if over is not None:
+        note = "the free-overfall state of the same mass flux (F = 1 at the critical point)"
+        ds["froude_overfall"] = _var("froude", over, equation=eq, description=note)
+        ds["h_overfall"] = _var("h", depth(over, sol.W, sol.Q, p.model.gn), equation=eq,
+                                description=note)
+    if "shock_stable" in sol.info:  # netCDF attributes: numbers, not booleans
+        sol.info["shock_positions"] = np.asarray(sol.info["shock_positions"], dtype=float)
+        sol.info["shock_stable"] = np.asarray(sol.info["shock_stable"], dtype=np.int8)
     ds.attrs.update({**p.attrs(), "regime": sol.regime, "shock_x": sol.shock_x,
                      "mass_flux_Q": sol.Q, "rk4_steps": steps, "method": "steady",
                      **{k: v for k, v in sol.info.items()},
@@ -162,15 +174,15 @@ def _add_bore(ds: xr.Dataset, p: ShallowProblem, regime: str) -> None:
 def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: int, *,
                             K: float = 1.0, cfl: float = 0.45, limiter: str = "minmod",
                             steady_tol: float = 0.0, quiet: bool = True,
-                            h_init: float | None = None, u_init: float | None = None
-                            ) -> xr.Dataset:
+                            h_init: float | None = None, u_init: float | None = None,
+                            h_exit: float | None = None) -> xr.Dataset:
     """The unsteady problem (Eq. 2.2) from a uniform initial state (default half the inflow
     depth and velocity; ``h_init``/``u_init`` set it, e.g. a reservoir at rest with
     ``u_init=0``); the steady ODE profile is added as h_steady/froude_steady."""
     res = solve_shallow_unsteady(p.channel, p.model, p.inflow_depth, p.inflow_velocity, nx,
                                  t_end, K=K, n_out=frames, cfl=cfl, limiter=limiter,
                                  steady_tol=steady_tol, quiet=quiet, h_init=h_init,
-                                 u_init=u_init)
+                                 u_init=u_init, h_exit=h_exit)
     F = froude(res.h, res.u, p.model.gn)
     eq = "(hW)_t + (huW)_x = 0, (huW)_t + (hu^2W)_x + g_n K W (h^2)_x/2 = g_n h W (tan theta - mu)"
     ds = xr.Dataset({"h": _var("h", res.h, ("t", "x"), equation=eq),
@@ -184,7 +196,7 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
                     coords={**_coords(res.x, res.W),
                             "t": ("t", res.t, {"long_name": "time", "units": "sqrt(d/g)"})})
     if K == 1.0:
-        st = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=4 * nx + 1)
+        st = _steady_for_exit(p, 4 * nx + 1, h_exit)
         ds["h_steady"] = _var("h", np.interp(res.x, st.x, st.h), equation="Eq. 2.11 (RK4)")
         ds["froude_steady"] = _var("froude", np.interp(res.x, st.x, st.F),
                                    equation="Eq. 2.11 (RK4)")
@@ -198,8 +210,11 @@ def solve_shallow_transient(p: ShallowProblem, nx: int, t_end: float, frames: in
                      "scheme": "well-balanced HLL finite volumes, MUSCL, SSP-RK2",
                      "K": K, "cfl": cfl, "limiter": limiter, "steps": res.steps,
                      "final_residual": res.residual,
-                     "boundaries": "inflow h0, u0 at x = 0; free outflow (zero gradient if "
-                                   "supercritical, critical free overfall if subcritical)"})
+                     "h_exit": "free overfall" if h_exit is None else h_exit,
+                     "boundaries": "inflow at x = 0: h0, u0 if supercritical, else the mass "
+                                   "flux h0 u0 W0 held with the outgoing invariant u - 2c; "
+                                   "free outflow (zero gradient if supercritical, critical "
+                                   "free overfall or the held depth h_exit if subcritical)"})
     return finish(ds, "unsteady width-averaged shallow granular flow through a contraction "
                       f"(thesis Eq. 2.2): at t = {float(res.t[-1]):.4g}, {state}")
 
@@ -229,6 +244,19 @@ def reached_state(x: np.ndarray, F: np.ndarray, froude_inflow: float, x_m: float
         state += (f"; still changing (residual max|d(hW)/dt|/max(hW) = {residual:.2g} > "
                   f"{steady_tol:g})")
     return state
+
+
+def _steady_for_exit(p: ShallowProblem, nx: int, h_exit: float | None):
+    """The steady state (Eq. 2.11) of the unsteady run's exit: with a held depth the
+    exit-controlled state; with the free overfall the nozzle-controlled state of the inflow's
+    mass flux where the smooth subcritical state (ii) would need its exit depth held."""
+    st = steady_solution(p.froude, p.inflow_depth, p.channel, p.model, nx=nx, h_exit=h_exit)
+    over = st.info.pop("overfall_froude", None)
+    if h_exit is None and over is not None:
+        h = depth(over, st.W, st.Q, p.model.gn)
+        st = replace(st, F=over, h=h, u=over * np.sqrt(p.model.gn * h),
+                     regime="subcritical, free overfall (nozzle-controlled)")
+    return st
 
 
 def solve_shallow2d_problem(p: ShallowProblem, nx: int, ny: int, t_end: float, *,

@@ -416,9 +416,69 @@ def _nozzle_profile(Q: float, ch: Channel, model: ShallowModel, x: np.ndarray, n
     return _sample(xs, Fs, x)
 
 
+def exit_controlled_profile(Q: float, h_exit: float, ch: Channel, model: ShallowModel,
+                            x: np.ndarray, n: int) -> np.ndarray:
+    """F(x) of the subcritical flow of mass flux Q whose exit depth is held at h_exit (a
+    downstream control): Eq. 2.11 marched upstream from the exit with F = Q/(Wc sqrt(g_n)
+    h_exit^(3/2)) (Eq. 2.10). GranflowError where h_exit is not subcritical or the branch
+    reaches F = 1 on the way up (the control is drowned out: the nozzle is critical)."""
+    x_end = float(ch.x_end)
+    W_end = float(ch.width(np.float64(x_end))[0])
+    F_exit = Q / (W_end * math.sqrt(model.gn) * h_exit ** 1.5)
+    if not F_exit < 1:
+        raise GranflowError(f"a held exit depth h_exit = {h_exit:.4g} is not subcritical for "
+                            f"the mass flux Q = {Q:.4g} (F = {F_exit:.4g} there): the exit "
+                            "is a free overfall")
+    m = march(np.float64(F_exit), np.float64(x_end), np.float64(float(x[0])), np.float64(Q),
+              ch, model, n=n)
+    if bool(m.choked):
+        raise GranflowError(f"the held exit depth h_exit = {h_exit:.4g} cannot control the "
+                            f"flow: upstream of it the flow turns critical at x = "
+                            f"{float(m.x_choke):.4g}")
+    return _sample(m.x.ravel(), m.F.ravel(), x)
+
+
+def _subcritical_states(F: np.ndarray, Q: float, ch: Channel, model: ShallowModel,
+                        x: np.ndarray, W: np.ndarray, n: int) -> dict:
+    """What a smooth subcritical state (ii) needs at the exit, and the other steady state of
+    its mass flux: the (ii) state of the downstream march leaves the exit subcritical, so it
+    is steady only while a control holds the exit depth it ends with; a free overfall draws
+    it down to the nozzle-controlled state of the same Q (F = 1 at the critical point), whose
+    depth at x = 0 differs from h0."""
+    h_exit = float(depth(F[-1:], W[-1:], Q, model.gn)[0])
+    F_over = _nozzle_profile(Q, ch, model, x, n)
+    h_over0 = float(depth(F_over[:1], W[:1], Q, model.gn)[0])
+    return {"h_exit": h_exit, "froude_exit": float(F[-1]), "overfall_froude": F_over,
+            "overfall_froude_upstream": float(F_over[0]), "overfall_depth_upstream": h_over0,
+            "steady_states": (
+                f"subcritical smooth (ii): exit depth {h_exit:.6g} (F = {float(F[-1]):.4g}) "
+                "held by a downstream control (reached by --unsteady --h-exit with that "
+                f"depth); free overfall: nozzle-controlled, F = 1 at the critical point, "
+                f"depth {h_over0:.6g} and F = {float(F_over[0]):.4g} at x = 0 (reached by "
+                "--unsteady with its free-overfall exit)")}
+
+
+def shock_stability(x: np.ndarray, mismatch: np.ndarray, idx: np.ndarray) -> dict:
+    """Every steady shock position (the roots of the mismatch h_sub/h_sup - H(F_sup) between
+    the nozzle's subcritical branch and the conjugate depth of Eq. 2.19) and whether it is
+    stable: a jump moves upstream where the depth behind it exceeds the conjugate depth
+    (mismatch > 0) and downstream where it falls short, so a root is stable where the
+    mismatch rises through it and unstable where it falls (a shock nudged downstream is
+    then washed out to the smooth state, nudged upstream it runs up as a bore)."""
+    xs, stable = [], []
+    for i in map(int, idx):
+        m0, m1 = mismatch[i], mismatch[i + 1]
+        xs.append(float(x[i] + m0 / (m0 - m1) * (x[i + 1] - x[i])))
+        stable.append(bool(m1 > m0))
+    last = "stable" if stable[-1] else (
+        "unstable (the mismatch h_sub/h_sup - H(F_u) falls through it: nudged downstream it "
+        "is washed out, upstream it runs up as a bore)")
+    return {"shock_positions": xs, "shock_stable": stable, "shock_stability": last}
+
+
 def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, nx: int = 501,
-                    n: int = 4000, branch: str = "smooth", choke: str = "flux"
-                    ) -> SteadySolution:
+                    n: int = 4000, branch: str = "smooth", choke: str = "flux",
+                    h_exit: float | None = None) -> SteadySolution:
     """The steady flow entering at x = 0 with Froude number F0 and depth h0 (Sec. 2.2.2-2.2.3):
 
     - smooth (supercritical or subcritical) when the downstream RK4 march from the inflow
@@ -436,6 +496,11 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
     ``branch="shock"`` picks the other state of the multiple-state region (Fig. 2.7 (iii),
     (iv)): for supercritical inflow whose smooth march does not choke, the steady shock
     solution of the same mass flux where one exists (GranflowError where none does).
+
+    A smooth subcritical state (ii) ends subcritical at the exit: ``info`` gives the exit
+    depth it needs held and the free-overfall state of the same mass flux (``info
+    ["overfall_froude"]``), which an open exit reaches instead. With ``h_exit`` (F0 < 1)
+    the state holding Q and that exit depth is returned (:func:`exit_controlled_profile`).
     """
     if branch not in ("smooth", "shock"):
         raise GranflowError(f"branch must be smooth or shock, got {branch!r}")
@@ -457,9 +522,18 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
         raise GranflowError("--branch shock needs supercritical inflow (F0 > 1): a shock "
                             "stands where supercritical flow meets the nozzle's subcritical "
                             "branch")
-    if not bool(down.choked) and branch == "smooth":
+    if h_exit is not None and F0 >= 1:
+        raise GranflowError("a held exit depth controls a subcritical inflow (F0 < 1)")
+    if h_exit is not None:
+        F = exit_controlled_profile(Q, h_exit, ch, model, x, n)
+        regime = "subcritical, exit depth held"
+        info.update(h_exit=h_exit, froude_upstream=float(F[0]),
+                    depth_upstream=float(depth(F[:1], W[:1], Q, model.gn)[0]))
+    elif not bool(down.choked) and branch == "smooth":
         F = _sample(down.x.ravel(), down.F.ravel(), x)
         regime = "supercritical smooth (i)" if F0 > 1 else "subcritical smooth (ii)"
+        if F0 < 1:
+            info.update(_subcritical_states(F, Q, ch, model, x, W, n))
     elif F0 < 1 and choke == "depth":
         F_in = upstream_froude_from_nozzle(ch, model, h0, x_match=0.0, F_guess=F0, n=n,
                                            max_iter=60)
@@ -485,6 +559,7 @@ def steady_solution(F0: float, h0: float, ch: Channel, model: ShallowModel, *, n
             m0, m1 = mismatch[i], mismatch[i + 1]
             shock_x = float(x[i] + m0 / (m0 - m1) * (x[i + 1] - x[i]))
             F = np.where(x < shock_x, F_sup, F_sub)
+            info.update(shock_stability(x, mismatch, idx))
             regime = ("steady shock in the contraction (iv)" if shock_x >= ch.x_m
                       else "steady shock upstream of the contraction (iii)")
         elif branch == "shock" and not bool(down.choked):
