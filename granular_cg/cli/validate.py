@@ -7,8 +7,8 @@ from pathlib import Path
 
 import click
 
-from granular_cg.cli import options as opts
 from granular_cg.cli.main import Command
+from granular_cg.cli.summary import emit, json_flag, quiet_flag
 
 
 @click.command("validate", cls=Command, short_help="Regenerate the validation report.",
@@ -17,8 +17,9 @@ from granular_cg.cli.main import Command
 @click.option("--check", is_flag=True,
               help="Also compare with the results.json already there; exit 1 if they differ "
                    "beyond rounding (results.json is then left as it was).")
-@opts.quiet
-def validate(directory: str, check: bool, quiet: bool) -> None:
+@json_flag
+@quiet_flag
+def validate(directory: str, check: bool, as_json: bool, quiet: bool) -> None:
     """Regenerate DIRECTORY/results.json, results.md and figures/ from DIRECTORY/data.
 
     The data are the reduced results of the validation campaign (workflows/thesis); no DEM
@@ -52,9 +53,10 @@ def validate(directory: str, check: bool, quiet: bool) -> None:
     write_text(root / "results.md", results.markdown(entries, campaign))
     write_table_profiles(campaign, TABLE_5_1)
     figures = draw_all(campaign, entries, root / "figures")
-    if not quiet:
-        counts = {v: sum(e.verdict == v for e in entries.values())
-                  for v in ("agrees", "differs", "no thesis value")}
-        click.echo(f"{target}: {len(entries)} experiments from {len(campaign.runs)} runs "
-                   f"({', '.join(f'{n} {v}' for v, n in counts.items())}); figures: "
-                   f"{', '.join(figures) or 'none'}", err=True)
+    counts = {v: sum(e.verdict == v for e in entries.values())
+              for v in ("agrees", "differs", "no thesis value")}
+    emit({"output": str(target), "experiments": len(entries), "runs": len(campaign.runs),
+          "verdicts": counts, "figures": list(figures)},
+         f"{target}: {len(entries)} experiments from {len(campaign.runs)} runs "
+         f"({', '.join(f'{n} {v}' for v, n in counts.items())}); figures: "
+         f"{', '.join(figures) or 'none'}", as_json=as_json, quiet=quiet)
