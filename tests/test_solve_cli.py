@@ -98,7 +98,7 @@ def test_regimes_curves_over_froude(tmp_path, friction):
     (["shallow", "--froude", 3, "--bc", 0.5, "--w0", -2], "width"),
     (["shallow", "--froude", -1, "--bc", 0.5], "froude"),
     (["regimes", "--w0", -1], "width"),
-    (["segregation", "--species", "1:1:0.5", "--species", "1.4:1"], "SIZE:DENSITY:FRACTION"),
+    (["segregation", "--species", "1:1:0.5", "--species", "1.4:1"], "D:RHO:PHI"),
     (["segregation", "--species", "1:1:0.5", "--species", "1.4:x:0.5"], "1.4:x:0.5"),
     (["segregation", "--species", "1:1:0.5", "--species", "1.4:1:0.6"], "sum to 1"),
     (["segregation", "--species", "1:1:1"], "at least two"),

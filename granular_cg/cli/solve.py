@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import click
 import numpy as np
 
 from granular_cg.cli import options as opts
-from granular_cg.cli.main import Group
+from granular_cg.cli.main import Command, Group
+from granular_cg.cli.summary import emit, json_option
 from granular_cg.errors import GranflowError
 from granular_cg.io.output import check_outputs
 
@@ -39,7 +41,26 @@ def _model(theta: float, friction: str | None):
     return ShallowModel(theta, law)
 
 
-@click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]},
+class SolveCommand(Command):
+    """A solver command: ``--json`` (its summary as JSON, :mod:`granular_cg.cli.summary`)
+    beside its own options, kept in ``ctx.meta`` for :func:`_write`."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.params.append(json_option())
+
+    def invoke(self, ctx: click.Context) -> Any:
+        ctx.meta["as_json"] = ctx.params.pop("as_json", False)
+        return super().invoke(ctx)
+
+
+class SolveGroup(Group):
+    """The solve group: its commands are :class:`SolveCommand`."""
+
+    command_class = SolveCommand
+
+
+@click.group(cls=SolveGroup, context_settings={"help_option_names": ["-h", "--help"]},
              short_help="Segregation, shallow-layer flow, regimes.")
 def solve() -> None:
     """Continuum solvers: segregation (Ch. 4, 5), shallow-layer flow (Ch. 2) and regimes.
@@ -98,10 +119,11 @@ def solve() -> None:
 @click.option("--cfl", type=float, default=0.45, show_default=True, help="CFL number.")
 @click.option("--limiter", type=click.Choice(["mc", "minmod", "vanleer", "none"]),
               default="mc", show_default=True, help="Slope limiter (none: first order).")
-@click.option("--species", "species", multiple=True, metavar="SIZE:DENSITY:FRACTION",
-              help="One species of a polydisperse mixture (repeat, n >= 2): size and "
-                   "intrinsic density relative to any reference, inflow volume fraction "
-                   "(the fractions sum to 1). Steady, homogeneous inflow, linear shear, "
+@click.option("--species", "species", multiple=True, metavar="D:RHO:PHI",
+              help="One species of a polydisperse mixture (repeat, n >= 2), as run-chute "
+                   "--species: diameter:density:volume fraction, the size and intrinsic "
+                   "density relative to any reference, the inflow fraction (the fractions "
+                   "sum to 1; commas are taken too). Steady, homogeneous inflow, linear shear, "
                    "pressure scaling of Eq. 4.3; replaces --size-ratio, --density-ratio, "
                    "--phi0.")
 @click.option("--diffusion", type=float, default=None, metavar="D0",
@@ -261,20 +283,20 @@ NOT_WITH_SPECIES = ("size_ratio", "density_ratio", "phi0", "inflow", "shear", "c
 
 
 def parse_species(values: tuple[str, ...], a: float):
-    """The Mixture of the --species SIZE:DENSITY:FRACTION options (GranflowError naming the
-    bad one)."""
+    """The Mixture of the --species D:RHO:PHI options, colons or commas (GranflowError
+    naming the bad one)."""
     from granular_cg.continuum.segregation_species import Mixture
 
     rows = []
     for text in values:
-        parts = text.split(":")
+        parts = text.replace(",", ":").split(":")
         try:
             row = [float(v) for v in parts]
         except ValueError:
             row = []
         if len(row) != 3 or not all(math.isfinite(v) for v in row):
-            raise GranflowError(f"--species {text!r}: expected SIZE:DENSITY:FRACTION, three "
-                                "finite numbers such as 1.4:1:0.3")
+            raise GranflowError(f"--species {text!r}: expected D:RHO:PHI, three finite "
+                                "numbers such as 1.4:1:0.3")
         rows.append(row)
     if len(rows) < 2:
         raise GranflowError("--species needs at least two species (one option each)")
@@ -331,7 +353,8 @@ def _finite(**values: float | None) -> None:
 
 
 def _write(ds, output: str, plot: str | None, plotter: str) -> None:
-    """The NetCDF output, then the optional figure drawn by ``plots.<plotter>``."""
+    """The NetCDF output, then the optional figure drawn by ``plots.<plotter>``, then the
+    summary (:func:`_summary`)."""
     from granular_cg.io.output import write_netcdf
 
     write_netcdf(ds, output)
@@ -339,6 +362,21 @@ def _write(ds, output: str, plot: str | None, plotter: str) -> None:
         from granular_cg.continuum import plots
 
         getattr(plots, plotter)(ds, plot)
+    _summary(ds, output)
+
+
+def _summary(ds, output: str) -> None:
+    """One line on stdout: the file, its title and the regime or state reached (JSON with
+    --json, nothing with -q)."""
+    ctx = click.get_current_context()
+    keys = ("regime", "state_reached", "steady_regime_1d", "t_final")
+    summary = {"output": output, "title": ds.attrs.get("title", ""),
+               **{k: ds.attrs[k] for k in keys if k in ds.attrs},
+               "dims": {str(k): int(v) for k, v in ds.sizes.items()}}
+    regime = ds.attrs.get("regime")
+    line = f"{output}: {summary['title']}" + (f"; {regime}" if isinstance(regime, str) else "")
+    emit(summary, line, as_json=ctx.meta.get("as_json", False),
+         quiet=bool(ctx.params.get("quiet")))
 
 
 def inflow_options(f):
@@ -498,7 +536,8 @@ def shallow2d(froude, bc, theta, friction, h0, w0, x_entrance, x_exit, radius, n
 @click.option("--froude-min", type=float, default=None,
               help="Lowest F0 of the grid. [default: 0.05; with a friction law, beta - gamma "
               "when larger: below it the normal depth is under h_stop]")
-@click.option("--froude-max", type=float, default=4.0, show_default=True)
+@click.option("--froude-max", type=float, default=4.0, show_default=True,
+              help="Highest F0 of the grid.")
 @click.option("--n-froude", type=int, default=80, show_default=True,
               help="Points of the Froude grid.")
 @click.option("--n-bc", type=int, default=200, show_default=True,
@@ -544,3 +583,4 @@ def regimes(friction, theta, h0, w0, x_entrance, x_exit, radius, froude_min, fro
     write_netcdf(finish(ds, ds.attrs["title"]), output)
     if plot:
         plot_regimes(ds, plot)
+    _summary(ds, output)
