@@ -302,7 +302,7 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path):
     assert result.exit_code == 2 and "--tc" in result.output
     assert not out.exists()
     result = CliRunner().invoke(cli, ["run-chute", "--out", str(out), "--species", "1,2"])
-    assert result.exit_code == 2 and "DIAMETER,DENSITY,VOLUME_FRACTION" in result.output
+    assert result.exit_code == 2 and "DIAMETER:DENSITY:VOLUME_FRACTION" in result.output
 
 
 def test_existing_run_is_not_overwritten(chute):

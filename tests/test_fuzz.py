@@ -73,7 +73,8 @@ def _check(res, work: Path, inputs: dict[Path, bytes], output: Path) -> None:
     assert _snapshot(work / "run") == inputs, "an input was changed"
     assert not list(output.parent.glob(f".{output.name}*")), "a temporary output was left"
     if res.exit_code == 2:
-        assert res.output.startswith("Error: ") and not output.exists(), res.output
+        last = res.output.strip().splitlines()[-1]  # warnings on the data may come first
+        assert last.startswith("Error: ") and not output.exists(), res.output
         assert any(part in res.output for part in (str(work), "run/", "dump", "contacts",
                                                    "manifest", output.name)), res.output
     else:

@@ -184,7 +184,8 @@ def coarse_grain(paths, output, contacts, contact_columns, manifest, dt, species
                     dimension=dim, phase_period=_phase_period(phase_period, phase_bins,
                                                               source),
                     phase_bins=phase_bins or 10, phase_origin=phase_origin)
-        jobs = environment_jobs(jobs)
+        # with --dask the tasks run on the cluster's workers, not on this machine's cores
+        jobs = environment_jobs(jobs) if dask_address is None else max(jobs, 1)
     except ValueError as exc:
         raise GranflowError(str(exc)) from exc
     if dim == 2 and not quiet:
