@@ -449,7 +449,7 @@ runs:
     seed: 1
     steady: [400, 600]
     cg_z: "-2 26"
-    minutes: null
+    minutes: 52.7                  # here, on 2 ranks shared with other work
   mono_t27_H12:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 27, H = 12 (friction campaign II)
     friction: true
