@@ -418,7 +418,27 @@ def friction_law(c: Campaign) -> dict[str, Entry]:
             f"uncertainties{'; ' + bounds if bounds else ''}",
             f"{ref:g}: Weinhart et al. 2012, Granular Matter 14:531 "
             "(lambda = 1 base; arXiv:1108.5033)")
+    out.update(_friction_correlation(law, c))
     return out
+
+
+def _friction_correlation(law: dict, c: Campaign) -> dict[str, Entry]:
+    """The largest correlation between two parameters of the fitted law (the issue with
+    delta2 and A: only h_stop at high angles separates them)."""
+    cov = law.get("covariance") or {}
+    names, rows = cov.get("parameters"), cov.get("matrix")
+    if not names or rows is None:
+        return {}
+    m = np.asarray(rows, dtype=float)
+    s = np.sqrt(np.diag(m))
+    r = m / np.outer(s, s)
+    i, j = max(((a, b) for a in range(len(names)) for b in range(a + 1, len(names))),
+               key=lambda ab: abs(r[ab]))
+    return {"friction_max_correlation": Entry(
+        f"largest correlation of two parameters of the friction law ({names[i]}, {names[j]})",
+        None, float(r[i, j]), None, "1", c.tc,
+        "from the fit's covariance s^2 (J^T J)^-1 (validation/data/friction/law.json); "
+        "every parameter is determined when it stays within +-0.95", None)}
 
 
 #: Jop, Forterre & Pouliquen (2006), Nature 441:727: mu(I) of glass beads (d = 0.5 mm) on a
