@@ -477,7 +477,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 3.9
   mono_t29_H6:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 29, H = 6 (friction campaign II)
     friction: true
