@@ -491,7 +491,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 6.9
   mono_t22_H24:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 24 (friction campaign II)
     friction: true
