@@ -545,7 +545,7 @@ runs:
     steady: [500, 700]
     transient: [5, 495, 5]
     diffusion: [500, 700]
-    minutes: null
+    minutes: 13.4
   traj_s1_r1.4:
     purpose: "segregation with diffusion (Table 5.1 row 2): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
     size_ratio: 1.0
