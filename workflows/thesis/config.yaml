@@ -533,7 +533,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 14"
-    minutes: null
+    minutes: 4.7
   traj_s1.4_r1:
     purpose: "segregation with diffusion (Table 5.1 row 1): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
     size_ratio: 1.4
