@@ -557,7 +557,7 @@ runs:
     steady: [500, 700]
     transient: [5, 495, 5]
     diffusion: [500, 700]
-    minutes: null
+    minutes: 5.4
   traj_s0.5_r0.6:
     purpose: "segregation with diffusion (Table 5.1 row 3): the transient's partial fields for the segregation velocity and the trajectories of 500-700 for D(z), a seed of its own; 10 x 5"
     size_ratio: 0.5
