@@ -569,7 +569,7 @@ runs:
     steady: [500, 700]
     transient: [5, 495, 5]
     diffusion: [500, 700]
-    minutes: null
+    minutes: 10.9
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
