@@ -463,7 +463,7 @@ runs:
     seed: 1
     steady: [300, 500]
     cg_z: "-2 22"
-    minutes: null
+    minutes: 4.5
   mono_t25_H6:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 6 (friction campaign II)
     friction: true
