@@ -112,6 +112,10 @@ class Run:
         return float(row["s"]) / 60.0
 
 
+#: runs kept for the self-diffusivity and segregation-velocity measurements (docs/validation.md)
+TRAJECTORY_PREFIX = "traj_"
+
+
 class Campaign:
     """The done runs under ``root/data`` (``root`` is the validation directory)."""
 
@@ -138,9 +142,14 @@ class Campaign:
         self.runs = {p.stem: Run(p.stem, self.data) for p in manifests}
 
     def select(self, **want: Any) -> list[Run]:
-        """Done runs whose settings equal ``want`` (tc, size_ratio, density_ratio, box)."""
+        """Done runs whose settings equal ``want`` (tc, size_ratio, density_ratio, box); the
+        trajectory runs (``traj_*``) are the fitting data of the segregation model with
+        diffusion, so the experiments that model predicts (Table 5.1, the map, D_com) leave
+        them out."""
         out = []
         for run in self.runs.values():
+            if run.name.startswith(TRAJECTORY_PREFIX):
+                continue
             if all(_close(getattr(run, k), v) for k, v in want.items()):
                 out.append(run)
         return sorted(out, key=lambda r: r.name)

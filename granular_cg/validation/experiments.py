@@ -18,7 +18,7 @@ import numpy as np
 from granular_cg.cg.scan import default_tol, runs_below, sensitivity_at, widest
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.validation import measures as M
-from granular_cg.validation.campaign import Campaign, Run
+from granular_cg.validation.campaign import TRAJECTORY_PREFIX, Campaign, Run
 from granular_cg.validation.profiles import table_runs
 from granular_cg.validation.results import Entry
 
@@ -312,8 +312,8 @@ def map_points(c: Campaign) -> list[tuple[float, float, M.Measure, list[str]]]:
     seed scatter measured at (1.4, 1) in quadrature (seeds scatter ~10x the block error)."""
     groups: dict[tuple[float, float], list[Run]] = {}
     for run in c.runs.values():
-        if run.tc != c.tc or run.box != c.small_box:
-            continue
+        if run.tc != c.tc or run.box != c.small_box or run.name.startswith(TRAJECTORY_PREFIX):
+            continue  # other settings, or the diffusion model's fitting data
         s, r = run.size_ratio, run.density_ratio
         if s == 1.0 and r == 1.0:
             continue  # monodisperse (friction runs)
