@@ -4,6 +4,7 @@ coarse-grained; the walls hold part of the flow's weight and slow it down near t
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -144,3 +145,88 @@ def test_rough_walls_deck_copies_the_base(tmp_path):
     assert deck.count("read_data       base.data add append") % 2 == 0
     assert "change_box      all boundary p f fm" in deck
     assert manifest["side_walls"]["friction"] == 0.5
+
+
+def test_analyze_walls_splits_the_boundary_traction(walled, tmp_path):
+    """analyze walls: the base's force is coarse-grain's boundary traction with the floor
+    alone (flat walls: the floor's fix; rough: the base's particles), the walls' the rest;
+    base and walls hold the weight (within 15 %), the walls push inwards and hold flow back."""
+    manifest = json.loads((walled / "manifest.json").read_text())
+    out = tmp_path / "walls.json"
+    res = invoke("analyze", "walls", str(walled), "--tmin", "20", "--tmax", "30", "-q", "-o",
+                 str(out))
+    assert res.exit_code == 0, res.output
+    r = json.loads(out.read_text())
+    _, total = _downslope(walled, tmp_path)
+    f = r["forces"]
+    np.testing.assert_allclose(np.add(f["base"], f["walls"]), total, rtol=1e-6, atol=1e-6)
+    if manifest["side_walls"]["kind"] == "flat":
+        floor = [w for w in manifest["dumps"]["wall_fixes"] if w.startswith("floor")]
+        _, base = _downslope(walled, tmp_path, "--wall-fix", *floor)
+        np.testing.assert_allclose(f["base"], base, rtol=1e-6, atol=1e-6)
+    assert abs(r["balance_downslope"]) < 0.15 and abs(r["balance_normal"]) < 0.15
+    assert r["walls_normal"] > 0 and r["mu_walls"] > 0
+    assert 0 < r["walls_share_downslope"] < 1
+    assert r["mu_base"] == pytest.approx(-f["base"][0] / f["base"][2])
+    assert set(r["uncertainty"]) >= {"mu_base", "walls_share_downslope"}
+
+
+def test_analyze_walls_refuses_a_periodic_run(tmp_path):
+    run = tmp_path / "periodic"
+    run.mkdir()
+    (run / "manifest.json").write_text(json.dumps({"box": {}, "theta_deg": 26.0}))
+    res = invoke("analyze", "walls", str(run), "-o", str(tmp_path / "w.json"))
+    assert res.exit_code == 2
+    assert "no side walls" in res.output and "manifest.json" in res.output
+    assert not (tmp_path / "w.json").exists()
+
+
+def test_walled_chute_in_the_validation_report(walled, tmp_path):
+    """A walled run reduced as workflows/thesis does (steady profile over the channel,
+    analyze walls, the YZ profile) gives the report's entries, equal to the analysis, with
+    mu_b against the periodic law evaluated independently, and the figure."""
+    import shutil
+
+    from granular_cg.continuum.friction import FrictionLaw
+    from granular_cg.validation import side_walls as SW
+    from granular_cg.validation.campaign import Campaign
+
+    data = tmp_path / "validation" / "data"
+    for sub in ("manifests", "steady", "walls", "friction"):
+        (data / sub).mkdir(parents=True)
+    (data / "campaign.json").write_text(json.dumps(
+        {"format": 1, "tc": 0.05, "reference_box": [20, 10], "small_box": [10, 5]}))
+    law_src = Path(__file__).parents[1] / "validation" / "data" / "friction" / "law.json"
+    shutil.copy(law_src, data / "friction" / "law.json")
+    name = "walled"
+    window = ("--tmin", "20", "--tmax", "30")
+    steady = data / "steady" / f"{name}.nc"
+    for args in (("coarse-grain", str(walled / "dump.*"), "--stattype", "Z", "--y", "0",
+                  f"{WIDTH:g}", "--z", "-2", "8", "--n", "40", *window, "-o", str(steady)),
+                 ("analyze", "walls", str(walled), "--profile", str(steady), *window, "-o",
+                  str(data / "walls" / f"{name}.json")),
+                 ("coarse-grain", str(walled / "dump.*"), "--stattype", "YZ", "--ny", "10",
+                  "--nz", "12", "--y", "0", f"{WIDTH:g}", "--z", "-1", "7", *window, "-o",
+                  str(data / "walls" / f"{name}_yz.nc"))):
+        res = invoke(*args, "-q")
+        assert res.exit_code == 0, res.output
+    shutil.copy(walled / "manifest.json", data / "manifests" / f"{name}.json")
+    c = Campaign(tmp_path / "validation")
+    assert c.select(size_ratio=1.0, density_ratio=1.0) == []  # not a periodic run
+    rep = json.loads((data / "walls" / f"{name}.json").read_text())
+    entries = SW.entries(c)
+    k = rep["kind"]
+    assert entries[f"walls_{k}_share_downslope"].value == pytest.approx(
+        100 * rep["walls_share_downslope"])
+    assert entries[f"walls_{k}_mu_base"].value == pytest.approx(rep["mu_base"])
+    law = FrictionLaw.from_dict(json.loads(law_src.read_text()))
+    h, F = rep["flow"]["h"], rep["flow"]["F"]
+    hs = law.beta * h / (F + law.gamma)  # Eq. 2.5 solved for h_stop, then Eq. 2.6 for mu
+    mu = (hs * math.tan(math.radians(law.delta1)) + law.A * math.tan(math.radians(law.delta2))
+          ) / (hs + law.A)
+    assert entries[f"walls_{k}_mu_base_vs_periodic_law"].value == pytest.approx(
+        rep["mu_base"] - mu, abs=1e-9)
+    assert entries[f"walls_{k}_jop"].value == pytest.approx(rep["mu_base"] * (1 + h / WIDTH))
+    y, u = SW.cross_slope_velocity(c.runs[name])
+    assert len(y) == 10 and np.nanmax(u) > 0
+    assert SW.figure(c, tmp_path / "walls.png") and (tmp_path / "walls.png").stat().st_size

@@ -115,3 +115,103 @@ def arrest(run, output, average, arrest_froude, w, z_range, as_json, quiet):
             f"at h_stop = {b['h_stop']:.4g}" if b["found"] else f"{run}: no bracket: "
             f"{b['reason']}")
     emit({"output": output, "bracket": b}, line, as_json=as_json, quiet=quiet)
+
+
+@analyze.command("walls", cls=Command, short_help="Boundary forces of a side-walled chute.")
+@click.argument("run", type=click.Path(exists=True, file_okay=False))
+@opts.output("Report JSON: the base's and the walls' forces and shares of the weight, the "
+             "effective basal friction, the walls' friction.")
+@click.option("--tmin", type=opts.Number("a time"), default=None,
+              help="Start of the averaging window [default: the first snapshot].")
+@click.option("--tmax", type=opts.Number("a time"), default=None,
+              help="End of the averaging window [default: the last snapshot].")
+@click.option("--blocks", type=click.IntRange(min=1), default=4, show_default=True,
+              help="Standard errors from this many consecutive blocks of the window.")
+@click.option("--profile", type=click.Path(exists=True, dir_okay=False), default=None,
+              help="The run's steady depth profile (coarse-grain --stattype Z over the "
+                   "channel, --y 0 W): its flow height and density give the walls' "
+                   "earth-pressure ratio and Jop et al.'s tan(theta) = mu_b (1 + h/W).")
+@json_flag
+@quiet_flag
+def walls(run, output, tmin, tmax, blocks, profile, as_json, quiet):
+    """A chute of 'granflow run-chute --side-walls flat|rough' (thesis Sec. 6.3.2): the mean
+    over [tmin, tmax] of the force of the base and of the walls on the flowing grains, from
+    the contact dumps (rough walls: their particles, told by id; flat walls: their wall
+    fix's dumped contacts), against the weight; the effective basal friction mu_b =
+    -F_base,x/F_base,z (tan(theta) in a periodic chute), the walls' friction mu_w and the
+    share of the downslope weight the walls hold.
+
+    \b
+    Example:
+      granflow run-chute --out walled --side-walls rough --theta 32 --height 5 --t-end 400
+      granflow coarse-grain 'walled/dump.*' --stattype Z --y 0 10 --tmin 200 -o walled.nc
+      granflow analyze walls walled --tmin 200 --profile walled.nc -o walls.json
+    """
+    from granular_cg.closures.side_walls import block_errors, boundary_forces, wall_report
+
+    check_outputs([output], [profile], runs=[run])
+    source, man = _walled_source(run)
+    sw = man["side_walls"]
+    forces = boundary_forces(source, int(sw.get("count") or 0) if sw["kind"] == "rough" else 0,
+                             tmin, tmax, width=float(sw["y"][1]), blocks=blocks)
+    h = density = None
+    flow: dict = {}
+    if profile:
+        flow = _depth_averages(profile)
+        h, density = flow["h"], flow["density"]
+    box = man["box"]
+    geometry = {"theta_deg": float(man["theta_deg"]),
+                "width": float(sw["y"][1]) - float(sw["y"][0]),
+                "length": float(box["hi"][0]) - float(box["lo"][0]), "h": h,
+                "density": density}
+    report = {"run": str(run), "kind": sw["kind"], "window": [tmin, tmax],
+              **wall_report(forces, **geometry),
+              "uncertainty": block_errors(forces, **geometry), "blocks": blocks,
+              "flow": flow, "forces": forces, **provenance(), "inputs": [run, profile]}
+    write_json(report, output)
+    line = (f"{run}: {sw['kind']} walls hold {report['walls_share_downslope']:.1%} of the "
+            f"downslope weight; mu_b = {report['mu_base']:.4f} against tan(theta) = "
+            f"{report['tan_theta']:.4f}; momentum balance {report['balance_downslope']:+.2%}")
+    emit({"output": output, **{k: report[k] for k in ("mu_base", "mu_walls",
+                                                     "walls_share_downslope")}},
+         line, as_json=as_json, quiet=quiet)
+
+
+def _walled_source(run: str):
+    """The run's dumps with their contacts, and its manifest; a run without side walls is
+    refused."""
+    import json
+    from pathlib import Path
+
+    from granular_cg.errors import InputError
+    from granular_cg.io.stream import open_source
+
+    path = Path(run) / "manifest.json"
+    if not path.is_file():
+        raise InputError("no manifest.json: analyze walls reads a run of 'granflow run-chute "
+                         "--side-walls'", path=run)
+    man = json.loads(path.read_text())
+    if not man.get("side_walls"):
+        raise InputError("the run has no side walls (its manifest has no 'side_walls': "
+                         "run-chute --side-walls flat|rough)", path=str(path))
+    source = open_source(str(Path(run) / "dump.*"), require_contacts=True)
+    return source, man
+
+
+def _depth_averages(profile: str) -> dict:
+    import xarray as xr
+
+    from granular_cg.closures.profiles import depth_averages
+    from granular_cg.errors import InputError
+    from granular_cg.io.recognize import NETCDF_ERRORS, netcdf_problem
+
+    try:
+        with xr.open_dataset(profile) as ds:
+            ds = ds.load()
+    except NETCDF_ERRORS as exc:
+        raise InputError(f"cannot read the profile ({netcdf_problem(exc)})",
+                         path=profile) from None
+    if "time" in ds.dims:
+        ds = ds.isel(time=0)
+    ds.attrs["source"] = profile
+    return depth_averages(ds).to_dict()

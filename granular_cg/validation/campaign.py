@@ -102,6 +102,11 @@ class Run:
         return json.loads(self.path("segregation", ".json").read_text())
 
     @property
+    def walled(self) -> bool:
+        """A side-walled chute (Sec. 6.3.2): not a periodic run of the other experiments."""
+        return bool(self.manifest.get("side_walls"))
+
+    @property
     def minutes(self) -> float | None:
         """Wall time of the run's DEM here (Snakemake's benchmark), in minutes."""
         tsv = self.data / "logs" / "run_chute" / f"{self.name}.tsv"
@@ -145,10 +150,10 @@ class Campaign:
         """Done runs whose settings equal ``want`` (tc, size_ratio, density_ratio, box); the
         trajectory runs (``traj_*``) are the fitting data of the segregation model with
         diffusion, so the experiments that model predicts (Table 5.1, the map, D_com) leave
-        them out."""
+        them out; the side-walled chutes are their own experiment (validation/side_walls.py)."""
         out = []
         for run in self.runs.values():
-            if run.name.startswith(TRAJECTORY_PREFIX):
+            if run.name.startswith(TRAJECTORY_PREFIX) or run.walled:
                 continue
             if all(_close(getattr(run, k), v) for k, v in want.items()):
                 out.append(run)

@@ -597,6 +597,13 @@ def friction_regimes(c: Campaign) -> dict[str, Entry]:
     return entries(c)
 
 
+def side_walls(c: Campaign) -> dict[str, Entry]:
+    """The side-walled chutes of Sec. 6.3.2 (validation/side_walls.py)."""
+    from granular_cg.validation.side_walls import entries
+
+    return entries(c)
+
+
 def vibrated_beds(c: Campaign) -> dict[str, Entry]:
     """The vibrated beds of Ch. 6, Figs. 6.3-6.6 (validation/vibrated.py)."""
     from granular_cg.validation.vibrated import entries
@@ -607,7 +614,8 @@ def vibrated_beds(c: Campaign) -> dict[str, Entry]:
 EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances, segregation,
                                        table_5_1, segregation_map, friction_law, rheology,
                                        w_plateaus, wt_plateau, wwt_region, closure_rate,
-                                       segregation_model, friction_regimes, vibrated_beds)
+                                       segregation_model, friction_regimes, vibrated_beds,
+                                       side_walls)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

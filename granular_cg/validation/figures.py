@@ -458,6 +458,12 @@ def _wwt_region(c: Campaign, path: Path) -> bool:
     return figure(c, path)
 
 
+def _side_walls(c: Campaign, path: Path) -> bool:
+    from granular_cg.validation.side_walls import figure
+
+    return figure(c, path)
+
+
 def plt_color(k: int, n: int) -> Any:
     import matplotlib
 
@@ -478,7 +484,8 @@ def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
                        ("wt_plateau.png", lambda p: wt_plateau(c, entries, p)),
                        ("wwt_region.png", lambda p: _wwt_region(c, p)),
                        ("segregation_model.png", lambda p: segregation_model(c, entries, p)),
-                       ("regimes_two_laws.png", lambda p: _regimes(c, p))):
+                       ("regimes_two_laws.png", lambda p: _regimes(c, p)),
+                       ("side_walls.png", lambda p: _side_walls(c, p))):
         if make(outdir / name):
             made.append(name)
     from granular_cg.validation.vibrated import draw

@@ -74,9 +74,12 @@ def steady_window(run=None):
 
 def profile_options(run):
     """coarse-grain options of a run's steady profile: config coarse_grain, with the run's
-    own height range where the Snakefile defines CG_RANGE (run name -> "zmin zmax")."""
+    own height range where the Snakefile defines CG_RANGE (run name -> "zmin zmax") and its
+    own width range where it defines CG_WIDTH (run name -> "ymin ymax")."""
     own = globals().get("CG_RANGE", {}).get(run)
-    return options({**section("coarse_grain", drop=("jobs",)), **({"z": own} if own else {})})
+    width = globals().get("CG_WIDTH", {}).get(run)
+    return options({**section("coarse_grain", drop=("jobs",)), **({"z": own} if own else {}),
+                    **({"y": width} if width else {})})
 
 
 def run_options(run):

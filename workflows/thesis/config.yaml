@@ -969,6 +969,158 @@ runs:
     seed: 1
     np: 1
     minutes: 6.5
+  mono_t32_H2:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 32, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 32.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  mono_t32_H3:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 32, H = 3 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 32.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  mono_t33_H2:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 33, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 33.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  mono_t33_H3:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 33, H = 3 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 33.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  mono_t34_H2:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 34, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 34.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  mono_t35_H2:
+    purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 35, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 35.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    steady: [300, 500]
+    cg_z: "-2 11"
+    np: 1
+    minutes: null
+  hstop_H12:
+    purpose: "h_stop(theta) (Eq. 2.6): arrest scan of a layer of H = 12 d, theta from 22.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up (friction campaign IV: the low-angle end, where h_stop(theta) is steepest and pins delta1)"
+    friction: true
+    arrest: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.5
+    height: 12.0
+    length: 10.0
+    width: 5.0
+    t_end: 100.0
+    theta_schedule: "22..19/0.5:100"
+    restart_every: 100.0
+    seed: 1
+    np: 1
+    minutes: null
+  hstop_H14:
+    purpose: "h_stop(theta) (Eq. 2.6): arrest scan of a layer of H = 14 d, theta from 22.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up (friction campaign IV: the low-angle end, where h_stop(theta) is steepest and pins delta1)"
+    friction: true
+    arrest: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.5
+    height: 14.0
+    length: 10.0
+    width: 5.0
+    t_end: 100.0
+    theta_schedule: "22..19/0.5:100"
+    restart_every: 100.0
+    seed: 1
+    np: 1
+    minutes: null
+  walls_flat_t32_H5:
+    purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with flat walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
+    size_ratio: 1.0
+    density_ratio: 1.0
+    side_walls: flat
+    theta: 32.0
+    height: 5.0
+    t_end: 400.0
+    seed: 1
+    steady: [200, 400]
+    cg_z: "-2 10"
+    cg_y: "0 10"
+    walls: true
+    np: 1
+    minutes: null
+  walls_rough_t32_H5:
+    purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with rough walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
+    size_ratio: 1.0
+    density_ratio: 1.0
+    side_walls: rough
+    theta: 32.0
+    height: 5.0
+    t_end: 400.0
+    seed: 1
+    steady: [200, 400]
+    cg_z: "-2 10"
+    cg_y: "0 10"
+    walls: true
+    np: 1
+    minutes: null
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
@@ -1005,6 +1157,15 @@ transient_profiles:              # time-resolved profiles (runs with 'transient'
   n: 80
   z: "-2 14"
   fields: density,volume_fraction,velocity,kinetic_stress,contact_stress,drag,body_force_density,boundary_traction
+
+walls_yz:                        # cross-slope profiles of the walled chutes (runs with 'walls')
+  compress: true                 # the committed reduced data: deflated
+  stattype: YZ
+  w: 0.5
+  ny: 40
+  nz: 24
+  z: "-1 8"
+  fields: density,volume_fraction,velocity,stress
 
 wscan:                           # width scans at chosen heights (runs with 'wscan')
   compress: true                 # the committed reduced data: deflated
