@@ -167,6 +167,12 @@ def walls(run, output, tmin, tmax, blocks, profile, as_json, quiet):
     report = {"run": str(run), "kind": sw["kind"], "window": [tmin, tmax],
               **wall_report(forces, **geometry),
               "uncertainty": block_errors(forces, **geometry), "blocks": blocks,
+              "read_from": {"theta_deg": f"{run}/manifest.json theta_deg",
+                            "width": f"{run}/manifest.json side_walls.y",
+                            "length": f"{run}/manifest.json box",
+                            "wall_particles": f"{run}/manifest.json side_walls.count",
+                            "h, density": f"{profile} (flow height M/rho_h)" if profile
+                            else None},
               "flow": flow, "forces": forces, **provenance(), "inputs": [run, profile]}
     write_json(report, output)
     line = (f"{run}: {sw['kind']} walls hold {report['walls_share_downslope']:.1%} of the "
