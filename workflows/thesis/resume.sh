@@ -33,7 +33,8 @@ fi
 # reduce it; the DEM is done, so only file times may trigger a rule (a run resumed by hand
 # has no Snakemake record of its options, which must not rerun it from the start)
 echo "$(date -u +%FT%TZ) reduce $run"
+# (the targets come before --rerun-triggers, which takes every word after it as a trigger)
 snakemake -s workflows/thesis/Snakefile --directory . --cores "${CORES:-2}" \
-    --rerun-triggers mtime "validation/data/manifests/$run.json" --quiet rules \
+    "validation/data/manifests/$run.json" --rerun-triggers mtime --quiet rules \
     || { echo "$(date -u +%FT%TZ) FAILED reducing $run" >&2; exit 1; }
 echo "$(date -u +%FT%TZ) done $run"
