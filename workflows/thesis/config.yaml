@@ -125,7 +125,7 @@ runs:
     wscan: [1.0, 5.0]
     minutes: 31.8
   s3.5_r1:
-    purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2 h on 2 ranks here (0.137 time units per second measured to t = 752), so a batch of its own, resumed from its newest restart file (workflows/thesis/resume.sh; validation/restarts/s3.5_r1/) where it spans machines"
+    purpose: "Fig. 3.4 w-plateaus (s = 3.5), at a bulk and a near-base height; 11,657 flowing particles (5x the s = 1.4 run), about 2 h on 2 ranks here (0.137 time units per second measured to t = 752), so a batch of its own, resumed from its newest restart file (workflows/thesis/resume.sh) where it spanned machines; done: its steady window is t = 701-1000"
     size_ratio: 3.5
     density_ratio: 1.0
     t_end: 1000.0
@@ -133,7 +133,7 @@ runs:
     restart_every: 25.0
     steady: [700, 1000]              # from its kept restart at t = 700 (steady from 600)
     wscan: [1.0, 5.0]
-    minutes: null
+    minutes: 60.9                    # t = 725-1000 only, the last of its legs (docs/validation.md): 3652 s of LAMMPS loop time on 2 ranks beside test runs
   unsteady_s2_r1:
     purpose: Fig. 3.6 w_t plateau during segregation from the mixed start (s = 2)
     size_ratio: 2.0
