@@ -125,8 +125,10 @@ def arrest(run, output, average, arrest_froude, w, z_range, as_json, quiet):
               help="Start of the averaging window [default: the first snapshot].")
 @click.option("--tmax", type=opts.Number("a time"), default=None,
               help="End of the averaging window [default: the last snapshot].")
-@click.option("--blocks", type=click.IntRange(min=1), default=4, show_default=True,
-              help="Standard errors from this many consecutive blocks of the window.")
+@click.option("--blocks", type=click.IntRange(min=1), default=20, show_default=True,
+              help="Standard errors from this many consecutive blocks of the window (many: "
+                   "a snapshot's net force on the flow fluctuates by about its weight, and "
+                   "a few blocks' scatter underestimates that).")
 @click.option("--profile", type=click.Path(exists=True, dir_okay=False), default=None,
               help="The run's steady depth profile (coarse-grain --stattype Z over the "
                    "channel, --y 0 W): its flow height and density give the walls' "
