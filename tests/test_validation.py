@@ -22,6 +22,10 @@ def test_verdict_rule():
     assert verdict(0.005, 0.02, None) == "differs"
     assert verdict(None, 1.0, 0.1) == "no thesis value"
     assert verdict(0.5, math.nan, None) == "differs"
+    # two uncertainties exactly: a grid step of 0.05 held as 0.04999999999999999 agrees
+    assert verdict(0.2, 0.1, 0.15 - 0.1) == "agrees"
+    assert verdict(0.01, 0.005, 0.0025) == "agrees"
+    assert verdict(0.2, 0.1, 0.0499) == "differs"
 
 
 def test_differences_ignore_rounding_only():

@@ -2,8 +2,8 @@
 
 ``{"format": 1, "experiments": {ID: {"quantity", "thesis", "reference", "value",
 "uncertainty", "units", "tc", "verdict", "note", "command"}}}``. The verdict: "agrees" when
-the thesis value lies within two uncertainties of the value, or the thesis range overlaps
-value +- two uncertainties (a setting without uncertainty agrees when equal); "differs"
+the thesis value lies within two uncertainties of the value (the edge included), or the
+thesis range overlaps value +- two uncertainties (a setting without uncertainty agrees when equal); "differs"
 otherwise; "no thesis value" when the thesis gives none. Where the thesis states a trend
 and no number (its thesis field a phrase, e.g. "not 0"), the entry judges it
 (:class:`granular_cg.validation.vibrated.Claim`).
@@ -18,6 +18,10 @@ from pathlib import Path
 from typing import Any
 
 FORMAT = 1
+#: a value exactly two uncertainties from the thesis agrees: the comparison allows this
+#: relative slack, so that the rounding of a grid step (0.05 as 0.04999999999999999) does
+#: not decide a verdict
+EDGE = 1e-9
 #: the command that regenerates results.json and the figures from the committed data
 COMMAND = "granflow validate validation"
 
@@ -52,7 +56,7 @@ def verdict(thesis: float | list[float] | None, value: float,
         return "no thesis value"
     if not math.isfinite(value):
         return "differs"
-    u = 2.0 * (uncertainty or 0.0)
+    u = 2.0 * (uncertainty or 0.0) * (1.0 + EDGE)
     if isinstance(thesis, list | tuple):
         lo, hi = thesis
         return "agrees" if value - u <= hi and value + u >= lo else "differs"
