@@ -983,7 +983,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 1.0
   mono_t32_H3:
     purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 32, H = 3 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
     friction: true
@@ -998,7 +998,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 1.3
   mono_t33_H2:
     purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 33, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
     friction: true
@@ -1013,7 +1013,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 0.9
   mono_t33_H3:
     purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 33, H = 3 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
     friction: true
@@ -1028,7 +1028,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 1.4
   mono_t34_H2:
     purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 34, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
     friction: true
@@ -1043,7 +1043,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 1.2
   mono_t35_H2:
     purpose: the friction law (Eq. 2.5-2.7), thin flow at theta = 35, H = 2 (friction campaign IV, one rank each, two at a time; the steep end, where F(h) pins delta2)
     friction: true
@@ -1058,7 +1058,7 @@ runs:
     steady: [300, 500]
     cg_z: "-2 11"
     np: 1
-    minutes: null
+    minutes: 1.1
   hstop_H12:
     purpose: "h_stop(theta) (Eq. 2.6): arrest scan of a layer of H = 12 d, theta from 22.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up (friction campaign IV: the low-angle end, where h_stop(theta) is steepest and pins delta1)"
     friction: true
@@ -1074,7 +1074,7 @@ runs:
     restart_every: 100.0
     seed: 1
     np: 1
-    minutes: null
+    minutes: 10.4
   hstop_H14:
     purpose: "h_stop(theta) (Eq. 2.6): arrest scan of a layer of H = 14 d, theta from 22.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up (friction campaign IV: the low-angle end, where h_stop(theta) is steepest and pins delta1)"
     friction: true
@@ -1090,7 +1090,7 @@ runs:
     restart_every: 100.0
     seed: 1
     np: 1
-    minutes: null
+    minutes: 11.2
   walls_flat_t32_H5:
     purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with flat walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
     size_ratio: 1.0
@@ -1105,7 +1105,7 @@ runs:
     cg_y: "0 10"
     walls: true
     np: 1
-    minutes: null
+    minutes: 6.5
   walls_rough_t32_H5:
     purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with rough walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
     size_ratio: 1.0
