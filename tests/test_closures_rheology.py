@@ -119,3 +119,29 @@ def test_friction_fit_leaves_out_flows_that_are_not_steady():
     for p in strict.flow:
         mu = p.extra["mu_depth"] / math.tan(math.radians(p.theta_deg))
         assert abs(mu - 1) <= 0.01
+
+
+def test_friction_fit_leaves_out_dilute_flows():
+    """--min-volume-fraction 0.3: the thin layer at 34 deg, a granular gas (phi_h 0.06), is
+    left out and listed with its volume fraction; the dense flows are all kept; without
+    the option it is kept with a warning naming it."""
+    from granular_cg.closures.fields import open_fields, steady_profile
+    from granular_cg.closures.pipelines import fit_friction_from_files, mean_volume_fraction
+
+    steady = Path(__file__).parents[1] / "validation" / "data" / "steady"
+    files = [str(steady / f"mono_{r}.nc") for r in ("t34_H2", "t24_H8", "t24_H12", "t26_H6",
+                                                     "t26_H10", "t27_H12", "t29_H6", "t31_H4")]
+    if not all(Path(f).is_file() for f in files):
+        pytest.skip("the committed steady profiles are not here")
+    gas = mean_volume_fraction(steady_profile(open_fields(files[0]), None, None))
+    assert gas < 0.1
+    arrest = sorted(str(p) for p in (steady.parent / "arrest").glob("hstop_*.json"))
+    dense = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=arrest,
+                                    min_volume_fraction=0.3)
+    assert [x["source"] for x in dense.law.extra["not_dense"]] == [files[0]]
+    assert dense.law.extra["not_dense"][0]["volume_fraction"] == pytest.approx(gas)
+    assert all(p.extra["volume_fraction"] >= 0.3 for p in dense.flow)
+    assert len(dense.flow) == len(files) - 1
+    with pytest.warns(UserWarning, match="mono_t34_H2.nc: a dilute flow"):
+        every = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=arrest)
+    assert every.law.extra["not_dense"] == [] and len(every.flow) == len(files)

@@ -289,3 +289,34 @@ def test_region_iv_is_where_the_shock_curve_lies_below_the_critical_one():
     assert region_iv(cur) == (1.1, 1.5)
     cur["shock"] = cur["critical"] + 0.1
     assert all(np.isnan(region_iv(cur)))
+
+
+def test_reparametrised_friction_correlation_carries_the_covariance_over():
+    """A replaced by h_stop(25 deg): the correlation the entry reports equals that of
+    samples of the fitted law's Gaussian pushed through Eq. 2.6 (small covariance: the map
+    is linear over it), and a delta2/A trade-off beyond 0.95 becomes a determined h_*."""
+    from granular_cg.validation.experiments import THETA_REF, _reparametrised_correlation
+
+    names = ["delta1", "delta2", "A", "beta", "gamma"]
+    law = {"delta1": 19.0, "delta2": 38.5, "A": 1.3, "beta": 0.18, "gamma": 0.14}
+    sd = np.array([0.04, 0.2, 0.03, 0.003, 0.008])
+    corr = np.eye(5)
+    corr[1, 2] = corr[2, 1] = -0.96
+    corr[3, 4] = corr[4, 3] = 0.9
+    cov = corr * np.outer(sd, sd)
+
+    class C:
+        tc = 0.005
+
+    entry = _reparametrised_correlation(law, names, cov, C())["friction_max_correlation_"
+                                                                "reparametrised"]
+    rng = np.random.default_rng(1)
+    x = rng.multivariate_normal([law[k] for k in names], cov, size=200_000)
+    t = math.tan(math.radians(THETA_REF))
+    h = x[:, 2] * (np.tan(np.radians(x[:, 1])) - t) / (t - np.tan(np.radians(x[:, 0])))
+    y = x.copy()
+    y[:, 2] = h
+    r = np.corrcoef(y.T)
+    off = np.abs(r - np.eye(5))
+    assert abs(entry.value) == pytest.approx(off.max(), abs=0.01)
+    assert abs(entry.value) < 0.95 < abs(corr[1, 2])

@@ -69,6 +69,10 @@ def fit_closure() -> None:
               help="Leave out flowing runs whose depth-averaged friction differs from "
                    "tan(theta) by more than TOL (relative; 0.01: within 1 %): they are not "
                    "steady (thesis Eq. 2.3); they are listed in the JSON [default: keep all].")
+@click.option("--min-volume-fraction", type=opts.FRACTION, default=None, metavar="PHI",
+              help="Leave out flowing runs whose depth-averaged volume fraction is below PHI "
+                   "(0.3: dilute, collisional flows; the law is one of dense flows); they are "
+                   "listed in the JSON [default: keep all, and warn below 0.3].")
 @click.option("--d", "grain_d", type=opts.POSITIVE_LENGTH, default=None,
               help="Grain diameter the law is scaled by [default: the bulk 'diameter' "
                    "coordinate of the first file, else 1].")
@@ -77,8 +81,8 @@ def fit_closure() -> None:
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
              hstop_estimate: str, hstop_csv: tuple[str, ...], fix: tuple[str, ...],
-             steady_tolerance: float | None, grain_d: float | None, as_json: bool,
-             quiet: bool) -> None:
+             steady_tolerance: float | None, min_volume_fraction: float | None,
+             grain_d: float | None, as_json: bool, quiet: bool) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -97,7 +101,8 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
     res = fit_friction_from_files(
         fields, tmin=tmin, tmax=tmax, z_base=z_base, surface_fraction=surface_fraction,
         arrest_froude=arrest_froude, hstop_estimate=hstop_estimate, hstop_csv=hstop_csv,
-        fixed=_parse_fixed(fix), d=grain_d, steady_tolerance=steady_tolerance)
+        fixed=_parse_fixed(fix), d=grain_d, steady_tolerance=steady_tolerance,
+        min_volume_fraction=min_volume_fraction)
     law, fit, flow, hstop = res.law, res.fit, res.flow, res.hstop
     save_friction_law(law, output)
     if plot:

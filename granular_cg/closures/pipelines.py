@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import csv
 import math
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from granular_cg.errors import InputError
@@ -71,14 +73,18 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                             hstop_csv: str | Sequence[str] | None = None,
                             fixed: dict[str, float] | None = None,
                             d: float | None = None,
-                            steady_tolerance: float | None = None) -> FrictionResult:
+                            steady_tolerance: float | None = None,
+                            min_volume_fraction: float | None = None) -> FrictionResult:
     """Fit (delta1, delta2, A, beta, gamma) of Eq. 2.5-2.7 jointly to steady runs.
 
     A flowing run is steady when its depth-averaged friction -int sigma_xz dz/int sigma_zz
     dz equals tan(theta) to ``steady_tolerance`` (the momentum balance of a steady uniform
     flow, thesis Eq. 2.3; the base layer's own value, read at z_base inside the kernel's
     reach of the base, is not used for it); runs that are not are left out of the fit and
-    listed (None: keep every run)."""
+    listed (None: keep every run). The law is one of dense flows: a flowing run whose
+    depth-averaged volume fraction phi_h = int phi^2 dz / int phi dz is below
+    ``min_volume_fraction`` (a thin layer on a steep slope turned into a granular gas) is
+    left out and listed too (None: keep it, with a warning below 0.3)."""
     from granular_cg.closures.fields import open_fields, steady_profile
     from granular_cg.closures.friction_fit import (
         FlowPoint,
@@ -98,9 +104,11 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
             d = float(ds["diameter"].sel(species="bulk"))
         extra = {k: v for k, v in avg.to_dict().items()
                  if k not in ("theta_deg", "h", "F", "source")}
+        extra["volume_fraction"] = mean_volume_fraction(prof)
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
     points, unsteady = _steady_only(points, arrest_froude, steady_tolerance)
+    points, dilute = _dense_only(points, arrest_froude, min_volume_fraction)
     flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
     bounds = (hstop_lower_bounds(points, arrest_froude) if hstop_estimate == "bracket" else
               split_arrested(points, arrest_froude, "arrested")[1]  # every arrested run
@@ -117,10 +125,50 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                                       f"flowing runs with |mu_depth / tan(theta) - 1| <= "
                                       f"{steady_tolerance:g} (depth-averaged friction)"),
                       "not_steady": unsteady,
+                      "dense_rule": (None if min_volume_fraction is None else
+                                     f"flowing runs with phi_h >= {min_volume_fraction:g} "
+                                     "(phi_h = int phi^2 dz / int phi dz)"),
+                      "not_dense": dilute,
                       "definitions": {"h": "mass hold-up / mass-weighted mean density",
                                       "F": "u / sqrt(g cos(theta) h)",
                                       "u": "mass flux / mass hold-up"}})
     return FrictionResult(law, fit, flow, hstop)
+
+
+#: below this depth-averaged volume fraction a flow is a granular gas, not a dense flow
+DILUTE = 0.3
+
+
+def mean_volume_fraction(profile: Any) -> float:
+    """phi_h = int phi^2 dz / int phi dz of the bulk volume fraction (as rho_h of the
+    density: the volume fraction of the flowing layer, not diluted by the air above it)."""
+    from granular_cg.closures.fields import cell_widths
+    from granular_cg.closures.profiles import bulk_profile
+
+    vf = np.nan_to_num(bulk_profile(profile, "volume_fraction"))
+    dz = cell_widths(np.asarray(profile["z"].values, float))
+    total = float(np.sum(vf * dz))
+    return float(np.sum(vf**2 * dz)) / total if total > 0 else math.nan
+
+
+def _dense_only(points: list, arrest_froude: float, minimum: float | None
+                ) -> tuple[list, list[dict]]:
+    """The points of arrested runs and of dense flowing ones, and the flowing runs left
+    out as dilute (below ``minimum``); with no minimum, a warning names each flow below
+    :data:`DILUTE`."""
+    keep, out = [], []
+    for p in points:
+        phi = p.extra.get("volume_fraction", math.nan)
+        if p.F > arrest_froude and minimum is not None and not phi >= minimum:
+            out.append({"source": p.source, "theta_deg": p.theta_deg, "h": p.h, "F": p.F,
+                        "volume_fraction": phi})
+            continue
+        if p.F > arrest_froude and minimum is None and phi < DILUTE:
+            warnings.warn(f"{p.source}: a dilute flow (depth-averaged volume fraction "
+                          f"{phi:.3f}, h = {p.h:.3g}, F = {p.F:.3g}) in a law of dense flows; "
+                          "--min-volume-fraction leaves such runs out", stacklevel=3)
+        keep.append(p)
+    return keep, out
 
 
 def _steady_only(points: list, arrest_froude: float, tolerance: float | None

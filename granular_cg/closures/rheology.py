@@ -213,19 +213,27 @@ def _is_flowing(profile: xr.Dataset, arrest_froude: float) -> bool:
 
 def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float | None = None,
                     arrest_froude: float = 0.02, d: float = 1.0,
-                    rho_p: float = 6.0 / math.pi) -> dict[str, Any]:
+                    rho_p: float = 6.0 / math.pi,
+                    min_volume_fraction: float | None = None) -> dict[str, Any]:
     """mu(I) and phi(I) fitted to the flowing runs of ``files``, each flow's mean velocity
     predicted from a fit that leaves that flow out (leave-one-out), and the depth-averaged
-    law mu(I) implies beside the DEM's F."""
+    law mu(I) implies beside the DEM's F. A flow whose depth-averaged volume fraction is
+    below ``min_volume_fraction`` (a granular gas, not a dense flow) is left out and listed."""
     from granular_cg.closures.fields import open_fields, steady_profile
+    from granular_cg.closures.pipelines import mean_volume_fraction
 
-    profiles, arrested = {}, []
+    profiles, arrested, dilute = {}, [], {}
     for f in files:
         prof = steady_profile(open_fields(f, need=("velocity", "stress", "volume_fraction")),
                               tmin, tmax)
         prof.attrs["source"] = f
-        (profiles.__setitem__(f, prof) if _is_flowing(prof, arrest_froude)
-         else arrested.append(f))
+        phi = mean_volume_fraction(prof)
+        if not _is_flowing(prof, arrest_froude):
+            arrested.append(f)
+        elif min_volume_fraction is not None and not phi >= min_volume_fraction:
+            dilute[f] = phi
+        else:
+            profiles[f] = prof
     points = {f: local_points(p, d=d, rho_p=rho_p) for f, p in profiles.items()}
     every = [q for pts in points.values() for q in pts]
     fit = fit_rheology(every)
@@ -242,6 +250,7 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
         "phi(I) = phi_max - b I on per-height points, I = (du/dz) d/sqrt(sigma_zz/rho_p), "
         "mu = -sigma_xz/sigma_zz; " + LAYER_RULE + "; uncertainty sqrt(diag(s^2 (J^T J)^-1))"),
             "d": d, "rho_p": rho_p, "arrest_froude": arrest_froude, "arrested": arrested,
+            "min_volume_fraction": min_volume_fraction, "not_dense": dilute,
             "flows": {f: len(p) for f, p in points.items()},
             "held_out": held,
             "held_out_rms_error": float(np.sqrt(np.mean(errors ** 2))) if errors.size else None,

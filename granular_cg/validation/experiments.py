@@ -407,11 +407,49 @@ def _friction_correlation(law: dict, c: Campaign) -> dict[str, Entry]:
     r = m / np.outer(s, s)
     i, j = max(((a, b) for a in range(len(names)) for b in range(a + 1, len(names))),
                key=lambda ab: abs(r[ab]))
-    return {"friction_max_correlation": Entry(
+    out = {"friction_max_correlation": Entry(
         f"largest correlation of two parameters of the friction law ({names[i]}, {names[j]})",
         None, float(r[i, j]), None, "1", c.tc,
         "from the fit's covariance s^2 (J^T J)^-1 (validation/data/friction/law.json); "
         "every parameter is determined when it stays within +-0.95", None)}
+    if all(k in names for k in ("delta1", "delta2", "A")):
+        out.update(_reparametrised_correlation(law, names, m, c))
+    return out
+
+
+#: the reference angle of the reparametrised law: the middle of the campaign's 21-31 deg
+THETA_REF = 25.0
+
+
+def _reparametrised_correlation(law: dict, names: list[str], cov: np.ndarray,
+                                c: Campaign) -> dict[str, Entry]:
+    """The largest correlation with A replaced by h_* = h_stop(THETA_REF) (Eq. 2.6): A
+    scales h_stop at every angle and delta2 sets how it falls to zero beyond the data, so
+    the two trade off; h_* is what the data pin, and (delta1, delta2, h_*, beta, gamma)
+    is the same law. The covariance is carried over by the Jacobian of the map."""
+    rad = math.pi / 180.0
+    t, t1, t2 = (math.tan(math.radians(a)) for a in (THETA_REF, law["delta1"], law["delta2"]))
+    A = law["A"]
+    h = A * (t2 - t) / (t - t1)
+    J = np.eye(len(names))
+    row = names.index("A")
+    J[row, names.index("A")] = h / A
+    J[row, names.index("delta2")] = A * (1.0 + t2**2) * rad / (t - t1)
+    J[row, names.index("delta1")] = A * (t2 - t) * (1.0 + t1**2) * rad / (t - t1) ** 2
+    new = J @ cov @ J.T
+    s = np.sqrt(np.diag(new))
+    r = new / np.outer(s, s)
+    label = [f"h_stop({THETA_REF:g})" if n == "A" else n for n in names]
+    i, j = max(((a, b) for a in range(len(names)) for b in range(a + 1, len(names))),
+               key=lambda ab: abs(r[ab]))
+    return {"friction_max_correlation_reparametrised": Entry(
+        f"largest correlation of two parameters of the law with A replaced by h_stop at "
+        f"{THETA_REF:g} deg ({label[i]}, {label[j]})", None, float(r[i, j]), None, "1", c.tc,
+        f"(delta1, delta2, h_stop({THETA_REF:g}), beta, gamma), the same law (Eq. 2.6: A = "
+        f"h_stop({THETA_REF:g}) (tan theta - tan delta1)/(tan delta2 - tan theta) at theta = "
+        f"{THETA_REF:g}); h_stop({THETA_REF:g}) = {h:.3f} +- {s[row]:.3f} d; covariance "
+        "carried over by the map's Jacobian; every parameter is determined when it stays "
+        "within +-0.95", None)}
 
 
 #: Jop, Forterre & Pouliquen (2006), Nature 441:727: mu(I) of glass beads (d = 0.5 mm) on a

@@ -3,9 +3,9 @@
 ``{"format": 1, "experiments": {ID: {"quantity", "thesis", "reference", "value",
 "uncertainty", "units", "tc", "verdict", "note", "command"}}}``. The verdict: "agrees" when
 the thesis value lies within two uncertainties of the value (the edge included), or the
-thesis range overlaps value +- two uncertainties (a setting without uncertainty agrees when equal); "differs"
-otherwise; "no thesis value" when the thesis gives none. Where the thesis states a trend
-and no number (its thesis field a phrase, e.g. "not 0"), the entry judges it
+thesis range overlaps value +- two uncertainties (a setting without uncertainty agrees when
+equal); "differs" otherwise; "no thesis value" when the thesis gives none. Where the
+thesis states a trend and no number (its thesis field a phrase, e.g. "not 0"), the entry judges it
 (:class:`granular_cg.validation.vibrated.Claim`).
 """
 
