@@ -1120,7 +1120,7 @@ runs:
     cg_y: "0 10"
     walls: true
     np: 1
-    minutes: null
+    minutes: 11.2
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
