@@ -97,7 +97,9 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
         "effective basal friction of the walled chute, -F_base,x/F_base,z", rep["mu_base"],
         u.get("mu_base"), "1",
         f"{where}; the base holds {100 * (1 - rep['walls_share_downslope']):.1f} % of the "
-        f"downslope weight", f"tan theta = {tan:.4f} on a periodic chute (Eq. 2.4)")
+        f"downslope weight and {100 * rep['forces']['base'][2] / -rep['forces']['weight'][2]:.1f}"
+        f" % of the normal weight; {_corners(rep)}",
+        f"tan theta = {tan:.4f} on a periodic chute (Eq. 2.4)")
     if math.isfinite(mu_law):
         centre = centre_froude(run, rep)
         at_centre = (f"; at the channel's centre (|y - W/2| < 1, F = {centre:.3g}) the "
@@ -123,6 +125,18 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
             f"measured mu_w K_y = {rep['mu_walls'] * rep['K_walls']:.3f} against mu_b = "
             f"{rep['mu_base']:.3f}", f"tan theta = {tan:.4f} ({JOP})")
     return out
+
+
+def _corners(rep: dict[str, Any]) -> str:
+    """The corner grains' part (grains touching a wall and the base, module docstring of
+    granular_cg.closures.side_walls): mu_b without their base contacts."""
+    f = rep["forces"]
+    b, bc = np.asarray(f["base"], float), np.asarray(f["base_on_corner_grains"], float)
+    w = -float(f["weight"][2])
+    return (f"{f['corner_grains']:.1f} grains touch a wall and the base, the walls push them "
+            f"with {100 * f['walls_on_corner_grains'][2] / w:+.1f} % of the normal weight and the "
+            f"base holds them with {100 * bc[2] / w:.1f} %; without their base contacts mu_b = "
+            f"{-(b[0] - bc[0]) / (b[2] - bc[2]):.4f}")
 
 
 def entries(c: Campaign) -> dict[str, Entry]:
@@ -200,7 +214,7 @@ def figure(c: Campaign, path: Path) -> bool:
     b.set_ylabel("friction coefficient")
     b.set_title(rf"(b) basal friction, $\theta = {runs[0][1]['theta_deg']:g}^\circ$ "
                 "(bars: 2 s.e.)")
-    b.legend(loc="lower right")
+    b.legend(loc="upper left")
     a.set_xlabel(r"$y/d$ across the channel")
     a.set_ylabel(r"depth-averaged $u_x/\sqrt{gd}$")
     a.set_title(f"(a) walls at y = 0 and {runs[0][1]['width']:g}")
