@@ -1091,6 +1091,38 @@ runs:
     seed: 1
     np: 1
     minutes: 11.2
+  hstop_H2_seed2:
+    purpose: "h_stop(theta) (Eq. 2.6): hstop_H2 again with seed 2 (friction campaign IV): the scatter of one bracket over realisations"
+    friction: true
+    arrest: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 32.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 100.0
+    theta_schedule: "32..26/0.5:100"
+    restart_every: 100.0
+    seed: 2
+    np: 1
+    minutes: null
+  hstop_H8_seed2:
+    purpose: "h_stop(theta) (Eq. 2.6): hstop_H8 again with seed 2 (friction campaign IV): the scatter of one bracket over realisations"
+    friction: true
+    arrest: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 100.0
+    theta_schedule: "24.5..20.5/0.5:100"
+    restart_every: 100.0
+    seed: 2
+    np: 1
+    minutes: null
   walls_flat_t32_H5:
     purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with flat walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
     size_ratio: 1.0
