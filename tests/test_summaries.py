@@ -13,7 +13,8 @@ from granular_cg.cli.main import cli
 
 #: the commands whose help promises --json and -q ("as every command's --json")
 LEAVES = [("run-chute",), ("run-vibrated",), ("coarse-grain",), ("export",), ("steadiness",),
-          ("analyze", "vibrated"), ("fit-closure", "friction"), ("fit-closure", "segregation"),
+          ("analyze", "vibrated"), ("analyze", "arrest"), ("analyze", "walls"),
+          ("fit-closure", "friction"), ("fit-closure", "segregation"),
           ("fit-closure", "segregation-map"), ("fit-closure", "segregation-velocity"),
           ("validate",)]
 

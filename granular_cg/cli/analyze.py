@@ -105,7 +105,7 @@ def arrest(run, output, average, arrest_froude, w, z_range, as_json, quiet):
     """
     from granular_cg.closures.arrest import arrest_report, scan
 
-    check_outputs([output], [], runs=[run])
+    check_outputs([output], [], runs=_run_files(run))
     states = scan(run, average=average, arrest_froude=arrest_froude, w=w,
                   z=tuple(z_range) if z_range else None)
     report = arrest_report(run, states, average=average, arrest_froude=arrest_froude, w=w)
@@ -151,7 +151,7 @@ def walls(run, output, tmin, tmax, blocks, profile, as_json, quiet):
     """
     from granular_cg.closures.side_walls import block_errors, boundary_forces, wall_report
 
-    check_outputs([output], [profile], runs=[run])
+    check_outputs([output], [profile], runs=_run_files(run))
     source, man = _walled_source(run)
     sw = man["side_walls"]
     forces = boundary_forces(source, int(sw.get("count") or 0) if sw["kind"] == "rough" else 0,
@@ -183,6 +183,13 @@ def walls(run, output, tmin, tmax, blocks, profile, as_json, quiet):
     emit({"output": output, **{k: report[k] for k in ("mu_base", "mu_walls",
                                                      "walls_share_downslope")}},
          line, as_json=as_json, quiet=quiet)
+
+
+def _run_files(run: str) -> list[str]:
+    """A run directory and the dumps and contact files in it, for the output guard."""
+    import os
+
+    return [run, os.path.join(run, "dump.*"), os.path.join(run, "contacts.*")]
 
 
 def _walled_source(run: str):
