@@ -1106,7 +1106,7 @@ runs:
     restart_every: 100.0
     seed: 2
     np: 1
-    minutes: null
+    minutes: 2.9
   hstop_H8_seed2:
     purpose: "h_stop(theta) (Eq. 2.6): hstop_H8 again with seed 2 (friction campaign IV): the scatter of one bracket over realisations"
     friction: true
@@ -1122,7 +1122,7 @@ runs:
     restart_every: 100.0
     seed: 2
     np: 1
-    minutes: null
+    minutes: 7.4
   walls_flat_t32_H5:
     purpose: "side-walled chute (Sec. 6.3.2): the thesis's 20 x 10 box with flat walls at y = 0 and 10, theta = 32, H = 5 (a soft pilot at tc = 0.05 flowed steadily with both walls at 32 deg: u 1.6 flat, 0.55 rough); the walls' traction against the lost weight and the effective basal friction against the periodic law"
     size_ratio: 1.0
