@@ -214,19 +214,11 @@ def _walled_source(run: str):
 
 
 def _depth_averages(profile: str) -> dict:
-    import xarray as xr
-
+    """The depth-averaged quantities of a steady depth profile (read and checked as
+    fit-closure friction reads its fields)."""
+    from granular_cg.closures.fields import open_fields, steady_profile
     from granular_cg.closures.profiles import depth_averages
-    from granular_cg.errors import InputError
-    from granular_cg.io.recognize import NETCDF_ERRORS, netcdf_problem
 
-    try:
-        with xr.open_dataset(profile) as ds:
-            ds = ds.load()
-    except NETCDF_ERRORS as exc:
-        raise InputError(f"cannot read the profile ({netcdf_problem(exc)})",
-                         path=profile) from None
-    if "time" in ds.dims:
-        ds = ds.isel(time=0)
-    ds.attrs["source"] = profile
-    return depth_averages(ds).to_dict()
+    prof = steady_profile(open_fields(profile), None, None)
+    prof.attrs["source"] = profile
+    return depth_averages(prof).to_dict()
