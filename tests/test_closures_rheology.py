@@ -74,6 +74,10 @@ def test_the_bagnold_mean_velocity_is_the_profile_average():
     assert pred.h == pytest.approx(16.0, rel=2e-3) and abs(pred.error) < 5e-3
     # no steady flow below mu_s or above mu_2
     assert math.isnan(rh.inertial_number(0.3, LAW["mu_s"], LAW["mu_2"], LAW["i0"]))
+    # so steep that the linear phi(I) is not positive: no Bagnold flow, no velocity
+    steep = rh.Rheology(LAW["mu_s"], LAW["mu_2"], LAW["i0"], PHI[0], 10.0, {}, {}, 0, 0, 0, 0)
+    inertial, phi, u = rh.bagnold_mean_velocity(steep, 30.0, 5.0)
+    assert phi <= 0 and math.isnan(u)
 
 
 def test_fit_closure_rheology_on_the_committed_steady_flows(tmp_path):

@@ -178,9 +178,13 @@ class Prediction:
 
 def bagnold_mean_velocity(rheo: Rheology, theta: float, h: float, *, d: float = 1.0,
                           g: float = 1.0) -> tuple[float, float, float]:
-    """(I_theta, phi, u_mean) of the steady uniform flow of height h (module docstring)."""
+    """(I_theta, phi, u_mean) of the steady uniform flow of height h (module docstring);
+    u_mean NaN where there is none: tan(theta) outside (mu_s, mu_2), or so steep that the
+    linear phi(I) is not positive at I_theta."""
     inertial = inertial_number(math.tan(math.radians(theta)), rheo.mu_s, rheo.mu_2, rheo.I0)
     phi = float(rheo.phi(inertial))
+    if not phi > 0.0:
+        return inertial, phi, math.nan
     gn = g * math.cos(math.radians(theta))
     return inertial, phi, 0.4 * inertial / d * math.sqrt(phi * gn) * h ** 1.5
 
@@ -195,7 +199,7 @@ def predict_flow(rheo: Rheology, profile: xr.Dataset, *, d: float = 1.0) -> Pred
     z = np.asarray(profile["z"].values, dtype=float)
     vf = bulk_profile(profile, "volume_fraction")
     inertial0, phi0, _ = bagnold_mean_velocity(rheo, theta, 1.0, d=d, g=g)
-    h = float(np.sum(vf * cell_widths(z))) / phi0 if math.isfinite(phi0) else math.nan
+    h = float(np.sum(vf * cell_widths(z))) / phi0 if phi0 > 0 else math.nan
     inertial, phi, u = bagnold_mean_velocity(rheo, theta, h, d=d, g=g)
     F = u / math.sqrt(g * math.cos(math.radians(theta)) * h) if h > 0 else math.nan
     return Prediction(avg.source, theta, h, inertial, phi, u, avg.u, F,
