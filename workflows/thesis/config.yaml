@@ -368,7 +368,7 @@ runs:
     cg_z: "-2 16"
     minutes: 4.5
   mono_t26_H16:
-    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 16; to t = 800: at t = 500 its depth-averaged friction was 0.976 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 16; to t = 800: at t = 500 its depth-averaged friction was 0.976 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -376,11 +376,11 @@ runs:
     height: 16.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 22"
-    minutes: 7.0
+    minutes: 10.6
   mono_t28_H1:
     purpose: the friction law (Eq. 2.5-2.7), arrest (h_stop) at theta = 28, H = 1
     friction: true
@@ -396,7 +396,7 @@ runs:
     cg_z: "-2 14"
     minutes: 1.5
   mono_t28_H4:
-    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 4; to t = 800: at t = 500 its depth-averaged friction was 0.950 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 4; to t = 800: at t = 500 its depth-averaged friction was 0.950 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -404,13 +404,13 @@ runs:
     height: 4.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 14"
-    minutes: 2.8
+    minutes: 3.8
   mono_t28_H8:
-    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 8; to t = 800: at t = 500 its depth-averaged friction was 0.985 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 28, H = 8; to t = 800: at t = 500 its depth-averaged friction was 0.985 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -418,13 +418,13 @@ runs:
     height: 8.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 14"
-    minutes: 4.0
+    minutes: 5.8
   mono_t30_H8:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 30, H = 8 (friction campaign II); to t = 800: at t = 500 its depth-averaged friction was 0.981 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 30, H = 8 (friction campaign II); to t = 800: at t = 500 its depth-averaged friction was 0.981 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -432,11 +432,11 @@ runs:
     height: 8.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 14"
-    minutes: 4.4
+    minutes: 5.8
   mono_t24_H20:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 20 (friction campaign II)
     friction: true
@@ -632,7 +632,7 @@ runs:
     np: 1
     minutes: 5.7
   mono_t25_H8:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 8 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 0.970 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 8 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 0.970 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -640,12 +640,12 @@ runs:
     height: 8.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 16"
     np: 1
-    minutes: 3.1
+    minutes: 5.1
   mono_t25_H10:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 10 (friction campaign III, one rank each, two at a time)
     friction: true
@@ -737,7 +737,7 @@ runs:
     np: 1
     minutes: 3.0
   mono_t28_H6:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 28, H = 6 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.031 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 28, H = 6 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.031 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -745,12 +745,12 @@ runs:
     height: 6.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1100.0
     seed: 1
-    steady: [600, 800]
+    steady: [800, 1100]
     cg_z: "-2 14"
     np: 1
-    minutes: 1.4
+    minutes: 2.5
   mono_t29_H5:
     purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 29, H = 5 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.012 tan theta, outside the 1 % of the steadiness rule"
     friction: true
