@@ -56,6 +56,7 @@ def test_depth_averages_of_known_profile() -> None:
     assert avg.bagnold_n == pytest.approx(1.5, abs=1e-6)
     assert avg.u_slip == pytest.approx(0.1, abs=1e-6)
     assert avg.density == pytest.approx(0.58 * 6 / math.pi, rel=1e-12)
+    assert avg.volume_fraction == pytest.approx(0.58, rel=1e-12)  # the layer's, not diluted
     # alpha = mean(u^2)/mean(u)^2 of the discrete profile
     ux = prof["velocity"].sel(species="bulk", i="x").values
     ux = ux[np.isfinite(ux)]

@@ -130,14 +130,15 @@ def test_friction_fit_leaves_out_dilute_flows():
     left out and listed with its volume fraction; the dense flows are all kept; without
     the option it is kept with a warning naming it."""
     from granular_cg.closures.fields import open_fields, steady_profile
-    from granular_cg.closures.pipelines import fit_friction_from_files, mean_volume_fraction
+    from granular_cg.closures.pipelines import fit_friction_from_files
+    from granular_cg.closures.profiles import depth_averages
 
     steady = Path(__file__).parents[1] / "validation" / "data" / "steady"
     files = [str(steady / f"mono_{r}.nc") for r in ("t34_H2", "t24_H8", "t24_H12", "t26_H6",
                                                      "t26_H10", "t27_H12", "t29_H6", "t31_H4")]
     if not all(Path(f).is_file() for f in files):
         pytest.skip("the committed steady profiles are not here")
-    gas = mean_volume_fraction(steady_profile(open_fields(files[0]), None, None))
+    gas = depth_averages(steady_profile(open_fields(files[0]), None, None)).volume_fraction
     assert gas < 0.1
     arrest = sorted(str(p) for p in (steady.parent / "arrest").glob("hstop_*.json"))
     dense = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=arrest,

@@ -17,7 +17,6 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 import xarray as xr
 
 from granular_cg.errors import InputError
@@ -83,8 +82,9 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
     reach of the base, is not used for it); runs that are not are left out of the fit and
     listed (None: keep every run). The law is one of dense flows: a flowing run whose
     depth-averaged volume fraction phi_h = int phi^2 dz / int phi dz is below
-    ``min_volume_fraction`` (a thin layer on a steep slope turned into a granular gas) is
-    left out and listed too (None: keep it, with a warning below 0.3)."""
+    ``min_volume_fraction`` (a thin layer on a steep slope turned into a granular gas;
+    :func:`~granular_cg.closures.profiles.depth_averages`) is left out and listed too
+    (None: keep it, with a warning below 0.3)."""
     from granular_cg.closures.fields import open_fields, steady_profile
     from granular_cg.closures.friction_fit import (
         FlowPoint,
@@ -104,7 +104,6 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
             d = float(ds["diameter"].sel(species="bulk"))
         extra = {k: v for k, v in avg.to_dict().items()
                  if k not in ("theta_deg", "h", "F", "source")}
-        extra["volume_fraction"] = mean_volume_fraction(prof)
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
     points, unsteady = _steady_only(points, arrest_froude, steady_tolerance)
@@ -137,18 +136,6 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
 
 #: below this depth-averaged volume fraction a flow is a granular gas, not a dense flow
 DILUTE = 0.3
-
-
-def mean_volume_fraction(profile: Any) -> float:
-    """phi_h = int phi^2 dz / int phi dz of the bulk volume fraction (as rho_h of the
-    density: the volume fraction of the flowing layer, not diluted by the air above it)."""
-    from granular_cg.closures.fields import cell_widths
-    from granular_cg.closures.profiles import bulk_profile
-
-    vf = np.nan_to_num(bulk_profile(profile, "volume_fraction"))
-    dz = cell_widths(np.asarray(profile["z"].values, float))
-    total = float(np.sum(vf * dz))
-    return float(np.sum(vf**2 * dz)) / total if total > 0 else math.nan
 
 
 def _dense_only(points: list, arrest_froude: float, minimum: float | None

@@ -6,7 +6,9 @@ Definitions (z normal to the base, bulk fields only, integrals over the whole pr
 - mass hold-up ``M = int rho dz`` (mass per unit base area);
 - flow density ``rho_h = int rho^2 dz / M`` (mass-weighted mean density: for a uniform
   layer of density rho0 and height H this is rho0, so that ``h = M / rho_h = H`` exactly);
-- flow height ``h = M / rho_h`` (used by every fit); a second estimate ``h_surface =
+- flow height ``h = M / rho_h`` (used by every fit), and likewise the flow's volume
+  fraction ``phi_h = int phi^2 dz / int phi dz`` (the layer's, not diluted by the air above
+  it: a dense flow is at 0.4-0.6, a granular gas below 0.3); a second estimate ``h_surface =
   z_s - z_base`` with z_s the highest point where the bulk volume fraction is at least
   ``surface_fraction`` times its maximum (linearly interpolated);
 - depth-averaged velocity ``u = int rho u_x dz / M`` (mass flux over hold-up);
@@ -60,6 +62,7 @@ class DepthAverages:
     bagnold_n_err: float
     u_slip: float
     source: str = ""
+    volume_fraction: float = math.nan
 
     def to_dict(self) -> dict[str, Any]:
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
@@ -164,7 +167,10 @@ def depth_averages(profile: xr.Dataset, *, z_base: float = 0.0,
         n, n_err, u_slip, _ = bagnold_fit((z - z_base) / h, ux_fit)
     else:  # arrested: no velocity profile to fit
         n = n_err = u_slip = math.nan
+    vf_mass = np.nan_to_num(vf)
+    phi_h = flow_height(z, vf_mass)[1] if np.sum(vf_mass) > 0 else math.nan
     return DepthAverages(theta_deg=theta, h=h, h_surface=z_s - z_base, mass_holdup=m,
                          density=rho_h, u=u, F=u / math.sqrt(gn * h), alpha=alpha, K=K,
                          mu_base=mu_base, mu_depth=mu_depth, bagnold_n=n,
-                         bagnold_n_err=n_err, u_slip=u_slip, source=src)
+                         bagnold_n_err=n_err, u_slip=u_slip, source=src,
+                         volume_fraction=phi_h)

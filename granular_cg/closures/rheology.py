@@ -209,12 +209,6 @@ def predict_flow(rheo: Rheology, profile: xr.Dataset, *, d: float = 1.0) -> Pred
 # ------------------------------------------------------------------------- from files
 
 
-def _is_flowing(profile: xr.Dataset, arrest_froude: float) -> bool:
-    from granular_cg.closures.profiles import depth_averages
-
-    return depth_averages(profile).F > arrest_froude
-
-
 def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float | None = None,
                     arrest_froude: float = 0.02, d: float = 1.0,
                     rho_p: float = 6.0 / math.pi,
@@ -224,18 +218,18 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
     law mu(I) implies beside the DEM's F. A flow whose depth-averaged volume fraction is
     below ``min_volume_fraction`` (a granular gas, not a dense flow) is left out and listed."""
     from granular_cg.closures.fields import open_fields, steady_profile
-    from granular_cg.closures.pipelines import mean_volume_fraction
+    from granular_cg.closures.profiles import depth_averages
 
     profiles, arrested, dilute = {}, [], {}
     for f in files:
         prof = steady_profile(open_fields(f, need=("velocity", "stress", "volume_fraction")),
                               tmin, tmax)
         prof.attrs["source"] = f
-        phi = mean_volume_fraction(prof)
-        if not _is_flowing(prof, arrest_froude):
+        avg = depth_averages(prof)
+        if not avg.F > arrest_froude:
             arrested.append(f)
-        elif min_volume_fraction is not None and not phi >= min_volume_fraction:
-            dilute[f] = phi
+        elif min_volume_fraction is not None and not avg.volume_fraction >= min_volume_fraction:
+            dilute[f] = avg.volume_fraction
         else:
             profiles[f] = prof
     points = {f: local_points(p, d=d, rho_p=rho_p) for f, p in profiles.items()}

@@ -60,17 +60,18 @@ def snapshot_forces(snapshot: Any, boundary_types: tuple[int, ...], walls: np.nd
         raise InputError("the boundary forces need the contact dumps", where=snapshot.where())
     order = np.argsort(snapshot.ids)
     ids = snapshot.ids[order]
-    frozen = boundary_mask(snapshot, boundary_types)[order]
+    frozen = boundary_mask(snapshot, boundary_types)
 
     def where(i: np.ndarray) -> np.ndarray:
-        k = np.searchsorted(ids, i)
-        if np.any(k >= len(ids)) or np.any(ids[np.minimum(k, len(ids) - 1)] != i):
+        """Index into the snapshot's arrays of each id."""
+        k = np.minimum(np.searchsorted(ids, i), len(ids) - 1)
+        if np.any(ids[k] != i):
             raise InputError("a contact names a particle the dump does not hold",
                              where=snapshot.where())
         return order[k]
 
     k1, k2 = where(c.id1), where(c.id2)
-    f1, f2 = frozen[np.searchsorted(ids, c.id1)], frozen[np.searchsorted(ids, c.id2)]
+    f1, f2 = frozen[k1], frozen[k2]
     one = f1 ^ f2
     grain = np.where(f2, c.id1, c.id2)[one]
     other = np.where(f2, k2, k1)[one]
