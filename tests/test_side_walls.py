@@ -179,6 +179,10 @@ def test_analyze_walls_refuses_a_periodic_run(tmp_path):
     assert res.exit_code == 2
     assert "no side walls" in res.output and "manifest.json" in res.output
     assert not (tmp_path / "w.json").exists()
+    (run / "manifest.json").write_text('{"side_walls": ')  # cut short: named, exit 2
+    res = invoke("analyze", "walls", str(run), "-o", str(tmp_path / "w.json"))
+    assert res.exit_code == 2 and "manifest.json" in res.output and "JSON" in res.output
+    assert not (tmp_path / "w.json").exists()
 
 
 def test_walled_chute_in_the_validation_report(walled, tmp_path):

@@ -193,24 +193,24 @@ def _run_files(run: str) -> list[str]:
 
 
 def _walled_source(run: str):
-    """The run's dumps with their contacts, and its manifest; a run without side walls is
-    refused."""
-    import json
+    """The run's manifest (read and checked as every reader checks it) and its dumps with
+    their contacts; a run without side walls is refused before its dumps are indexed."""
     from pathlib import Path
 
     from granular_cg.errors import InputError
+    from granular_cg.io.manifest import load_manifest
     from granular_cg.io.stream import open_source
 
     path = Path(run) / "manifest.json"
     if not path.is_file():
         raise InputError("no manifest.json: analyze walls reads a run of 'granflow run-chute "
                          "--side-walls'", path=run)
-    man = json.loads(path.read_text())
-    if not man.get("side_walls"):
+    man, _ = load_manifest(path)
+    if not (man or {}).get("side_walls"):
         raise InputError("the run has no side walls (its manifest has no 'side_walls': "
                          "run-chute --side-walls flat|rough)", path=str(path))
-    source = open_source(str(Path(run) / "dump.*"), require_contacts=True)
-    return source, man
+    return open_source(str(Path(run) / "dump.*"), manifest=str(path),
+                       require_contacts=True), man
 
 
 def _depth_averages(profile: str) -> dict:
