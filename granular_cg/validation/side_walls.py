@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from granular_cg.validation.campaign import Campaign, Run
-from granular_cg.validation.results import Entry
+from granular_cg.validation.results import Entry, verdict
 
 COMMAND = ("granflow analyze walls validation/raw/runs/{run} --profile "
            "validation/data/steady/{run}.nc --tmin {tmin} --tmax {tmax}")
@@ -69,7 +69,7 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
     """The entries of one walled run (module docstring)."""
     k, u = rep["kind"], rep.get("uncertainty", {})
     flow = rep.get("flow") or {}
-    h, F = flow.get("h"), flow.get("F")
+    h, F = flow.get("h", math.nan), flow.get("F", math.nan)
     where = (f"run {run.name} ({k} walls at y = 0 and {rep['width']:g}, theta = "
              f"{rep['theta_deg']:g}, h = {h:.3g}, u = {flow.get('u', math.nan):.3g}, F = "
              f"{F:.3g}; {rep['forces']['snapshots']} snapshots of t = {_t(rep['window'][0])}-"
@@ -92,7 +92,7 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
         where, "0 in a steady flow")}
     tan = rep["tan_theta"]
     law = periodic_law(c)
-    mu_law = float(law.mu(h, F)) if law is not None and h and F is not None else math.nan
+    mu_law = float(law.mu(h, F)) if law is not None else math.nan
     out[f"walls_{k}_mu_base"] = entry(
         "effective basal friction of the walled chute, -F_base,x/F_base,z", rep["mu_base"],
         u.get("mu_base"), "1",
@@ -107,7 +107,7 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
                      if centre is not None else "")
         gap = rep["mu_base"] - mu_law
         unc = u.get("mu_base")
-        near = unc is not None and abs(gap) <= 2 * unc
+        near = verdict(0.0, gap, unc) == "agrees"
         out[f"walls_{k}_mu_base_vs_periodic_law"] = entry(
             "effective basal friction less the periodic law's mu(h, F) (Eq. 2.7) at the "
             "walled flow's width-averaged h and F", gap, unc, "1",
@@ -117,7 +117,7 @@ def run_entries(c: Campaign, run: Run, rep: dict[str, Any]) -> dict[str, Entry]:
             "0 if the base's friction follows the periodic law")
     if "jop_tan_theta" in rep:
         unc = u.get("jop_tan_theta")
-        near = unc is not None and abs(rep["jop_tan_theta"] - tan) <= 2 * unc
+        near = verdict(tan, rep["jop_tan_theta"], unc) == "agrees"
         out[f"walls_{k}_jop"] = entry(
             "tan theta by Jop et al.'s model mu_b (1 + h/W) (walls as rough as the base, "
             "K_y = 1)", rep["jop_tan_theta"], unc, "1",
