@@ -300,15 +300,20 @@ def _shade(ax: Any, intervals: list[tuple[float, float]], color: str, label: str
 
 
 def w_plateaus(c: Campaign, path: Path) -> bool:
-    """Fig. 3.4: the bulk volume fraction against w at each scanned height, its change per
-    e-fold of w, the plateaus found and the thesis's."""
-    scans = E.wscan_files(c)
+    """Fig. 3.4: per scanned run (a row each, by size ratio), the bulk volume fraction
+    against w at each scanned height, its change per e-fold of w, the plateaus found and the
+    thesis's."""
+    scans = sorted(E.wscan_files(c).items(), key=lambda item: c.runs[item[0]].size_ratio)
     if not scans:
         return False
-    name, files = next(iter(scans.items()))
-    run = c.runs[name]
-    fig, axes = _figure(2, width=3.6, height=3.0)
-    ax, ax2 = axes[0]
+    fig, axes = _figure(2, len(scans), width=3.6, height=3.0)
+    for (name, files), (ax, ax2) in zip(scans, axes, strict=True):
+        _w_scan_row(c.runs[name], files, ax, ax2)
+    _save(fig, path)
+    return True
+
+
+def _w_scan_row(run: Any, files: list[tuple[float, Path]], ax: Any, ax2: Any) -> None:
     for k, (h, p) in enumerate(sorted(files)):
         ds = M.load(p)
         phi = ds["volume_fraction"].sel(species="bulk").interp(z=h)
@@ -318,17 +323,15 @@ def w_plateaus(c: Campaign, path: Path) -> bool:
         ax2.loglog(sens["w_mid"], sens, "o-", color=f"C{k}", ms=3, lw=1, label=f"z = {h:g}")
         if k == len(files) - 1:
             _shade(ax, M.w_plateaus(ds, h, E.PLATEAU_TOL), f"C{k}", f"plateaus at z = {h:g}")
-    thesis = E.W_PLATEAUS.get(run.size_ratio, ())
-    for lo, hi in thesis:
+    for lo, hi in E.W_PLATEAUS.get(run.size_ratio, ()):
         ax.axvline(lo, color="0.4", ls=":", lw=1)
         ax.axvline(hi, color="0.4", ls=":", lw=1)
     ax.plot([], [], ls=":", color="0.4", label="thesis plateau ends")
     _labels(ax, r"kernel width $w$ ($d$)", r"bulk volume fraction $\phi$",
             f"width scan, s = {run.size_ratio:g} (Fig. 3.4)")
     ax2.axhline(E.PLATEAU_TOL, color="k", lw=0.8, ls="--", label=f"{E.PLATEAU_TOL:.0%} criterion")
-    _labels(ax2, r"$w$ ($d$)", r"$|d \ln\phi / d \ln w|$", "change per e-fold of w")
-    _save(fig, path)
-    return True
+    _labels(ax2, r"$w$ ($d$)", r"$|d \ln\phi / d \ln w|$",
+            f"change per e-fold of w, s = {run.size_ratio:g}")
 
 
 def wt_plateau(c: Campaign, entries: dict[str, Entry], path: Path) -> bool:
