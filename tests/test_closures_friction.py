@@ -364,3 +364,62 @@ def test_cli_friction_profile(tmp_path) -> None:
     pi = data["profile"]["delta2"]
     assert pi["low"] < data["delta2"] < pi["high"]
     assert json.loads(res.stdout)["profile"]["delta2"] == [pi["low"], pi["high"]]
+
+
+def _law_files(tmp_path, drifts: dict[tuple[float, float], tuple[float, float]]):
+    """Steady files on the law (synthetic profiles), some with a recorded drift of the
+    kinetic energy (ke_drift, ke_drift_error as coarse-grain writes them), and the h_stop
+    table."""
+    files = []
+    for th in (22.0, 24.0, 26.0, 28.0):
+        for H in (10.0, 16.0, 24.0):
+            ds = synthetic_fields(theta=th, H=H, F=float(froude_model(th, H, **TRUE)),
+                                  ntimes=2)
+            drift, err = drifts.get((th, H), (0.01, 0.02))
+            if drift is not None:
+                ds.attrs.update(ke_drift=drift, ke_drift_error=err, ke_drift_limit=0.05)
+            path = tmp_path / f"t{th:g}_h{H:g}.nc"
+            ds.to_netcdf(path)
+            files.append(str(path))
+    table = tmp_path / "hstop.csv"
+    table.write_text("theta,h_stop\n" + "".join(
+        f"{th},{float(h_stop_model(th, TRUE['delta1'], TRUE['delta2'], TRUE['A']))!r}\n"
+        for th in (22.0, 24.0, 26.0, 28.0)))
+    return files, str(table)
+
+
+def test_the_steadiness_rule_leaves_out_a_flow_whose_kinetic_energy_drifts(tmp_path):
+    """The rule of the issue: depth-averaged friction = tan(theta) within the tolerance AND
+    no significant drift of the kinetic energy. 26/H16 drifts by +20 % +- 2 % over its
+    window: left out, with the reason; 24/H16's +20 % +- 30 % is noise: kept; 28/H24
+    records no drift: kept with a warning. Without --steady-tolerance all are kept and the
+    drifting one is warned of."""
+    from granular_cg.closures.pipelines import fit_friction_from_files
+
+    files, table = _law_files(tmp_path, {(26.0, 16.0): (0.2, 0.02), (24.0, 16.0): (0.2, 0.3),
+                                         (28.0, 24.0): (None, None)})
+    with pytest.warns(UserWarning, match="t28_h24.nc: records no drift of the kinetic"):
+        res = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=table,
+                                      steady_tolerance=0.01)
+    left = res.law.extra["not_steady"]
+    assert [x["source"] for x in left] == [files[7]]
+    assert left[0]["ke_drift"] == pytest.approx(0.2)
+    assert "kinetic energy +20.0 % +- 2.0 %" in left[0]["reasons"][0]
+    assert len(res.flow) == len(files) - 1 and res.law.extra["ke_drift_limit"] == 0.05
+    assert "no drift of the kinetic energy beyond 5 %" in res.law.extra["steady_rule"]
+    loose = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=table,
+                                    steady_tolerance=0.01, ke_drift_limit=0.5)
+    assert loose.law.extra["not_steady"] == [] and len(loose.flow) == len(files)
+    with pytest.warns(UserWarning, match=r"t26_h16.nc: not a steady flow \(kinetic energy"):
+        every = fit_friction_from_files(files, hstop_estimate="none", hstop_csv=table)
+    assert len(every.flow) == len(files)
+    out = tmp_path / "law.json"
+    res = CliRunner().invoke(fit_closure, ["friction", *files, "--hstop", table, "-o",
+                                           str(out), "--steady-tolerance", "0.01",
+                                           "--ke-drift-limit", "0.1"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(out.read_text())
+    assert [x["source"] for x in data["not_steady"]] == [files[7]]
+    assert data["ke_drift_limit"] == 0.1
+    point = next(p for p in data["points"] if p.get("source") == files[0])
+    assert point["ke_drift"] == pytest.approx(0.01)

@@ -122,12 +122,20 @@ def test_friction_fit_leaves_out_flows_that_are_not_steady():
              if "not a steady flow" in str(w.message)}
     assert named == {x["source"] for x in left}
     assert left and every.law.extra["not_steady"] == []
-    assert all(abs(x["mu_depth_over_tan_theta"] - 1) > 0.01 for x in left)
+    for x in left:  # each for a stated reason, and the reason holds
+        assert x["reasons"]
+        assert (abs(x["mu_depth_over_tan_theta"] - 1) > 0.01) == any(
+            r.startswith("depth-averaged friction") for r in x["reasons"])
+        drifts = x["ke_drift"] is not None and abs(x["ke_drift"]) > max(0.05,
+                                                                       x["ke_drift_error"])
+        assert drifts == any(r.startswith("kinetic energy") for r in x["reasons"])
     kept = {p.source for p in strict.flow}
     assert kept.isdisjoint(x["source"] for x in left) and len(kept) == len(every.flow) - len(left)
     for p in strict.flow:
         mu = p.extra["mu_depth"] / math.tan(math.radians(p.theta_deg))
         assert abs(mu - 1) <= 0.01
+        drift, err = p.extra.get("ke_drift"), p.extra.get("ke_drift_error")
+        assert drift is None or abs(drift) <= max(0.05, err)
 
 
 def test_friction_fit_leaves_out_dilute_flows():
@@ -178,12 +186,18 @@ def test_rheology_fit_leaves_out_flows_not_yet_steady():
         ratios.append(a.mu_depth / math.tan(math.radians(a.theta_deg)))
     assert ratios[0] < 0.99 and ratios[1] < 0.99
     assert all(abs(r - 1) <= 0.01 for r in ratios[2:])
-    rep = rheology_report(files, steady_tolerance=0.01)
+    rep = rheology_report(files, steady_tolerance=0.01, ke_drift_limit=None)  # friction only
     assert sorted(rep["not_steady"]) == sorted(files[:2])
     assert rep["not_steady"][files[0]]["mu_depth_over_tan_theta"] == pytest.approx(ratios[0])
     assert sorted(rep["flows"]) == sorted(files[2:])
     every = rheology_report(files)
     assert every["not_steady"] == {} and len(every["flows"]) == len(files)
+    # with the kinetic-energy half of the rule, each flow left out is named with its reason
+    both = rheology_report(files, steady_tolerance=0.01)
+    assert set(both["not_steady"]) >= set(files[:2])
+    for f, why in both["not_steady"].items():
+        assert all(r.startswith(("depth-averaged friction", "kinetic energy"))
+                   for r in why["reasons"]) and why["reasons"], f
     assert every["rheology"]["mu_s"] != pytest.approx(rep["rheology"]["mu_s"], rel=1e-6)
 
 
@@ -205,3 +219,23 @@ def test_fit_closure_rheology_refuses_a_flow_that_is_not_steady(tmp_path):
     assert res.exit_code == 2 and "1 not steady" in res.output and not out.exists()
     res = invoke("fit-closure", "rheology", str(path), "-o", str(out), "--steady-tolerance", "1")
     assert res.exit_code == 0, res.output
+
+
+def test_rheology_fit_leaves_out_a_flow_whose_kinetic_energy_drifts(tmp_path):
+    """The friction fit's rule in the rheology fit: a flow whose file records a significant
+    drift of the kinetic energy over its window (ke_drift, from the run's logs) is left out
+    and listed with the reason, though its depth-averaged friction is tan(theta)."""
+    from granular_cg.closures.rheology import rheology_report
+
+    files = []
+    for k, (theta, h) in enumerate([(22.0, 12.0), (24.0, 10.0), (26.0, 14.0), (28.0, 9.0)]):
+        prof = bagnold_profile(theta, h)
+        prof.attrs.update(ke_drift=0.3 if k == 2 else 0.0, ke_drift_error=0.01)
+        files.append(str(tmp_path / f"f{k}.nc"))
+        prof.to_netcdf(files[-1])
+    rep = rheology_report(files, steady_tolerance=0.01)
+    assert list(rep["not_steady"]) == [files[2]]
+    assert "kinetic energy +30.0 %" in rep["not_steady"][files[2]]["reasons"][0]
+    assert abs(rep["not_steady"][files[2]]["mu_depth_over_tan_theta"] - 1) < 0.01
+    assert sorted(rep["flows"]) == sorted(files[:2] + files[3:])
+    assert "kinetic energy" in rep["steady_rule"] and rep["ke_drift_limit"] == 0.05

@@ -137,3 +137,30 @@ def test_profile_entries(tmp_path) -> None:
     dc = profile_delta_chi2(flow, hs, fit, "delta2", WEINHART_2012["delta2"])
     assert e["friction_delta2_weinhart_delta_chi2"].value == pytest.approx(dc, rel=1e-6)
     assert dc > 0
+
+
+def test_flow_noise_is_the_standard_error_of_the_block_averages(tmp_path) -> None:
+    """Each fitted flow's F over its blocks (validation/data/blocks): the entry is the rms
+    over the flows of std(F_blocks)/sqrt(n); the note sets it against the fit's s_F."""
+    import xarray as xr
+
+    data = tmp_path / "data"
+    for sub in ("manifests", "blocks"):
+        (data / sub).mkdir(parents=True)
+    (data / "campaign.json").write_text(json.dumps(
+        {"format": 1, "tc": 0.005, "reference_box": [20, 10], "small_box": [10, 5]}))
+    blocks = {"a": (0.50, 0.52), "b": (0.30, 0.30, 0.33), "c": (0.8, 0.76)}
+    expected = []
+    for name, Fs in blocks.items():
+        frames = [synthetic_fields(theta=26.0, H=10.0, F=F, ntimes=1) for F in Fs]
+        xr.concat(frames, "time").assign_coords(time=np.arange(len(Fs), dtype=float)
+                                                ).to_netcdf(data / "blocks" / f"{name}.nc")
+        (data / "manifests" / f"{name}.json").write_text(json.dumps({"theta_deg": 26.0}))
+        measured = [FC.depth_averages_F(f.isel(time=0)) for f in frames]
+        expected.append(np.std(measured, ddof=1) / math.sqrt(len(Fs)))
+    law = {"points": [{"kind": "flowing", "source": f"validation/data/steady/{n}.nc"}
+                      for n in blocks], "residual_scales": {"F": {"scale": 0.05}}}
+    e = FC.flow_noise(Campaign(tmp_path), law)["friction_flow_noise_rms"]
+    assert e.value == pytest.approx(math.sqrt(np.mean(np.square(expected))), rel=1e-9)
+    assert e.value == pytest.approx(math.sqrt((0.01**2 + 0.01**2 + 0.02**2) / 3), rel=0.05)
+    assert "3 of the fit's flows" in e.note and "the law's form" in e.note  # 0.05/0.014

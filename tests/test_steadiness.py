@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 import xarray as xr
 from test_cli_manners import invoke, write_run
 
@@ -42,6 +43,10 @@ def test_command_writes_series_and_figure(tmp_path):
     out, fig = tmp_path / "s.nc", tmp_path / "s.png"
     res = invoke("steadiness", str(run[0].parent), "-o", str(out), "--plot", str(fig),
                  "--window", "1", "3", "--boundary-types", "none", "--dt", "0.001", "-q")
+    assert res.exit_code == 2 and not out.exists() and not fig.exists()
+    assert "the dumps cover t = 0 .. 0.02, 3 samples" in res.output  # not 'no drift'
+    res = invoke("steadiness", str(run[0].parent), "-o", str(out), "--plot", str(fig),
+                 "--window", "0", "0.02", "--boundary-types", "none", "--dt", "0.001", "-q")
     assert res.exit_code == 0, res.output
     assert fig.read_bytes().startswith(b"\x89PNG")
     with xr.open_dataset(out) as ds:
@@ -158,3 +163,117 @@ def test_a_short_run_is_judged_over_its_last_ten_samples():
     v = judge(None, _series(t, np.ones_like(t), 0.004 * t)[1])
     assert v.steady_from is None and v.t_start == 11.0
     assert "t = 11 .. 20, D_com of species 1, D_com of species 2 still drift" in v.text()
+
+
+def _log(rows: str) -> str:
+    return f"LAMMPS (29 Aug 2024)\nStep Time Atoms KinEng\n{rows}Loop time of 1.0\n"
+
+
+def _resumed_run(tmp_path, n_dumps: int = 3):
+    """A run kept in two logs: log.lammps to t = 5 (flat kinetic energy) and the log of
+    its resumption, log.resume.5000.lammps, from t = 5 to 10 (kinetic energy rising)."""
+    run = write_run(tmp_path / "run", n_dumps)[0].parent
+    (run / "log.lammps").write_text(_log("".join(
+        f"{1000 * k} {k} 300 100\n" for k in range(6))))
+    (run / "log.resume.5000.lammps").write_text(_log("".join(
+        f"{1000 * k} {k} 300 {100 + 20 * (k - 5)}\n" for k in range(5, 11))))
+    return run
+
+
+def test_a_resumed_run_is_judged_over_all_its_logs(tmp_path):
+    """Every engine log of the run is read and joined in time (a window after the first
+    log ends read as 'no significant drift': nothing was judged); naming one log that does
+    not cover the window is refused, with what it covers."""
+    from granular_cg.closures.steadiness import engine_logs, run_thermo
+
+    run = _resumed_run(tmp_path)
+    logs = engine_logs(run)
+    assert [p.name for p in logs] == ["log.lammps", "log.resume.5000.lammps"]
+    th = run_thermo(logs)
+    np.testing.assert_allclose(th.time, np.arange(11.0))
+    np.testing.assert_allclose(th.ke[5:], 100 + 20 * np.arange(6))
+    res = invoke("steadiness", str(run), "--dumps", "none", "--json", "--window", "5", "10")
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    assert out["window"]["steady"] is False and "log.resume.5000.lammps" in out["logs"]
+    res = invoke("steadiness", str(run), "--dumps", "none", "--window", "5", "10", "--log",
+                 "log.lammps")
+    assert res.exit_code == 2 and "covers t = 0 .. 5, 6 samples" in res.output
+
+
+def test_a_log_resumed_from_an_older_restart_replaces_what_it_repeats(tmp_path):
+    from granular_cg.closures.steadiness import run_thermo
+
+    (tmp_path / "log.lammps").write_text(_log("".join(f"{k} {k} 1 1\n" for k in range(10))))
+    (tmp_path / "log.resume.3.lammps").write_text(_log("".join(
+        f"{k} {k} 1 2\n" for k in range(3, 8))))
+    th = run_thermo([tmp_path / "log.resume.3.lammps", tmp_path / "log.lammps"])
+    np.testing.assert_allclose(th.time, np.arange(8.0))  # the resumed run's end is the end
+    np.testing.assert_allclose(th.ke, [1, 1, 1, 2, 2, 2, 2, 2])
+
+
+def test_coarse_grain_records_the_drift_of_the_kinetic_energy(tmp_path):
+    """A time-averaged fields file carries the drift of the kinetic energy over its window
+    from every log of the run (ke_drift, read by the fits' steadiness rule); a window the
+    logs do not cover says so (ke_drift_note) and is warned of."""
+    run = write_run(tmp_path / "run", 12)[0].parent  # t = 0 .. 0.11 with --dt 0.001
+    (run / "log.lammps").write_text(_log("".join(
+        f"{10 * k} {0.001 * 10 * k:g} 3 100\n" for k in range(6))))
+    (run / "log.resume.60.lammps").write_text(_log("".join(
+        f"{10 * k} {0.001 * 10 * k:g} 3 {100 + 30 * (k - 5)}\n" for k in range(5, 12))))
+    base = ["coarse-grain", str(run / "dump.*"), "--dt", "0.001", "--n", "8",
+            "--boundary-types", "none", "-q", "-o"]
+    res = invoke(*base, str(tmp_path / "a.nc"), "--tmin", "0.06", "--tmax", "0.11")
+    assert res.exit_code == 0, res.output
+    assert "the window t = 0.06 .. 0.11 is not steady: kinetic energy +" in res.output
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
+        assert ds.attrs["ke_drift"] > 0.5 and ds.attrs["ke_drift_limit"] == 0.05
+        assert "log.resume.60.lammps" in ds.attrs["ke_drift_source"]
+    (run / "log.resume.60.lammps").unlink()
+    res = invoke(*base, str(tmp_path / "b.nc"), "--tmin", "0.06", "--tmax", "0.11")
+    assert res.exit_code == 0 and "the kinetic energy is not judged" in res.output
+    with xr.open_dataset(tmp_path / "b.nc") as ds:
+        assert "ke_drift" not in ds.attrs and "t = 0 .. 0.05" in ds.attrs["ke_drift_note"]
+
+
+def test_a_slow_fluctuation_is_not_read_as_a_drift():
+    """AR(1) noise of lag-1 correlation 0.9 about a constant, 200 samples (a 10 x 5 chute's
+    kinetic energy: phi 0.56-0.90): counted as independent, the slope's error is about 4.4
+    times too small and a drift is 'found' in most realisations at two standard errors; with
+    n_eff = n (1 - phi)/(1 + phi) (phi from the variogram, n_eff at least 20) the false
+    alarms are a few in a hundred for white noise and under a fifth at phi = 0.9, while a
+    real drift of 30 %, a smooth rise and a transient's end are still found."""
+    from granular_cg.closures.verdict import ar1_coefficient, drift, effective_samples
+
+    rng = np.random.default_rng(5)
+    t = np.arange(200.0)
+    alarms, naive, phis = 0, 0, []
+    for _ in range(300):
+        e = np.zeros(t.size)
+        for k in range(1, t.size):
+            e[k] = 0.9 * e[k - 1] + rng.normal(0, 0.05)
+        v = 1.0 + e
+        d, err = drift(t, v)
+        alarms += abs(d) > err
+        phis.append(ar1_coefficient(v))
+        tc = t - t.mean()
+        slope = np.dot(tc, v - v.mean()) / np.dot(tc, tc)
+        res = v - v.mean() - slope * tc
+        se = np.sqrt(np.dot(res, res) / (t.size - 2) / np.dot(tc, tc))
+        naive += abs(slope * np.ptp(t)) > 2 * se * np.ptp(t)
+    assert naive / 300 > 0.5 and alarms / 300 < 0.2, (naive, alarms)
+    assert abs(np.mean(phis) - 0.9) < 0.03
+    white = rng.standard_normal(400)
+    assert effective_samples(white) > 300 and ar1_coefficient(white) < 0.1
+    white_alarms = sum(abs(d) > err for d, err in (drift(t, 1 + 0.05 * rng.standard_normal(200))
+                                                   for _ in range(300)))
+    assert white_alarms / 300 < 0.1
+    v = 1.0 + 0.3 * t / t[-1] + 0.01 * rng.standard_normal(t.size)
+    d, err = drift(t, v)
+    assert d == pytest.approx(0.3, abs=0.02) and abs(d) > err
+    rise = 5 + 0.5 * (1 - np.exp(-t / 80)) + rng.normal(0, 0.002, t.size)  # a smooth rise
+    d, err = drift(t, rise)
+    assert abs(d) > err
+    ramp = 1000 * (0.7 + 0.3 * np.minimum(t / 40, 1)) + rng.normal(0, 5, t.size)
+    d, err = drift(t, ramp)
+    assert abs(d) > err  # the residuals' own lag-1 correlation (0.96) would hide it

@@ -237,29 +237,36 @@ def _window_coverage(source, spec, attrs: dict) -> int:
         click.echo(f"coarse-grain: warning: {note}", err=True)
     attrs.update(coverage_attrs(cov, spec))
     if spec.mode == "window" and cov.n_used > 2:
-        note = _log_drift(source, float(cov.used[0]), float(cov.used[-1]))
+        note = _log_drift(source, float(cov.used[0]), float(cov.used[-1]), attrs)
         if note is not None:
             click.echo(f"coarse-grain: warning: {note}", err=True)
     return cov.n_used or len(source)
 
 
-def _log_drift(source, tmin: float, tmax: float) -> str | None:
-    """The kinetic energy of the log beside the dumps (log.lammps), where there is one,
-    judged over the averaging window (closures.verdict): a cheap check of steadiness."""
+def _log_drift(source, tmin: float, tmax: float, attrs: dict) -> str | None:
+    """The kinetic energy of the logs beside the dumps (the run's and its resumptions'),
+    where there are any, judged over the averaging window (closures.verdict): recorded in
+    ``attrs`` (``ke_drift``, what the fits' steadiness rule reads) and warned of when it
+    drifts."""
     import os
 
-    from granular_cg.closures.steadiness import thermo_series
-    from granular_cg.closures.verdict import unsteady_warning
+    from granular_cg.closures.steadiness import engine_logs, run_thermo
+    from granular_cg.closures.verdict import ke_drift_attrs, unsteady_warning
 
     inputs = list(getattr(source, "inputs", []))
-    log = os.path.join(os.path.dirname(inputs[0]), "log.lammps") if inputs else ""
-    if not os.path.isfile(log):
+    logs = engine_logs(os.path.dirname(inputs[0]) or ".") if inputs else []
+    if not logs:
         return None
     try:
-        thermo = thermo_series(log)
-    except InputError:  # not a thermo log granflow reads: nothing to judge
+        thermo = run_thermo(logs)
+    except InputError:  # no thermo output granflow reads: nothing to judge
         return None
-    return unsteady_warning(thermo, None, tmin, tmax, log)
+    found = ke_drift_attrs(thermo, tmin, tmax)
+    attrs.update(found)
+    if "ke_drift_note" in found:
+        return (f"the kinetic energy is not judged over the window t = {tmin:g} .. "
+                f"{tmax:g}: {found['ke_drift_note']} ({thermo.attrs['logs']})")
+    return unsteady_warning(thermo, None, tmin, tmax, thermo.attrs["logs"])
 
 
 #: fields that need the particles' velocities (not made from position-only dumps)

@@ -69,6 +69,7 @@ def fit_closure() -> None:
               help="Leave out flowing runs whose depth-averaged friction differs from "
                    "tan(theta) by more than TOL (relative; 0.01: within 1 %): they are not "
                    "steady (thesis Eq. 2.3); they are listed in the JSON [default: keep all].")
+@opts.ke_drift_limit("friction")
 @click.option("--min-volume-fraction", type=opts.FRACTION, default=None, metavar="PHI",
               help="Leave out flowing runs whose depth-averaged volume fraction is below PHI "
                    "(0.3: dilute, collisional flows; the law is one of dense flows); they are "
@@ -91,9 +92,9 @@ def fit_closure() -> None:
 def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float | None,
              tmax: float | None, z_base: float, surface_fraction: float, arrest_froude: float,
              hstop_estimate: str, hstop_csv: tuple[str, ...], fix: tuple[str, ...],
-             steady_tolerance: float | None, min_volume_fraction: float | None,
-             weighting: str, profiled: tuple[str, ...], grain_d: float | None,
-             as_json: bool, quiet: bool) -> None:
+             steady_tolerance: float | None, ke_drift_limit: float,
+             min_volume_fraction: float | None, weighting: str, profiled: tuple[str, ...],
+             grain_d: float | None, as_json: bool, quiet: bool) -> None:
     """Fit mu(h, F) (Eq. 2.5-2.7) to steady runs at several angles and heights.
 
     Each FIELDS file is one steady run (stattype Z). From each the flow height h (mass
@@ -114,7 +115,8 @@ def friction(fields: tuple[str, ...], output: str, plot: str | None, tmin: float
         fields, tmin=tmin, tmax=tmax, z_base=z_base, surface_fraction=surface_fraction,
         arrest_froude=arrest_froude, hstop_estimate=hstop_estimate, hstop_csv=hstop_csv,
         fixed=fixed, d=grain_d, steady_tolerance=steady_tolerance,
-        min_volume_fraction=min_volume_fraction, weighting=weighting)
+        min_volume_fraction=min_volume_fraction, weighting=weighting,
+        ke_drift_limit=ke_drift_limit)
     law, fit, flow, hstop = res.law, res.fit, res.flow, res.hstop
     if profiled:
         from granular_cg.closures.friction_fit import profile_interval

@@ -30,11 +30,12 @@ from granular_cg.io.output import check_outputs, write_json
                    "more than TOL (relative; 0.01: within 1 %): they are not steady (Eq. 2.3) "
                    "and their local friction is not the rheology's; they are listed in the "
                    "JSON. A large TOL keeps every flow.")
+@opts.ke_drift_limit("rheology")
 @click.option("-q", "--quiet", is_flag=True, help="No summary line.")
 def rheology(fields: tuple[str, ...], output: str, tmin: float | None, tmax: float | None,
              arrest_froude: float, grain_d: float, rho_p: float,
              min_volume_fraction: float | None, steady_tolerance: float | None,
-             quiet: bool) -> None:
+             ke_drift_limit: float, quiet: bool) -> None:
     """Fit mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1) and phi(I) = phi_max - b I.
 
     Each FIELDS file is one steady run (stattype Z). Points are per height: the inertial
@@ -54,7 +55,8 @@ def rheology(fields: tuple[str, ...], output: str, tmin: float | None, tmax: flo
     check_outputs([output], list(fields))
     report = rheology_report(list(fields), tmin=tmin, tmax=tmax, arrest_froude=arrest_froude,
                              d=grain_d, rho_p=rho_p, min_volume_fraction=min_volume_fraction,
-                             steady_tolerance=steady_tolerance)
+                             steady_tolerance=steady_tolerance,
+                             ke_drift_limit=ke_drift_limit)
     write_json(report, output)
     if quiet:
         return

@@ -142,6 +142,20 @@ def z_base(what: str) -> Decorator:
                         help=what)
 
 
+def ke_drift_limit(fit: str) -> Decorator:
+    """``--ke-drift-limit``: the kinetic-energy half of the fits' steadiness rule."""
+    from granular_cg.closures.verdict import KE_DRIFT_LIMIT
+
+    return click.option(
+        "--ke-drift-limit", type=Number("a fraction of the mean", low=0, low_open=True),
+        default=KE_DRIFT_LIMIT, show_default=True, metavar="FRAC",
+        help=f"With --steady-tolerance, also leave out of the {fit} fit flows whose kinetic "
+             "energy drifts by more than FRAC of its mean over the averaging window (and by "
+             "more than two standard errors of the drift): the drift coarse-grain records "
+             "from the run's logs (attribute ke_drift). A flow whose file records none is "
+             "judged by its friction only, with a warning.")
+
+
 def outputs(what: str, figure: str = "Figure (.png, .pdf or .svg).") -> Decorator:
     """``-o/--output``, ``--plot`` and ``-q/--quiet`` together."""
     return _apply([output(what), plot(figure), quiet])

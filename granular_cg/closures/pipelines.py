@@ -19,6 +19,7 @@ from typing import Any
 
 import xarray as xr
 
+from granular_cg.closures.verdict import KE_DRIFT_LIMIT
 from granular_cg.errors import InputError
 from granular_cg.io import manifest as mf
 from granular_cg.io.output import provenance
@@ -74,18 +75,23 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                             d: float | None = None,
                             steady_tolerance: float | None = None,
                             min_volume_fraction: float | None = None,
-                            weighting: str = "groups") -> FrictionResult:
+                            weighting: str = "groups",
+                            ke_drift_limit: float | None = KE_DRIFT_LIMIT) -> FrictionResult:
     """Fit (delta1, delta2, A, beta, gamma) of Eq. 2.5-2.7 jointly to steady runs.
 
     A flowing run is steady when its depth-averaged friction -int sigma_xz dz/int sigma_zz
     dz equals tan(theta) to ``steady_tolerance`` (the momentum balance of a steady uniform
     flow, thesis Eq. 2.3; the base layer's own value, read at z_base inside the kernel's
-    reach of the base, is not used for it); runs that are not are left out of the fit and
-    listed (None: keep every run). The law is one of dense flows: a flowing run whose
-    depth-averaged volume fraction phi_h = int phi^2 dz / int phi dz is below
+    reach of the base, is not used for it) and its kinetic energy does not drift by more
+    than ``ke_drift_limit`` of its mean over the averaging window (significantly: beyond
+    two standard errors; the drift coarse-grain records from the run's logs); runs that are
+    not are left out of the fit and listed with the reasons (``steady_tolerance`` None:
+    keep every run, warning of each unsteady one). The law is one of dense flows: a flowing
+    run whose depth-averaged volume fraction phi_h = int phi^2 dz / int phi dz is below
     ``min_volume_fraction`` (a thin layer on a steep slope turned into a granular gas;
     :func:`~granular_cg.closures.profiles.depth_averages`) is left out and listed too
     (None: keep it, with a warning below 0.3)."""
+    from granular_cg.closures import profiles
     from granular_cg.closures.fields import open_fields, steady_profile
     from granular_cg.closures.friction_fit import (
         FlowPoint,
@@ -107,7 +113,7 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                  if k not in ("theta_deg", "h", "F", "source")}
         points.append(FlowPoint(avg.theta_deg, avg.h, avg.F, path, extra))
     d = d if d and d > 0 else 1.0
-    points, unsteady = _steady_only(points, arrest_froude, steady_tolerance)
+    points, unsteady = _steady_only(points, arrest_froude, steady_tolerance, ke_drift_limit)
     points, dilute = _dense_only(points, arrest_froude, min_volume_fraction)
     flow, hstop = split_arrested(points, arrest_froude, hstop_estimate)
     bounds = (hstop_lower_bounds(points, arrest_froude) if hstop_estimate == "bracket" else
@@ -122,9 +128,8 @@ def fit_friction_from_files(fields: Sequence[str], *, tmin: float | None = None,
                                                "source": b.source} for b in bounds],
                       "arrest_froude": arrest_froude,
                       "steady_tolerance": steady_tolerance,
-                      "steady_rule": (None if steady_tolerance is None else
-                                      f"flowing runs with |mu_depth / tan(theta) - 1| <= "
-                                      f"{steady_tolerance:g} (depth-averaged friction)"),
+                      "ke_drift_limit": None if steady_tolerance is None else ke_drift_limit,
+                      "steady_rule": profiles.steady_rule(steady_tolerance, ke_drift_limit),
                       "not_steady": unsteady,
                       "dense_rule": (None if min_volume_fraction is None else
                                      f"flowing runs with phi_h >= {min_volume_fraction:g} "
@@ -160,28 +165,44 @@ def _dense_only(points: list, arrest_froude: float, minimum: float | None
     return keep, out
 
 
-def _steady_only(points: list, arrest_froude: float, tolerance: float | None
-                 ) -> tuple[list, list[dict]]:
+def _steady_only(points: list, arrest_froude: float, tolerance: float | None,
+                 ke_limit: float | None = KE_DRIFT_LIMIT) -> tuple[list, list[dict]]:
     """The points of arrested runs and of steady flowing ones, and the flowing runs left
-    out as not steady (their depth-averaged friction against tan(theta))."""
-    from granular_cg.closures.profiles import friction_ratio, warn_if_unsteady
-
-    if tolerance is None:
-        for p in points:
-            if p.F > arrest_froude:
-                warn_if_unsteady(p.source, friction_ratio(p.extra.get("mu_depth"),
-                                                          p.theta_deg), "friction")
-        return points, []
+    out as not steady: their depth-averaged friction against tan(theta) and their kinetic
+    energy's drift over the averaging window (:func:`~granular_cg.closures.profiles.
+    unsteady_reasons`; the drift only with a ``tolerance``, as one rule)."""
+    from granular_cg.closures.friction_fit import finite_or_none
+    from granular_cg.closures.profiles import (
+        friction_ratio,
+        unsteady_reasons,
+        warn_if_unjudged,
+        warn_if_unsteady,
+    )
 
     keep, out = [], []
     for p in points:
         ratio = friction_ratio(p.extra.get("mu_depth"), p.theta_deg)
-        if p.F > arrest_froude and not abs(ratio - 1.0) <= tolerance:
+        drift, error = (_number(p.extra.get(k)) for k in ("ke_drift", "ke_drift_error"))
+        if p.F <= arrest_froude:
+            keep.append(p)
+            continue
+        if tolerance is None:
+            warn_if_unsteady(p.source, ratio, "friction", drift, error)
+            keep.append(p)
+            continue
+        warn_if_unjudged(p.source, drift, "friction")
+        why = unsteady_reasons(ratio, drift, error, tolerance, ke_limit)
+        if why:
             out.append({"source": p.source, "theta_deg": p.theta_deg, "h": p.h, "F": p.F,
-                        "mu_depth_over_tan_theta": ratio})
+                        "mu_depth_over_tan_theta": ratio, "ke_drift": finite_or_none(drift),
+                        "ke_drift_error": finite_or_none(error), "reasons": why})
         else:
             keep.append(p)
     return keep, out
+
+
+def _number(v: object) -> float:
+    return math.nan if v is None else float(v)
 
 
 def com_from_dumps(pattern: str, manifest: str | None = "auto",

@@ -40,6 +40,7 @@ from granular_cg.closures.fields import (
     theta_deg,
 )
 from granular_cg.closures.leastsq import covariance, sigmas
+from granular_cg.closures.verdict import KE_DRIFT_LIMIT
 from granular_cg.errors import InputError
 
 
@@ -63,6 +64,10 @@ class DepthAverages:
     u_slip: float
     source: str = ""
     volume_fraction: float = math.nan
+    #: the kinetic energy's relative drift over the averaging window and its error (two
+    #: standard errors), from the run's logs (coarse-grain's ``ke_drift``); NaN: not recorded
+    ke_drift: float = math.nan
+    ke_drift_error: float = math.nan
 
     @property
     def friction_ratio(self) -> float:
@@ -78,14 +83,66 @@ class DepthAverages:
 UNSTEADY_WARN = 0.01
 
 
-def warn_if_unsteady(source: str, ratio: float, fit: str) -> None:
-    """Warn that a flow kept in ``fit`` is not steady by the 1 % measure (no rule given)."""
+def ke_drift(attrs: dict[str, Any]) -> tuple[float, float]:
+    """(drift, error) of the kinetic energy over a fields file's averaging window, as
+    coarse-grain records it from the run's logs (``ke_drift``, ``ke_drift_error``); NaN
+    when the file records none."""
+    try:
+        return float(attrs["ke_drift"]), float(attrs["ke_drift_error"])
+    except (KeyError, TypeError, ValueError):
+        return math.nan, math.nan
+
+
+def unsteady_reasons(ratio: float, drift: float, error: float, tolerance: float | None,
+                     ke_limit: float | None) -> list[str]:
+    """Why a flow is not steady: its depth-averaged friction off tan(theta) by more than
+    ``tolerance`` (Eq. 2.3), its kinetic energy drifting by more than ``ke_limit`` of its
+    mean and by more than the drift's error over the averaging window. [] when steady (or
+    when a measure is unknown or its limit None)."""
+    out = []
+    if tolerance is not None and not abs(ratio - 1.0) <= tolerance:
+        out.append(f"depth-averaged friction {ratio:.4f} tan theta (tolerance {tolerance:g})")
+    if (ke_limit is not None and math.isfinite(drift) and abs(drift) > ke_limit
+            and abs(drift) > error):
+        out.append(f"kinetic energy {100 * drift:+.1f} % +- {100 * error:.1f} % over the "
+                   f"averaging window (limit {100 * ke_limit:g} %)")
+    return out
+
+
+def steady_rule(tolerance: float | None, ke_limit: float | None) -> str | None:
+    """The steadiness rule of the fits, in words (None: no rule)."""
+    if tolerance is None:
+        return None
+    rule = (f"flowing runs with |mu_depth / tan(theta) - 1| <= {tolerance:g} (depth-averaged "
+            "friction)")
+    if ke_limit is None:
+        return rule
+    return (rule + f" and no drift of the kinetic energy beyond {100 * ke_limit:g} % of its "
+            "mean over the averaging window (linear fit; within 2 standard errors, for the "
+            "series' autocorrelation, is none; "
+            "from the run's logs, as coarse-grain records it: ke_drift)")
+
+
+def warn_if_unsteady(source: str, ratio: float, fit: str, drift: float = math.nan,
+                     error: float = math.nan) -> None:
+    """Warn that a flow kept in ``fit`` is not steady by the 1 % measure or by its kinetic
+    energy's drift (no rule given)."""
     import warnings
 
-    if not abs(ratio - 1.0) <= UNSTEADY_WARN:
-        warnings.warn(f"{source}: not a steady flow (depth-averaged friction {ratio:.4f} "
-                      f"tan theta, Eq. 2.3) in the {fit} fit; --steady-tolerance leaves such "
-                      "runs out", stacklevel=3)
+    for why in unsteady_reasons(ratio, drift, error, UNSTEADY_WARN, KE_DRIFT_LIMIT):
+        warnings.warn(f"{source}: not a steady flow ({why}) in the {fit} fit; "
+                      "--steady-tolerance leaves such runs out", stacklevel=3)
+
+
+def warn_if_unjudged(source: str, drift: float, fit: str) -> None:
+    """Warn that a flow's kinetic energy could not be judged (its file records no drift)."""
+    import warnings
+
+    if not math.isfinite(drift):
+        warnings.warn(f"{source}: records no drift of the kinetic energy over its window "
+                      "(coarse-grain found no engine log covering it beside the dumps): "
+                      f"judged steady in the {fit} fit by its depth-averaged friction only",
+                      stacklevel=3)
 
 
 def friction_ratio(mu_depth: float | None, theta_deg: float) -> float:
@@ -195,9 +252,10 @@ def depth_averages(profile: xr.Dataset, *, z_base: float = 0.0,
     else:  # arrested: no velocity profile to fit
         n = n_err = u_slip = math.nan
     vf_mass = np.nan_to_num(vf)
+    ke = ke_drift(profile.attrs)
     phi_h = flow_height(z, vf_mass)[1] if np.sum(vf_mass) > 0 else math.nan
     return DepthAverages(theta_deg=theta, h=h, h_surface=z_s - z_base, mass_holdup=m,
                          density=rho_h, u=u, F=u / math.sqrt(gn * h), alpha=alpha, K=K,
                          mu_base=mu_base, mu_depth=mu_depth, bagnold_n=n,
                          bagnold_n_err=n_err, u_slip=u_slip, source=src,
-                         volume_fraction=phi_h)
+                         volume_fraction=phi_h, ke_drift=ke[0], ke_drift_error=ke[1])

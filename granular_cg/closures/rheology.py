@@ -40,6 +40,7 @@ from scipy.optimize import least_squares
 from granular_cg.closures.fields import component, gravity_magnitude, theta_deg
 from granular_cg.closures.leastsq import covariance, sigmas
 from granular_cg.closures.profiles import bulk_profile, cell_widths, surface_height
+from granular_cg.closures.verdict import KE_DRIFT_LIMIT
 from granular_cg.errors import InputError
 
 #: cells nearer than this (in mean diameters) to the base or the surface are left out
@@ -213,16 +214,26 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
                     arrest_froude: float = 0.02, d: float = 1.0,
                     rho_p: float = 6.0 / math.pi,
                     min_volume_fraction: float | None = None,
-                    steady_tolerance: float | None = None) -> dict[str, Any]:
+                    steady_tolerance: float | None = None,
+                    ke_drift_limit: float | None = KE_DRIFT_LIMIT) -> dict[str, Any]:
     """mu(I) and phi(I) fitted to the flowing runs of ``files``, each flow's mean velocity
     predicted from a fit that leaves that flow out (leave-one-out), and the depth-averaged
     law mu(I) implies beside the DEM's F. A flow whose depth-averaged volume fraction is
     below ``min_volume_fraction`` (a granular gas, not a dense flow) is left out and listed;
     so is one whose depth-averaged friction differs from tan(theta) by more than
-    ``steady_tolerance`` (relative: still accelerating or decelerating, Eq. 2.3; the friction
-    fit's rule), since its local mu is not the steady rheology's."""
+    ``steady_tolerance`` (relative: still accelerating or decelerating, Eq. 2.3) or whose
+    kinetic energy drifts beyond ``ke_drift_limit`` over the averaging window (the friction
+    fit's rule, :func:`~granular_cg.closures.profiles.unsteady_reasons`), since its local
+    mu is not the steady rheology's."""
     from granular_cg.closures.fields import open_fields, steady_profile
-    from granular_cg.closures.profiles import depth_averages, warn_if_unsteady
+    from granular_cg.closures.friction_fit import finite_or_none
+    from granular_cg.closures.profiles import (
+        depth_averages,
+        steady_rule,
+        unsteady_reasons,
+        warn_if_unjudged,
+        warn_if_unsteady,
+    )
 
     profiles, arrested, dilute, unsteady = {}, [], {}, {}
     for f in files:
@@ -235,16 +246,21 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
             arrested.append(f)
         elif min_volume_fraction is not None and not avg.volume_fraction >= min_volume_fraction:
             dilute[f] = avg.volume_fraction
-        elif steady_tolerance is not None and not abs(ratio - 1.0) <= steady_tolerance:
-            unsteady[f] = ratio
+        elif steady_tolerance is not None and (why := unsteady_reasons(
+                ratio, avg.ke_drift, avg.ke_drift_error, steady_tolerance, ke_drift_limit)):
+            unsteady[f] = {"mu_depth_over_tan_theta": ratio,
+                           "ke_drift": finite_or_none(avg.ke_drift),
+                           "ke_drift_error": finite_or_none(avg.ke_drift_error), "reasons": why}
         else:
             if steady_tolerance is None:
-                warn_if_unsteady(f, ratio, "rheology")
+                warn_if_unsteady(f, ratio, "rheology", avg.ke_drift, avg.ke_drift_error)
+            else:
+                warn_if_unjudged(f, avg.ke_drift, "rheology")
             profiles[f] = prof
     if not profiles:
         named = "; ".join([*(f"{f}: arrested" for f in arrested),
                            *(f"{f}: dilute (phi_h {v:.3f})" for f, v in dilute.items()),
-                           *(f"{f}: not steady (depth-averaged friction {r:.4f} tan theta)"
+                           *(f"{f}: not steady ({'; '.join(r['reasons'])})"
                              for f, r in unsteady.items())][:5])
         raise InputError(f"none of the {len(files)} runs is a dense steady flow to fit mu(I) "
                          f"to ({len(arrested)} arrested, {len(dilute)} dilute, "
@@ -268,7 +284,9 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
             "d": d, "rho_p": rho_p, "arrest_froude": arrest_froude, "arrested": arrested,
             "min_volume_fraction": min_volume_fraction, "not_dense": dilute,
             "steady_tolerance": steady_tolerance,
-            "not_steady": {f: {"mu_depth_over_tan_theta": r} for f, r in unsteady.items()},
+            "ke_drift_limit": None if steady_tolerance is None else ke_drift_limit,
+            "steady_rule": steady_rule(steady_tolerance, ke_drift_limit),
+            "not_steady": unsteady,
             "flows": {f: len(p) for f, p in points.items()},
             "held_out": held,
             "held_out_rms_error": float(np.sqrt(np.mean(errors ** 2))) if errors.size else None,

@@ -60,6 +60,48 @@ def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
         coords={"time": ("time", t[keep], {"long_name": "time", "units": "t"})}))
 
 
+def engine_logs(run: str | Path) -> list[Path]:
+    """Every engine log in the run directory ``run``: the engines' default names
+    (``log.lammps``, ``log.liggghts``) and the other files of the patterns of
+    :data:`granular_cg.io.rundir.LOGS` whose first line names LAMMPS or LIGGGHTS (the logs
+    of its resumptions: ``log.resume.<step>.lammps`` for run-chute's), by name."""
+    from granular_cg.io.rundir import LOGS, is_log
+
+    folder, seen = Path(run), {}
+    for pat in LOGS:
+        for cand in sorted(folder.glob(pat)):
+            if cand.is_file() and cand.name not in seen and (
+                    cand.name in ("log.lammps", "log.liggghts") or is_log(cand)):
+                seen[cand.name] = cand
+    return list(seen.values())
+
+
+def run_thermo(logs: list[str | Path], dt: float | None = None) -> xr.Dataset:
+    """The kinetic energy of a run kept in several logs (a run and its resumptions) as one
+    series: each log's flow phase (:func:`thermo_series`), in the order of their first
+    times, a later one replacing what an earlier one holds from its first time on (a run
+    resumed from an older restart file repeats that stretch). Logs without thermo output
+    are skipped; none with any is refused. The logs read are in the ``logs`` attribute."""
+    parts = []
+    for log in logs:
+        try:
+            parts.append((thermo_series(log, dt), str(log)))
+        except InputError:
+            continue
+    if not parts:
+        raise InputError("no thermo output with Time and KinEng columns (thermo_style custom "
+                         "step time atoms ke) in " + ", ".join(map(str, logs)),
+                         path=str(Path(str(logs[0])).parent) if logs else None)
+    parts.sort(key=lambda p: float(p[0].time[0]))
+    out = parts[0][0]
+    for part, _ in parts[1:]:
+        head = out.sel(time=slice(None, float(part.time[0]) - 1e-9 * max(1.0, abs(
+            float(part.time[0])))))
+        out = xr.concat([head, part], "time") if head.sizes["time"] else part
+    out.attrs["logs"] = ", ".join(name for _, name in parts)
+    return out
+
+
 def plot_steadiness(thermo: xr.Dataset | None, com: xr.Dataset | None, path: str,
                     window: tuple[float, float] | None = None, *,
                     names: dict[str, str] | None = None, run: str = "",

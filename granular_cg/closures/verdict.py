@@ -9,7 +9,8 @@ window's length, and the run is steady from the earliest t at which
 - the bulk centre of mass by at most ``com_rel`` of its mean height,
 - D_com = (COM^nu - COM^bulk)/COM^bulk of every species by at most ``dcom_abs``,
 
-a drift within ``sigmas`` standard errors of the fitted slope counting as no drift (noise),
+a drift within ``sigmas`` standard errors of the fitted slope counting as no drift (noise;
+the error of a slowly fluctuating series counts its correlated samples as fewer, :func:`drift`),
 over a window of at least ``min_fraction`` of the series and ``min_samples`` samples.
 """
 
@@ -35,9 +36,15 @@ class Criterion:
 
     def describe(self) -> str:
         return (f"no significant drift (linear fit over the window; within {self.sigmas:g} "
-                f"standard errors is none) of the kinetic energy beyond "
+                f"standard errors, for the series' autocorrelation, is none) of the kinetic "
+                f"energy beyond "
                 f"{100 * self.ke_rel:g} % of its mean, of the bulk centre of mass beyond "
                 f"{100 * self.com_rel:g} % of its height, of D_com beyond {self.dcom_abs:g}")
+
+
+#: the kinetic energy's drift over an averaging window (relative to its mean) beyond which
+#: a flow is not steady, when significant: the fits' steadiness rule (``--ke-drift-limit``)
+KE_DRIFT_LIMIT = Criterion.ke_rel
 
 
 @dataclass(frozen=True)
@@ -95,20 +102,62 @@ class Verdict:
                 "verdict": self.text()}
 
 
+#: a window is judged as holding at least this many independent samples (fewer of a series
+#: that holds that many): a series correlated over more than a twentieth of its window cannot
+#: be told from a drift, and its drift is judged as if it were not (lengthen the window)
+MIN_INDEPENDENT = 20
+
+
 def drift(t: np.ndarray, v: np.ndarray, sigmas: float = 2.0) -> tuple[float, float]:
     """(drift, sigmas x its standard error): the least-squares slope of v(t) times the span
-    of t, and the slope's standard error from the residuals, times the span."""
+    of t, and the slope's standard error from the residuals, times the span. The samples of
+    a slowly fluctuating series are not independent: the error is that of n_eff = n (1 - phi)
+    /(1 + phi) samples (Santer et al. 2000, J. Geophys. Res. 105:7337, Eq. 6), phi the
+    series' AR(1) coefficient from its variogram (:func:`ar1_coefficient`, which a smooth
+    drift does not inflate as it does the residuals' lag-1 correlation), n_eff at least
+    :data:`MIN_INDEPENDENT` (or n when fewer)."""
     t, v = np.asarray(t, float), np.asarray(v, float)
     ok = np.isfinite(t) & np.isfinite(v)
     t, v = t[ok], v[ok]
     span = float(np.ptp(t)) if t.size else 0.0
     if t.size < 3 or span <= 0:
         return math.nan, math.nan
+    order = np.argsort(t, kind="stable")
+    t, v = t[order], v[order]
     tc = t - t.mean()
     slope = float(np.dot(tc, v - v.mean()) / np.dot(tc, tc))
     res = v - v.mean() - slope * tc
-    se = math.sqrt(float(np.dot(res, res)) / (t.size - 2) / float(np.dot(tc, tc)))
+    n_eff = effective_samples(v)
+    se = math.sqrt(float(np.dot(res, res)) / (n_eff - 2) / float(np.dot(tc, tc)))
     return slope * span, sigmas * se * span
+
+
+def effective_samples(v: np.ndarray) -> float:
+    """n (1 - phi)/(1 + phi) of the series ``v`` (equally spaced), phi from
+    :func:`ar1_coefficient`, clipped to [min(n, MIN_INDEPENDENT), n] (and above 2)."""
+    n = int(np.asarray(v).size)
+    phi = ar1_coefficient(np.asarray(v, float))
+    floor = min(n, MIN_INDEPENDENT)
+    return max(min(n * (1.0 - phi) / (1.0 + phi), n), floor, 2.0 + 1e-9)
+
+
+def ar1_coefficient(v: np.ndarray, lags: int = 8) -> float:
+    """The AR(1) coefficient phi in [0, 1) that fits the series' variogram gamma(L) =
+    var(v[k + L] - v[k]) over L = 1 .. ``lags`` (at most n/4) as c (1 - phi^L): an AR(1)
+    series has that variogram, and a drift that is linear over L samples only shifts the
+    differences' mean, which is removed (0 for white noise, n < 8)."""
+    n = v.size
+    lags = min(lags, n // 4)
+    if lags < 2:
+        return 0.0
+    g = np.array([np.var(v[k:] - v[:-k]) for k in range(1, lags + 1)])
+    if not np.all(np.isfinite(g)) or g[0] <= 0:
+        return 0.0
+    phis = np.linspace(0.0, 0.999, 1000)
+    model = 1.0 - phis[:, None] ** np.arange(1, lags + 1)[None, :]
+    c = model @ g / np.einsum("ij,ij->i", model, model)
+    cost = np.sum((g[None, :] - c[:, None] * model) ** 2, axis=1)
+    return float(phis[int(np.argmin(cost))])
 
 
 def window_drifts(thermo: xr.Dataset | None, com: xr.Dataset | None, tmin: float,
@@ -129,6 +178,52 @@ def window_drifts(thermo: xr.Dataset | None, com: xr.Dataset | None, tmin: float
                 out += _drift(f"D_com of species {sp}", part["d_com"].sel(species=sp),
                               c.dcom_abs, c.sigmas, relative=False)
     return out
+
+
+def window_coverage(series: xr.Dataset, tmin: float, tmax: float) -> str | None:
+    """None when ``series`` (a time axis) covers [tmin, tmax] to within one of its sampling
+    intervals at each end, else what it covers ('t = 0 .. 500, 501 samples')."""
+    t = np.sort(np.asarray(series["time"].values, float))
+    step = float(np.median(np.diff(t))) if t.size > 1 else math.inf
+    if t.size >= 3 and t[0] <= tmin + step * (1 + 1e-9) and t[-1] >= tmax - step * (1 + 1e-9):
+        return None
+    return (f"t = {t[0]:g} .. {t[-1]:g}, {t.size} samples" if t.size else "no samples")
+
+
+def ke_drift_attrs(thermo: xr.Dataset, tmin: float, tmax: float,
+                   criterion: Criterion = Criterion()) -> dict[str, object]:
+    """The kinetic energy's drift over [tmin, tmax] as the attributes a time-averaged fields
+    file carries (``ke_drift``: relative drift, ``ke_drift_error``: its ``sigmas`` standard
+    errors, ``ke_drift_limit``, ``ke_drift_source``); a window the logs do not cover gets
+    ``ke_drift_note`` instead of a drift."""
+    cov = window_coverage(thermo, tmin, tmax)
+    out: dict[str, object] = {"ke_drift_source": (
+        f"{thermo.attrs.get('logs', 'log')} over t = {tmin:g} .. {tmax:g}")}
+    drifts = [] if cov else window_drifts(thermo, None, tmin, tmax, criterion)
+    if not drifts:
+        out["ke_drift_note"] = (f"not judged: the logs cover {cov}" if cov else
+                                "not judged: too few samples")
+        return out
+    d = drifts[0]
+    out.update(ke_drift=d.drift, ke_drift_error=d.error, ke_drift_limit=d.limit)
+    return out
+
+
+def check_window(thermo: xr.Dataset | None, com: xr.Dataset | None, tmin: float,
+                 tmax: float) -> None:
+    """Refuse a window that a series does not cover (a drift judged on part of it, or on
+    none, would read as 'no drift'), naming what each series covers."""
+    from granular_cg.errors import InputError
+
+    short = [f"{name} {cov}" for name, s in (
+        (f"the log ({thermo.attrs.get('logs', 'log')}) covers" if thermo is not None else "",
+         thermo), ("the dumps cover", com))
+        if s is not None and (cov := window_coverage(s, tmin, tmax))]
+    if short:
+        raise InputError(f"cannot judge the window t = {tmin:g} .. {tmax:g}: "
+                         + "; ".join(short) + " (give a window inside the run, or the logs "
+                         "of its resumptions with --log, or --dumps none / --log none to "
+                         "leave a series out)")
 
 
 def _drift(name: str, series: xr.DataArray, limit: float, sigmas: float, *,

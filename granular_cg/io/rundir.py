@@ -235,7 +235,7 @@ def find_log(folder: str | os.PathLike) -> Path | None:
     """The LAMMPS/LIGGGHTS log in ``folder`` (a file whose first line names the engine), else
     an input deck (a file of input commands), else None."""
     folder = Path(folder)
-    for patterns, test in ((LOGS, _is_log), (DECKS, _is_deck)):
+    for patterns, test in ((LOGS, is_log), (DECKS, _is_deck)):
         for pat in patterns:
             for cand in sorted(folder.glob(pat)):
                 if cand.is_file() and test(cand):
@@ -243,7 +243,7 @@ def find_log(folder: str | os.PathLike) -> Path | None:
     return None
 
 
-def _is_log(path: Path) -> bool:
+def is_log(path: Path) -> bool:
     head = _head(path)
     return head.startswith(("LAMMPS (", "LIGGGHTS (")) or "\nLAMMPS (" in head[:200]
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -52,6 +53,7 @@ def entries(c: Campaign) -> dict[str, Entry]:
     out = held_out(c, law)
     out.update(rheology_held_out(c))
     out.update(leave_one_out(c, law))
+    out.update(flow_noise(c, law))
     out.update(profiles(c, law))
     out.update(delta_from_rheology(c, law))
     return out
@@ -119,6 +121,8 @@ def _held_out_profiles(c: Campaign) -> list[tuple[Any, Any, Any]]:
 
 def held_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
     """Each held-out DEM flow's F against the law's prediction, and their rms."""
+    from granular_cg.closures.profiles import unsteady_reasons
+
     s_flow = flow_scale(law)
     tolerance = law.get("steady_tolerance")
     rows = []
@@ -129,8 +133,12 @@ def held_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
     for run, avg, pred, unc, s_pred in rows:
         gap = avg.F - pred
         ratio = avg.friction_ratio
-        rule = ("" if tolerance is None or abs(ratio - 1.0) <= tolerance else
-                f" (outside the fit's steadiness rule, {100 * tolerance:g} %)")
+        why = unsteady_reasons(ratio, avg.ke_drift, avg.ke_drift_error, tolerance,
+                               law.get("ke_drift_limit"))
+        rule = (f" (outside the fit's steadiness rule: {'; '.join(why)})" if why else "")
+        ke = ("" if not math.isfinite(avg.ke_drift) else
+              f"; kinetic energy drift {100 * avg.ke_drift:+.1f} % +- "
+              f"{100 * avg.ke_drift_error:.1f} % over the window")
         out[f"friction_check_{run.name[len(CHECK_PREFIX):]}"] = Entry(
             f"F of the held-out flow at theta = {avg.theta_deg:g}, h = {avg.h:.3g} d minus "
             "the friction law's prediction", None, gap, unc, "1", c.tc,
@@ -139,9 +147,8 @@ def held_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
             f"validation/data/friction/law.json, which does not read this run); uncertainty: "
             f"that and one flow's scatter about the law ({s_flow:.3g}) in quadrature; "
             f"{'within' if verdict(0.0, gap, unc) == 'agrees' else 'outside'} two "
-            f"uncertainties; depth-averaged friction {ratio:.4f} tan theta"
-            f"{rule}, phi_h "
-            f"{avg.volume_fraction:.3f}")
+            f"uncertainties; depth-averaged friction {ratio:.4f} tan theta{ke}"
+            f"{rule}, phi_h {avg.volume_fraction:.3f}")
     if rows:
         rel = [(avg.F - pred) / avg.F for _, avg, pred, _, _ in rows]
         within = sum(verdict(0.0, avg.F - pred, unc) == "agrees"
@@ -211,6 +218,45 @@ def leave_one_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
         f"scale is {flow_scale(law):.4g} (a law that predicts as well as it fits gives about "
         f"that); largest error {errors[worst]:+.3f} at theta = {flow[worst].theta_deg:g}, "
         f"h = {flow[worst].h:.3g}")}
+
+
+def depth_averages_F(frame: Any) -> float:
+    """F of one frame, measured as the friction fit measures its flows."""
+    from granular_cg.closures.profiles import depth_averages
+
+    return depth_averages(frame).F
+
+
+def flow_noise(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
+    """How much of the flows' scatter about the law is their own noise: the standard error
+    of each fitted flow's F over its steady window, from the F of its block averages
+    (validation/data/blocks, blocks of config blocks.length), pooled as an rms over the
+    flows with two blocks or more, against the fit's F residual scale."""
+    from granular_cg.validation.measures import frames
+
+    errors, names = [], []
+    for p in law.get("points", []):
+        run = c.runs.get(Path(str(p.get("source", ""))).stem)
+        if p.get("kind") != "flowing" or run is None or not run.has("blocks"):
+            continue
+        F = [depth_averages_F(b) for b in frames(run.open("blocks"))]
+        if len(F) >= 2:
+            errors.append(float(np.std(F, ddof=1)) / math.sqrt(len(F)))
+            names.append(run.name)
+    if len(errors) < 3:
+        return {}
+    rms, s_flow = float(np.sqrt(np.mean(np.square(errors)))), flow_scale(law)
+    ratio = s_flow / rms
+    return {"friction_flow_noise_rms": Entry(
+        "rms standard error of the fitted flows' own F (their steady windows' block "
+        "averages)", None, rms, None, "1", c.tc,
+        f"{len(errors)} of the fit's flows with two blocks or more (validation/data/blocks); "
+        f"largest {max(errors):.3g} ({names[int(np.argmax(errors))]}); the fit's F residual "
+        f"scale is {s_flow:.4g}, {ratio:.2g} times this (noise-free flows would leave "
+        f"sqrt(s_F^2 - noise^2) = {math.sqrt(max(s_flow**2 - rms**2, 0.0)):.3g}): "
+        + ("most of the flows' scatter about the law is the law's form (Eq. 2.5-2.6), not "
+           "their noise, so longer runs of these flows would barely narrow it" if ratio > 2
+           else "the flows' own noise is a large part of their scatter about the law"))}
 
 
 def delta_from_rheology(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
