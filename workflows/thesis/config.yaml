@@ -340,7 +340,7 @@ runs:
     cg_z: "-2 14"
     minutes: 1.4
   mono_t26_H6:
-    purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 6
+    purpose: "the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 6; to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +46.2 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -348,11 +348,11 @@ runs:
     height: 6.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 14"
-    minutes: 2.5
+    minutes: 2.5  # the leg to 900: 5.9 min on 1 rank
   mono_t26_H10:
     purpose: the friction law (Eq. 2.5-2.7), steady flow at theta = 26, H = 10
     friction: true
@@ -466,7 +466,7 @@ runs:
     cg_z: "-2 22"
     minutes: 4.5
   mono_t25_H6:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 6 (friction campaign II)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 6 (friction campaign II); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by -83.1 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -474,11 +474,11 @@ runs:
     height: 6.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 14"
-    minutes: 3.9
+    minutes: 3.9  # the leg to 900: 6.2 min on 1 rank
   mono_t29_H6:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 29, H = 6 (friction campaign II)
     friction: true
@@ -494,7 +494,7 @@ runs:
     cg_z: "-2 14"
     minutes: 6.9
   mono_t22_H24:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 24 (friction campaign II)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 24 (friction campaign II); to t = 1000 (friction campaign VIII): over its window [400, 600] its kinetic energy drifted by +11.6 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -502,11 +502,11 @@ runs:
     height: 24.0
     length: 10.0
     width: 5.0
-    t_end: 600.0
+    t_end: 1000.0
     seed: 1
-    steady: [400, 600]
+    steady: [800, 1000]
     cg_z: "-2 30"
-    minutes: 10.6
+    minutes: 10.6  # the leg to 1000: 8.2 min on 1 rank
   mono_t26_H30:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 26, H = 30 (friction campaign II)
     friction: true
@@ -572,7 +572,7 @@ runs:
     diffusion: [500, 700]
     minutes: 10.9
   mono_t23_H12:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 23, H = 12 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.013 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 23, H = 12 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.013 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by -23.5 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -580,14 +580,14 @@ runs:
     height: 12.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 21"
     np: 1
-    minutes: 5.0
+    minutes: 5.0  # the leg to 1200: 11.1 min on 1 rank
   mono_t23_H14:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 23, H = 14 (friction campaign III, one rank each, two at a time)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 23, H = 14 (friction campaign III, one rank each, two at a time); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by -25.2 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -595,14 +595,14 @@ runs:
     height: 14.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 24"
     np: 1
-    minutes: 8.5
+    minutes: 8.5  # the leg to 900: 11.0 min on 1 rank
   mono_t24_H10:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 10 (friction campaign III, one rank each, two at a time)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 10 (friction campaign III, one rank each, two at a time); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +25.4 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -610,14 +610,14 @@ runs:
     height: 10.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 18"
     np: 1
-    minutes: 5.9
+    minutes: 5.9  # the leg to 900: 9.8 min on 1 rank
   mono_t24_H14:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 14 (friction campaign III, one rank each, two at a time)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 24, H = 14 (friction campaign III, one rank each, two at a time); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +17.3 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -625,12 +625,12 @@ runs:
     height: 14.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 24"
     np: 1
-    minutes: 5.7
+    minutes: 5.7  # the leg to 900: 13.6 min on 1 rank
   mono_t25_H8:
     purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 8 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 0.970 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
@@ -662,7 +662,7 @@ runs:
     np: 1
     minutes: 3.4
   mono_t25_H12:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 12 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.015 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 25, H = 12 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.015 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by +26.2 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -670,12 +670,12 @@ runs:
     height: 12.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 21"
     np: 1
-    minutes: 5.3
+    minutes: 5.3  # the leg to 1200: 9.8 min on 1 rank
   mono_t26_H8:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 26, H = 8 (friction campaign III, one rank each, two at a time)
     friction: true
@@ -722,7 +722,7 @@ runs:
     np: 1
     minutes: 2.9
   mono_t27_H10:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 27, H = 10 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 0.988 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 27, H = 10 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 0.988 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by +9.4 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -730,12 +730,12 @@ runs:
     height: 10.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 18"
     np: 1
-    minutes: 3.0
+    minutes: 3.0  # the leg to 1200: 9.4 min on 1 rank
   mono_t28_H6:
     purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 28, H = 6 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.031 tan theta, outside the 1 % of the steadiness rule; to t = 1100 (window 800-1100): it still failed the rule at t = 800"
     friction: true
@@ -767,7 +767,7 @@ runs:
     np: 1
     minutes: 1.3
   mono_t22_H18:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 18 (friction campaign III, one rank each, two at a time)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 22, H = 18 (friction campaign III, one rank each, two at a time); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by -36.3 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -775,12 +775,12 @@ runs:
     height: 18.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 28"
     np: 1
-    minutes: 8.3
+    minutes: 8.3  # the leg to 900: 14.4 min on 1 rank
   mono_t30_H4:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 30, H = 4 (friction campaign III, one rank each, two at a time)
     friction: true
@@ -797,7 +797,7 @@ runs:
     np: 1
     minutes: 1.1
   mono_t31_H3:
-    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 31, H = 3 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.023 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 31, H = 3 (friction campaign III, one rank each, two at a time); to t = 800: at t = 500 its depth-averaged friction was 1.023 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by +39.6 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -805,12 +805,12 @@ runs:
     height: 3.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 10"
     np: 1
-    minutes: 2.0
+    minutes: 2.0  # the leg to 1200: 2.4 min on 1 rank
   mono_t30_H3:
     purpose: the friction law (Eq. 2.5-2.7), flow at theta = 30, H = 3 (friction campaign III, one rank each, two at a time)
     friction: true
@@ -827,7 +827,7 @@ runs:
     np: 1
     minutes: 1.3
   mono_t31_H4:
-    purpose: the friction law (Eq. 2.5-2.7), flow at theta = 31, H = 4 (friction campaign III, one rank each, two at a time)
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 31, H = 4 (friction campaign III, one rank each, two at a time); to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +10.2 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -835,12 +835,12 @@ runs:
     height: 4.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 1
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 11"
     np: 1
-    minutes: 1.3
+    minutes: 1.3  # the leg to 900: 4.4 min on 1 rank
   hstop_H1:
     purpose: "h_stop(theta) (Eq. 2.6): arrest scan of a layer of H = 1 d, theta from 33.5 lowered by 0.5 deg every 100 time units to 26 at fixed mass hold-up (friction campaign III: the thinnest layer, nearest delta2)"
     friction: true
@@ -1276,7 +1276,7 @@ runs:
     np: 1
     minutes: 1.6                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
   mono_t31_H5:
-    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 5, seed 1 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 0.977 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 5, seed 1 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 0.977 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by +21.0 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1284,14 +1284,14 @@ runs:
     height: 5.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 18"
     np: 1
-    minutes: 1.4                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
+    minutes: 1.4                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand); the leg to 1200: 4.3 min on 1 rank
   mono_t31_H5_seed2:
-    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 5, seed 2 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them"
+    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 5, seed 2 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +35.3 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1299,12 +1299,12 @@ runs:
     height: 5.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 2
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 18"
     np: 1
-    minutes: 2.7                  # 1 rank, two at a time
+    minutes: 2.7                  # 1 rank, two at a time; the leg to 900: 4.0 min on 1 rank
   mono_t31_H5_seed3:
     purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 5, seed 3 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 0.963 tan theta, outside the 1 % of the steadiness rule"
     friction: true
@@ -1336,7 +1336,7 @@ runs:
     np: 1
     minutes: 3.2                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
   mono_t31_H6_seed2:
-    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 6, seed 2 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them"
+    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 6, seed 2 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 900 (friction campaign VIII): over its window [300, 500] its kinetic energy drifted by +29.5 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1344,12 +1344,12 @@ runs:
     height: 6.0
     length: 10.0
     width: 5.0
-    t_end: 500.0
+    t_end: 900.0
     seed: 2
-    steady: [300, 500]
+    steady: [700, 900]
     cg_z: "-2 20"
     np: 1
-    minutes: 2.9                  # 1 rank, two at a time
+    minutes: 2.9                  # 1 rank, two at a time; the leg to 900: 4.7 min on 1 rank
   mono_t31_H6_seed3:
     purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 31, H = 6, seed 3 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 1.045 tan theta, outside the 1 % of the steadiness rule"
     friction: true
@@ -1426,7 +1426,7 @@ runs:
     np: 1
     minutes: 2.9                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
   mono_t29_H8:
-    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 29, H = 8, seed 1 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 1.015 tan theta, outside the 1 % of the steadiness rule"
+    purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 29, H = 8, seed 1 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 1.015 tan theta, outside the 1 % of the steadiness rule; to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by -16.3 %, beyond the 5 % of the steadiness rule"
     friction: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1434,12 +1434,12 @@ runs:
     height: 8.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 1
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 24"
     np: 1
-    minutes: 4.8                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
+    minutes: 4.8                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand); the leg to 1200: 6.0 min on 1 rank
   mono_t29_H8_seed2:
     purpose: "the friction law (Eq. 2.5-2.7): a dense flow at theta = 29, H = 8, seed 2 (friction campaign VI): flows at 29-31 deg are the only steady ones that feel delta2; the design calculation gave +-0.7 deg with about 25 of them; to t = 800: at t = 500 its depth-averaged friction was 1.019 tan theta, outside the 1 % of the steadiness rule"
     friction: true
@@ -1456,7 +1456,7 @@ runs:
     np: 1
     minutes: 3.7                  # to t = 500, 1 rank, two at a time (the leg to 800 by hand)
   check_t23_H18:
-    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 23, H = 18 that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 23, H = 18 that no fit reads, to check the law's prediction of F (friction check); to t = 1100 (friction campaign VIII): over its window [500, 700] its kinetic energy drifted by -13.7 %, beyond the 5 % of the steadiness rule"
     friction_check: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1464,14 +1464,14 @@ runs:
     height: 18.0
     length: 10.0
     width: 5.0
-    t_end: 700.0
+    t_end: 1100.0
     seed: 2
-    steady: [500, 700]
+    steady: [900, 1100]
     cg_z: "-2 26"
     np: 1
-    minutes: 13.3                  # 1 rank, two at a time
+    minutes: 13.3                  # 1 rank, two at a time; the leg to 1100: 7.1 min on 1 rank
   check_t24_H16:
-    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 24, H = 16 that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 24, H = 16 that no fit reads, to check the law's prediction of F (friction check); to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by -13.1 %, beyond the 5 % of the steadiness rule"
     friction_check: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1479,14 +1479,14 @@ runs:
     height: 16.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 2
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 24"
     np: 1
-    minutes: 9.4                  # 1 rank, two at a time
+    minutes: 9.4                  # 1 rank, two at a time; the leg to 1200: 5.6 min on 1 rank
   check_t25_H16:
-    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 25, H = 16 that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 25, H = 16 that no fit reads, to check the law's prediction of F (friction check); to t = 1200 (friction campaign VIII): over its window [600, 800] its kinetic energy drifted by -9.0 %, beyond the 5 % of the steadiness rule"
     friction_check: true
     size_ratio: 1.0
     density_ratio: 1.0
@@ -1494,12 +1494,12 @@ runs:
     height: 16.0
     length: 10.0
     width: 5.0
-    t_end: 800.0
+    t_end: 1200.0
     seed: 2
-    steady: [600, 800]
+    steady: [1000, 1200]
     cg_z: "-2 24"
     np: 1
-    minutes: 12.5                  # 1 rank, two at a time
+    minutes: 12.5                  # 1 rank, two at a time; the leg to 1200: 5.5 min on 1 rank
   check_t27_H16:
     purpose: "held out of the friction law (Eq. 2.5-2.7): a flow at theta = 27, H = 16 that no fit reads, to check the law's prediction of F (friction check)"
     friction_check: true
@@ -1558,6 +1558,8 @@ fit_friction:                    # runs with 'friction: true' -> the law (Eq. 2.
                                  # (layers dropped onto the base) are lower bounds only
   steady_tolerance: 0.01         # flows whose depth-averaged friction is tan theta to 1 %
                                  # (the 11 of 31 that failed it at t = 500 run to t = 800)
+  ke_drift_limit: 0.05           # and no kinetic-energy drift beyond 5 % over the window
+                                 # (significant; coarse-grain records it from the logs)
   min_volume_fraction: 0.3       # dense flows only: the thin layers at 32-35 deg are gases
   weighting: groups              # F and ln h_stop residuals each on their own scatter
   profile: [delta1, delta2, A]   # profile-likelihood intervals of the angles and A
