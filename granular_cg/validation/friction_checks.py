@@ -209,8 +209,7 @@ def leave_one_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
                                          d=fit.law.d)[0]) - p.F)
     if not errors:
         return {}
-    rms = float(np.sqrt(np.mean(np.square(errors))))
-    worst = int(np.argmax(np.abs(errors)))
+    rms, worst = rms_worst(errors)
     return {"friction_loo_rms": Entry(
         "rms error of F predicted for each flow of the friction fit by the law refitted "
         "without it (leave-one-out)", None, rms, None, "1", c.tc,
@@ -218,6 +217,11 @@ def leave_one_out(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
         f"scale is {flow_scale(law):.4g} (a law that predicts as well as it fits gives about "
         f"that); largest error {errors[worst]:+.3f} at theta = {flow[worst].theta_deg:g}, "
         f"h = {flow[worst].h:.3g}")}
+
+
+def rms_worst(values: list[float]) -> tuple[float, int]:
+    """The rms of ``values`` and the index of the largest in magnitude."""
+    return float(np.sqrt(np.mean(np.square(values)))), int(np.argmax(np.abs(values)))
 
 
 def depth_averages_F(frame: Any) -> float:
@@ -245,18 +249,20 @@ def flow_noise(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
             names.append(run.name)
     if len(errors) < 3:
         return {}
-    rms, s_flow = float(np.sqrt(np.mean(np.square(errors)))), flow_scale(law)
+    (rms, worst), s_flow = rms_worst(errors), flow_scale(law)
     ratio = s_flow / rms
-    return {"friction_flow_noise_rms": Entry(
-        "rms standard error of the fitted flows' own F (their steady windows' block "
-        "averages)", None, rms, None, "1", c.tc,
-        f"{len(errors)} of the fit's flows with two blocks or more (validation/data/blocks); "
-        f"largest {max(errors):.3g} ({names[int(np.argmax(errors))]}); the fit's F residual "
-        f"scale is {s_flow:.4g}, {ratio:.2g} times this (noise-free flows would leave "
-        f"sqrt(s_F^2 - noise^2) = {math.sqrt(max(s_flow**2 - rms**2, 0.0)):.3g}): "
-        + ("most of the flows' scatter about the law is the law's form (Eq. 2.5-2.6), not "
-           "their noise, so longer runs of these flows would barely narrow it" if ratio > 2
-           else "the flows' own noise is a large part of their scatter about the law"))}
+    verdict_text = ("most of the flows' scatter about the law is the law's form (Eq. 2.5-2.6), "
+                    "not their noise, so longer runs of these flows would barely narrow it"
+                    if ratio > 2 else
+                    "the flows' own noise is a large part of their scatter about the law")
+    note = (f"{len(errors)} of the fit's flows with two blocks or more (validation/data/"
+            f"blocks); largest {errors[worst]:.3g} ({names[worst]}); the fit's F residual "
+            f"scale is {s_flow:.4g}, {ratio:.2g} times this (noise-free flows would leave "
+            f"sqrt(s_F^2 - noise^2) = {math.sqrt(max(s_flow**2 - rms**2, 0.0)):.3g}): "
+            + verdict_text)
+    quantity = ("rms standard error of the fitted flows' own F (their steady windows' block "
+                "averages)")
+    return {"friction_flow_noise_rms": Entry(quantity, None, rms, None, "1", c.tc, note)}
 
 
 def delta_from_rheology(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
