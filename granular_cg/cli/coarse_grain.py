@@ -251,7 +251,7 @@ def _log_drift(source, tmin: float, tmax: float, attrs: dict) -> str | None:
     import os
 
     from granular_cg.closures.steadiness import engine_logs, run_thermo
-    from granular_cg.closures.verdict import ke_drift_attrs, unsteady_warning
+    from granular_cg.closures.verdict import ke_drift_attrs, window_warning
 
     inputs = list(getattr(source, "inputs", []))
     logs = engine_logs(os.path.dirname(inputs[0]) or ".") if inputs else []
@@ -261,12 +261,12 @@ def _log_drift(source, tmin: float, tmax: float, attrs: dict) -> str | None:
         thermo = run_thermo(logs)
     except InputError:  # no thermo output granflow reads: nothing to judge
         return None
-    found = ke_drift_attrs(thermo, tmin, tmax)
+    found, drifts = ke_drift_attrs(thermo, tmin, tmax)
     attrs.update(found)
     if "ke_drift_note" in found:
         return (f"the kinetic energy is not judged over the window t = {tmin:g} .. "
                 f"{tmax:g}: {found['ke_drift_note']} ({thermo.attrs['logs']})")
-    return unsteady_warning(thermo, None, tmin, tmax, thermo.attrs["logs"])
+    return window_warning(drifts, tmin, tmax, thermo.attrs["logs"])
 
 
 #: fields that need the particles' velocities (not made from position-only dumps)

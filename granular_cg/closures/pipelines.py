@@ -170,39 +170,21 @@ def _steady_only(points: list, arrest_froude: float, tolerance: float | None,
     """The points of arrested runs and of steady flowing ones, and the flowing runs left
     out as not steady: their depth-averaged friction against tan(theta) and their kinetic
     energy's drift over the averaging window (:func:`~granular_cg.closures.profiles.
-    unsteady_reasons`; the drift only with a ``tolerance``, as one rule)."""
-    from granular_cg.closures.friction_fit import finite_or_none
-    from granular_cg.closures.profiles import (
-        friction_ratio,
-        unsteady_reasons,
-        warn_if_unjudged,
-        warn_if_unsteady,
-    )
+    not_steady`; the drift only with a ``tolerance``, as one rule)."""
+    from granular_cg.closures.profiles import friction_ratio, not_steady
 
     keep, out = [], []
     for p in points:
-        ratio = friction_ratio(p.extra.get("mu_depth"), p.theta_deg)
-        drift, error = (_number(p.extra.get(k)) for k in ("ke_drift", "ke_drift_error"))
-        if p.F <= arrest_froude:
+        record = None if p.F <= arrest_froude else not_steady(
+            p.source, friction_ratio(p.extra.get("mu_depth"), p.theta_deg),
+            p.extra.get("ke_drift"), p.extra.get("ke_drift_error"), tolerance, ke_limit,
+            "friction")
+        if record is None:
             keep.append(p)
-            continue
-        if tolerance is None:
-            warn_if_unsteady(p.source, ratio, "friction", drift, error)
-            keep.append(p)
-            continue
-        warn_if_unjudged(p.source, drift, "friction")
-        why = unsteady_reasons(ratio, drift, error, tolerance, ke_limit)
-        if why:
-            out.append({"source": p.source, "theta_deg": p.theta_deg, "h": p.h, "F": p.F,
-                        "mu_depth_over_tan_theta": ratio, "ke_drift": finite_or_none(drift),
-                        "ke_drift_error": finite_or_none(error), "reasons": why})
         else:
-            keep.append(p)
+            out.append({"source": p.source, "theta_deg": p.theta_deg, "h": p.h, "F": p.F,
+                        **record})
     return keep, out
-
-
-def _number(v: object) -> float:
-    return math.nan if v is None else float(v)
 
 
 def com_from_dumps(pattern: str, manifest: str | None = "auto",

@@ -131,7 +131,7 @@ def warn_if_unsteady(source: str, ratio: float, fit: str, drift: float = math.na
 
     for why in unsteady_reasons(ratio, drift, error, UNSTEADY_WARN, KE_DRIFT_LIMIT):
         warnings.warn(f"{source}: not a steady flow ({why}) in the {fit} fit; "
-                      "--steady-tolerance leaves such runs out", stacklevel=3)
+                      "--steady-tolerance leaves such runs out", stacklevel=4)
 
 
 def warn_if_unjudged(source: str, drift: float, fit: str) -> None:
@@ -142,7 +142,28 @@ def warn_if_unjudged(source: str, drift: float, fit: str) -> None:
         warnings.warn(f"{source}: records no drift of the kinetic energy over its window "
                       "(coarse-grain found no engine log covering it beside the dumps): "
                       f"judged steady in the {fit} fit by its depth-averaged friction only",
-                      stacklevel=3)
+                      stacklevel=4)
+
+
+def not_steady(source: str, ratio: float, drift: float | None, error: float | None,
+               tolerance: float | None, ke_limit: float | None, fit: str
+               ) -> dict[str, Any] | None:
+    """One flowing run judged by the fits' steadiness rule (:func:`unsteady_reasons`):
+    None when ``fit`` keeps it, warning without a rule (``tolerance`` None) of each measure
+    it fails and with one of a drift its file does not record; else what the fit lists of
+    it in ``not_steady``."""
+    from granular_cg.closures.friction_fit import finite_or_none
+
+    drift, error = (math.nan if v is None else float(v) for v in (drift, error))
+    if tolerance is None:
+        warn_if_unsteady(source, ratio, fit, drift, error)
+        return None
+    why = unsteady_reasons(ratio, drift, error, tolerance, ke_limit)
+    if not why:
+        warn_if_unjudged(source, drift, fit)
+        return None
+    return {"mu_depth_over_tan_theta": ratio, "ke_drift": finite_or_none(drift),
+            "ke_drift_error": finite_or_none(error), "reasons": why}
 
 
 def friction_ratio(mu_depth: float | None, theta_deg: float) -> float:

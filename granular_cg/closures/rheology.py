@@ -226,14 +226,7 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
     fit's rule, :func:`~granular_cg.closures.profiles.unsteady_reasons`), since its local
     mu is not the steady rheology's."""
     from granular_cg.closures.fields import open_fields, steady_profile
-    from granular_cg.closures.friction_fit import finite_or_none
-    from granular_cg.closures.profiles import (
-        depth_averages,
-        steady_rule,
-        unsteady_reasons,
-        warn_if_unjudged,
-        warn_if_unsteady,
-    )
+    from granular_cg.closures.profiles import depth_averages, not_steady, steady_rule
 
     profiles, arrested, dilute, unsteady = {}, [], {}, {}
     for f in files:
@@ -241,21 +234,14 @@ def rheology_report(files: list[str], *, tmin: float | None = None, tmax: float 
                               tmin, tmax)
         prof.attrs["source"] = f
         avg = depth_averages(prof)
-        ratio = avg.friction_ratio
         if not avg.F > arrest_froude:
             arrested.append(f)
         elif min_volume_fraction is not None and not avg.volume_fraction >= min_volume_fraction:
             dilute[f] = avg.volume_fraction
-        elif steady_tolerance is not None and (why := unsteady_reasons(
-                ratio, avg.ke_drift, avg.ke_drift_error, steady_tolerance, ke_drift_limit)):
-            unsteady[f] = {"mu_depth_over_tan_theta": ratio,
-                           "ke_drift": finite_or_none(avg.ke_drift),
-                           "ke_drift_error": finite_or_none(avg.ke_drift_error), "reasons": why}
+        elif (record := not_steady(f, avg.friction_ratio, avg.ke_drift, avg.ke_drift_error,
+                                   steady_tolerance, ke_drift_limit, "rheology")) is not None:
+            unsteady[f] = record
         else:
-            if steady_tolerance is None:
-                warn_if_unsteady(f, ratio, "rheology", avg.ke_drift, avg.ke_drift_error)
-            else:
-                warn_if_unjudged(f, avg.ke_drift, "rheology")
             profiles[f] = prof
     if not profiles:
         named = "; ".join([*(f"{f}: arrested" for f in arrested),

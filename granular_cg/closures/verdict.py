@@ -191,11 +191,11 @@ def window_coverage(series: xr.Dataset, tmin: float, tmax: float) -> str | None:
 
 
 def ke_drift_attrs(thermo: xr.Dataset, tmin: float, tmax: float,
-                   criterion: Criterion = Criterion()) -> dict[str, object]:
+                   criterion: Criterion = Criterion()) -> tuple[dict[str, object], list[Drift]]:
     """The kinetic energy's drift over [tmin, tmax] as the attributes a time-averaged fields
     file carries (``ke_drift``: relative drift, ``ke_drift_error``: its ``sigmas`` standard
-    errors, ``ke_drift_limit``, ``ke_drift_source``); a window the logs do not cover gets
-    ``ke_drift_note`` instead of a drift."""
+    errors, ``ke_drift_limit``, ``ke_drift_source``; a window the logs do not cover gets
+    ``ke_drift_note`` instead of a drift), and the drift judged ([] when none)."""
     cov = window_coverage(thermo, tmin, tmax)
     out: dict[str, object] = {"ke_drift_source": (
         f"{thermo.attrs.get('logs', 'log')} over t = {tmin:g} .. {tmax:g}")}
@@ -203,10 +203,10 @@ def ke_drift_attrs(thermo: xr.Dataset, tmin: float, tmax: float,
     if not drifts:
         out["ke_drift_note"] = (f"not judged: the logs cover {cov}" if cov else
                                 "not judged: too few samples")
-        return out
+        return out, []
     d = drifts[0]
     out.update(ke_drift=d.drift, ke_drift_error=d.error, ke_drift_limit=d.limit)
-    return out
+    return out, drifts
 
 
 def check_window(thermo: xr.Dataset | None, com: xr.Dataset | None, tmin: float,
@@ -285,7 +285,13 @@ def unsteady_warning(thermo: xr.Dataset | None, com: xr.Dataset | None,
     times = _sample_times(thermo, com)
     lo = float(times[0]) if tmin is None else tmin
     hi = float(times[-1]) if tmax is None else tmax
-    bad = [d.describe() for d in window_drifts(thermo, com, lo, hi) if d.significant]
+    return window_warning(window_drifts(thermo, com, lo, hi), lo, hi, where)
+
+
+def window_warning(drifts: list[Drift], lo: float, hi: float, where: str) -> str | None:
+    """The warning that the window [lo, hi] is not steady, naming the significant ones of
+    ``drifts`` and ``where`` they come from; None when none is."""
+    bad = [d.describe() for d in drifts if d.significant]
     if not bad:
         return None
     return (f"the window t = {lo:g} .. {hi:g} is not steady: {'; '.join(bad)} over it "
