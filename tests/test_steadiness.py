@@ -277,3 +277,22 @@ def test_a_slow_fluctuation_is_not_read_as_a_drift():
     ramp = 1000 * (0.7 + 0.3 * np.minimum(t / 40, 1)) + rng.normal(0, 5, t.size)
     d, err = drift(t, ramp)
     assert abs(d) > err  # the residuals' own lag-1 correlation (0.96) would hide it
+
+
+def test_a_thermo_without_time_is_timed_by_the_logs_time_step(tmp_path):
+    """LAMMPS's bench/in.chute prints 'thermo_style custom step atoms ke': the time is step x
+    the log's timestep, and says so; a log whose runs have two time steps is refused."""
+    from granular_cg.errors import InputError
+
+    rows = "".join(f"{1000 * k} 3 {k}\n" for k in range(4))
+    log = tmp_path / "log.lammps"
+    log.write_text(f"LAMMPS (29 Aug 2024)\nunits lj\ntimestep 0.002\nrun 3000\n"
+                   f"   Step   Atoms   KinEng\n{rows}Loop time of 1.0\n")
+    th = thermo_series(log)
+    np.testing.assert_allclose(th.time, [0, 2, 4, 6])
+    assert "dt = 0.002" in th.attrs["time_source"] and "log.lammps:3" in th.attrs["time_source"]
+    np.testing.assert_allclose(thermo_series(log, dt=0.01).time, [0, 10, 20, 30])
+    log.write_text(f"LAMMPS (29 Aug 2024)\nunits lj\ntimestep 0.002\nrun 1000\ntimestep 0.001\n"
+                   f"run 2000\n   Step   Atoms   KinEng\n{rows}Loop time of 1.0\n")
+    with pytest.raises(InputError, match="no Time column and the log's runs have 2 time steps"):
+        thermo_series(log)

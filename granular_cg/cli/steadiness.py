@@ -100,6 +100,7 @@ def _report(verdict, thermo, com, window, as_json: bool, quiet: bool) -> None:
     out = verdict.as_dict()
     if thermo is not None:
         out["logs"] = thermo.attrs.get("logs", "")
+        out["log_time_source"] = thermo.attrs.get("time_source", "")
     if window is not None:
         drifts = window_drifts(thermo, com, *window, verdict.criterion)
         bad = [d.describe() for d in drifts if d.significant]

@@ -3,7 +3,6 @@ against time (judge a steady window from these, not from a fixed time: Sec. 4.3.
 
 from __future__ import annotations
 
-import math
 import re
 from pathlib import Path
 from typing import Any
@@ -14,14 +13,16 @@ import xarray as xr
 from granular_cg.errors import InputError
 from granular_cg.io.output import cf_variables
 
-_HEADER = re.compile(r"^\s*Step\s+.*\bTime\b.*\bKinEng\b", re.IGNORECASE)
+_HEADER = re.compile(r"^\s*Step\s+.*\bKinEng\b", re.IGNORECASE)
 
 
 def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
     """(time, ke) of the thermo output of a LAMMPS/LIGGGHTS log with ``thermo_style custom
     step time ... ke``: the flow phase's blocks, run after run (resumed runs append). A
     block whose time starts below the previous one (``reset_timestep``: run-chute's settling
-    phases come first) discards what came before."""
+    phases come first) discards what came before. Without a Time column the time is step x
+    dt, dt given or else the log's one ``timestep`` (refused when its runs have several);
+    the ``time_source`` attribute says which."""
     path = Path(log)
     try:
         lines = path.read_text(errors="replace").splitlines()
@@ -29,6 +30,8 @@ def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
         raise InputError(f"cannot read the log ({exc})", path=str(path)) from None
     times, kes = [], []
     cols: list[str] | None = None
+    step_dt: tuple[float, str] | None = None
+    source = ""
     for line in lines:
         if _HEADER.match(line):
             cols = [c.lower() for c in line.split()]
@@ -43,13 +46,18 @@ def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
             row = {c: float(v) for c, v in zip(cols, parts, strict=True)}
         except ValueError:
             continue
-        t = row["time"] if "time" in row else row["step"] * (dt or math.nan)
+        if "time" in row:
+            t, source = row["time"], "the log's Time column"
+        else:
+            if step_dt is None:
+                step_dt = _step_dt(path, dt)
+            t, source = row["step"] * step_dt[0], f"step x dt (dt = {step_dt[0]:g}, {step_dt[1]})"
         if times and t < times[-1]:  # the time line was reset: a new phase begins
             times, kes = [], []
         times.append(t)
         kes.append(row["kineng"])
     if not times:
-        raise InputError("no thermo output with Time and KinEng columns (thermo_style custom "
+        raise InputError("no thermo output with Step and KinEng columns (thermo_style custom "
                          "step time atoms ke)", path=str(path))
     t = np.asarray(times)
     keep = np.r_[True, np.diff(t) > 0]  # a resumed run repeats its first line
@@ -57,7 +65,24 @@ def thermo_series(log: str | Path, dt: float | None = None) -> xr.Dataset:
         {"ke": ("time", np.asarray(kes)[keep],
                 {"long_name": "kinetic energy of the system (engine's thermo)",
                  "units": "m d^2 t^-2"})},
-        coords={"time": ("time", t[keep], {"long_name": "time", "units": "t"})}))
+        coords={"time": ("time", t[keep], {"long_name": "time", "units": "t"})},
+        attrs={"time_source": source}))
+
+
+def _step_dt(log: Path, dt: float | None) -> tuple[float, str]:
+    """The time step that turns a thermo Step into a time: ``dt`` when given, else the
+    log's (one value over all its runs, with the line it comes from)."""
+    if dt is not None:
+        return dt, "given"
+    from granular_cg.io.rundir import read_run_directory
+
+    segs = read_run_directory(log).segments
+    found = {(seg.dt, seg.dt_source) for seg in segs}
+    if len({d for d, _ in found}) != 1:
+        raise InputError("the thermo output has no Time column and the log's runs have "
+                         f"{len({d for d, _ in found}) or 'no'} time steps: add 'time' to "
+                         "thermo_style custom, or give --dt", path=str(log))
+    return next(iter(found))
 
 
 def engine_logs(run: str | Path) -> list[Path]:
@@ -99,6 +124,8 @@ def run_thermo(logs: list[str | Path], dt: float | None = None) -> xr.Dataset:
             float(part.time[0])))))
         out = xr.concat([head, part], "time") if head.sizes["time"] else part
     out.attrs["logs"] = ", ".join(name for _, name in parts)
+    out.attrs["time_source"] = "; ".join(dict.fromkeys(
+        p.attrs.get("time_source", "") for p, _ in parts))
     return out
 
 

@@ -198,7 +198,8 @@ def ke_drift_attrs(thermo: xr.Dataset, tmin: float, tmax: float,
     ``ke_drift_note`` instead of a drift), and the drift judged ([] when none)."""
     cov = window_coverage(thermo, tmin, tmax)
     out: dict[str, object] = {"ke_drift_source": (
-        f"{thermo.attrs.get('logs', 'log')} over t = {tmin:g} .. {tmax:g}")}
+        f"{thermo.attrs.get('logs', 'log')} over t = {tmin:g} .. {tmax:g} (time: "
+        f"{thermo.attrs.get('time_source') or 'the log'})")}
     drifts = [] if cov else window_drifts(thermo, None, tmin, tmax, criterion)
     if not drifts:
         out["ke_drift_note"] = (f"not judged: the logs cover {cov}" if cov else
