@@ -1,5 +1,5 @@
-"""run-chute --base monolayer: Weinhart et al.'s (2012) disordered monolayer of frozen
-spheres (MercuryDPM's MONOLAYER_DISORDERED), on LAMMPS and LIGGGHTS."""
+"""run-chute --base monolayer: a disordered monolayer of frozen spheres
+(MercuryDPM's MONOLAYER_DISORDERED), on LAMMPS and LIGGGHTS."""
 
 from __future__ import annotations
 

@@ -144,8 +144,7 @@ def _staircase(start: float, stop: float, step: float) -> list[float]:
 @click.option("--base", type=click.Choice([b for b in BASES if b != "flat"]), default="rough",
               help="The frozen base: rough, the thesis's settled slice 1.7 thick "
                    "(docs/science.md sec. 1); monolayer, spheres of the flow's mean diameter "
-                   "placed at random on a plane (MercuryDPM's MONOLAYER_DISORDERED, the base "
-                   "of Weinhart et al. 2012's friction law).")
+                   "placed at random on a plane (MercuryDPM's MONOLAYER_DISORDERED).")
 @click.option("--seed", type=int, default=1, help="Random seed (insertion).")
 @click.option("--np", "nprocs", type=opts.COUNT, default=1, help="MPI ranks.")
 @click.option("--omp", type=opts.COUNT, default=1, help="OpenMP threads per rank.")

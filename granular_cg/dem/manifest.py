@@ -48,7 +48,7 @@ BASE_DESCRIPTION = (
     "frictional wall at z = {floor:g} below the base stops leaks.")
 
 MONOLAYER_BASE = (
-    "Disordered monolayer base (MercuryDPM's MONOLAYER_DISORDERED, Weinhart et al. 2012, "
+    "Disordered monolayer base (MercuryDPM's MONOLAYER_DISORDERED, "
     "granular_cg/dem/monolayer.py): frozen spheres of diameter {d:g} with centres at "
     "z = {z:g}, placed at random (periodic) without overlaps until {failed} tries in a row "
     "overlapped; their top is at z = 0. A flat frictional wall at z = {floor:g} catches the "

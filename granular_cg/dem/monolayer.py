@@ -1,13 +1,17 @@
 """A disordered monolayer base: frozen spheres of the flow's mean diameter placed at random
 on a plane (``run-chute --base monolayer``).
 
-This is MercuryDPM's ``MONOLAYER_DISORDERED`` rough bottom (``Chute::createBottom``), the
-base on which Weinhart, Thornton, Luding & Bokhove (2012, Granular Matter 14:531) fitted the
-friction law that the thesis uses in Ch. 2 (delta1 17.56, delta2 32.26 deg, A 3.84 for base
-particles of the flow's size): random sequential placement of non-overlapping spheres with
+This is MercuryDPM's ``MONOLAYER_DISORDERED`` rough bottom (``Chute::createBottom``, the
+``Chute`` class's default): random sequential placement of non-overlapping spheres with
 their centres on one plane, until ``MAX_FAILED`` consecutive random positions in a row
 overlap a sphere already placed; a flat frictional wall half a radius below the centres
 (MercuryDPM: ``zMin - r/2``) catches the flowing particles that reach it through the holes.
+It is a second kind of rough base beside the thesis's settled slice. Weinhart, Thornton,
+Luding & Bokhove (2012, Granular Matter 14:531), whose friction law the thesis uses in Ch. 2,
+fitted it on the other kind: MercuryDPM's drivers for that paper
+(``Drivers/Papers/FlowRulePaper/SilbertPeriodic.h``) build a ``MULTILAYER`` bottom, the
+centres in a band 1.2 diameters thick just below the top of a settled frictionless layer,
+frozen, as the thesis's rough base is (docs/science.md sec. 1).
 
 granflow places the spheres periodically in x (and in y when the chute is periodic across
 the slope), where MercuryDPM keeps every centre a radius from the box's faces, which leaves

@@ -24,7 +24,7 @@ SIDE_WALLS = ("none", "flat", "rough")
 BASES = {
     "rough": "frozen settled slice 1.7 thick (the thesis's settle-slice-freeze)",
     "monolayer": "disordered monolayer of frozen particles of the flow's mean diameter "
-                 "(MercuryDPM's MONOLAYER_DISORDERED, Weinhart et al. 2012)",
+                 "(MercuryDPM's MONOLAYER_DISORDERED)",
     "flat": "frictional plane at z = 0 (a vibrated bed's; run-vibrated --base flat)",
 }
 #: how each kind of base follows the drive (measured from the start of the drive; the bed
@@ -202,8 +202,8 @@ class ChuteParams:
     #: along z (0: the frozen base of the chute)
     drive_amplitude: float = 0.0
     drive_frequency: float = 0.0
-    #: the base (``BASES``): "rough" (the thesis's frozen slice), "monolayer" (Weinhart et
-    #: al.'s disordered monolayer) or, for a vibrated bed (thesis Sec. 6.3.1), "flat" (a
+    #: the base (``BASES``): "rough" (the thesis's frozen slice), "monolayer" (a
+    #: disordered monolayer) or, for a vibrated bed (thesis Sec. 6.3.1), "flat" (a
     #: frictional plane at z = 0 moved by the drive)
     base: str = "rough"
     #: laboratory chutes (thesis Sec. 6.3.2): frictional flat walls at y = 0 and y = width,

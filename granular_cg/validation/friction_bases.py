@@ -43,7 +43,7 @@ NEAR_STEADY = 0.02
 #: base -> (label, marker, colour)
 STYLE = {
     "rough": ("rough base (thesis)", "s", "C3"),
-    "monolayer": ("monolayer base (Weinhart et al.)", "o", "C0"),
+    "monolayer": ("disordered monolayer base", "o", "C0"),
 }
 
 

@@ -23,7 +23,7 @@ Beside them, how well the data fix the law's angles: the profile-likelihood inte
 ``fit-closure friction --profile`` stored, and the chi^2 excess of the law refitted with
 Weinhart et al.'s delta2 held (how strongly these data exclude it).
 
-Each other base's law (``experiments.BASES``: Weinhart et al.'s disordered monolayer) gets the
+Each other base's law (``experiments.BASES``: the disordered monolayer) gets the
 fit's own checks (leave-one-out, noise, profiles), and the laws are crossed: Weinhart et al.'s
 published law and the other base's fitted law are each put to a law's data, as the rms of
 their F errors on its flows and of their ln h_stop errors on its brackets, beside the fit's

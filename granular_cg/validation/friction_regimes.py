@@ -1,6 +1,6 @@
 """The regime diagram of Ch. 2 (thesis Fig. 2.6) with the campaign's friction law and with
-the one Weinhart et al. (2012) published for their monolayer base, which the thesis uses,
-side by side.
+the one Weinhart et al. (2012) published for base particles of the flow's size, which the
+thesis uses, side by side.
 
 Both laws enter the same frictional demarcation curves of ``granflow solve regimes``
 (continuum/regimes.py: the critical nozzle width ratio Bc below which the contraction
@@ -27,7 +27,7 @@ GEOMETRY = {"W0": 20.0, "x_m": 6.0 * 20.0, "x_c": 11.0 * 20.0, "R": 0.05 * 20.0}
 #: denser where the curves bend and cross (1 < F0 < 2.2)
 FROUDE = np.round(np.concatenate([np.linspace(0.25, 0.95, 8), np.linspace(1.05, 2.2, 24),
                                   np.linspace(2.4, 4.0, 9)]), 6)
-REFERENCE = "Weinhart et al. 2012, Granular Matter 14:531 (lambda = 1 monolayer base)"
+REFERENCE = "Weinhart et al. 2012, Granular Matter 14:531 (lambda = 1)"
 
 
 def laws(c: Campaign) -> dict[str, Any] | None:
