@@ -371,7 +371,7 @@ BASES = {
                       "the thesis's rough base", "check_"),
     "monolayer": BaseLaws("friction_monolayer", "law_monolayer.json", "rheology_monolayer",
                           "rheology_monolayer.json",
-                          "Weinhart et al.'s disordered monolayer (--base monolayer)",
+                          "the disordered monolayer (--base monolayer)",
                           "ml_check_"),
 }
 
@@ -744,6 +744,27 @@ def friction_bases(c: Campaign) -> dict[str, Entry]:
     return entries(c)
 
 
+def friction_sequential(c: Campaign) -> dict[str, Entry]:
+    """Each base's law fitted in two steps, h_stop then F (validation/friction_sequential.py)."""
+    from granular_cg.validation.friction_sequential import entries
+
+    return entries(c)
+
+
+def friction_onset(c: Campaign) -> dict[str, Entry]:
+    """What the unsteady flows say of delta2 (validation/friction_onset.py)."""
+    from granular_cg.validation.friction_onset import entries
+
+    return entries(c)
+
+
+def friction_long(c: Campaign) -> dict[str, Entry]:
+    """The steep thin flows run longer, hot-started and 20 x 10 (validation/friction_long.py)."""
+    from granular_cg.validation.friction_long import entries
+
+    return entries(c)
+
+
 def vibrated_beds(c: Campaign) -> dict[str, Entry]:
     """The vibrated beds of Ch. 6, Figs. 6.3-6.6 (validation/vibrated.py)."""
     from granular_cg.validation.vibrated import entries
@@ -755,7 +776,9 @@ EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances,
                                        table_5_1, segregation_map, friction_law, rheology,
                                        w_plateaus, wt_plateau, wwt_region, closure_rate,
                                        segregation_model, friction_regimes, vibrated_beds,
-                                       side_walls, friction_checks, friction_bases)
+                                       side_walls, friction_checks, friction_bases,
+                                       friction_long, friction_sequential,
+                                       friction_onset)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

@@ -486,6 +486,12 @@ def _friction_bases(c: Campaign, path: Path) -> bool:
     return draw(c, path)
 
 
+def _friction_long(c: Campaign, path: Path) -> bool:
+    from granular_cg.validation.friction_long import draw
+
+    return draw(c, path)
+
+
 def plt_color(k: int, n: int) -> Any:
     import matplotlib
 
@@ -508,7 +514,8 @@ def draw_all(c: Campaign, entries: dict[str, Entry], outdir: Path) -> list[str]:
                        ("segregation_model.png", lambda p: segregation_model(c, entries, p)),
                        ("regimes_two_laws.png", lambda p: _regimes(c, p)),
                        ("side_walls.png", lambda p: _side_walls(c, p)),
-                       ("friction_bases.png", lambda p: _friction_bases(c, p))):
+                       ("friction_bases.png", lambda p: _friction_bases(c, p)),
+                       ("friction_long.png", lambda p: _friction_long(c, p))):
         if make(outdir / name):
             made.append(name)
     from granular_cg.validation.vibrated import draw
