@@ -12,6 +12,7 @@ from test_friction_bases import _campaign
 
 from granular_cg.continuum.friction import FrictionLaw
 from granular_cg.validation import friction_long as FL
+from granular_cg.validation.campaign import Campaign
 from granular_cg.validation.experiments import WEINHART_2012
 from granular_cg.validation.friction_checks import steady_of
 
@@ -41,7 +42,24 @@ def test_each_run_is_set_against_its_twin_and_weinhart_et_al_s_law(tmp_path):
         gaps.append(float(ref.froude(avg.h, avg.theta_deg)) - avg.F)
     rms = e["friction_long_by_weinhart_law_F_rms"]
     assert rms.value == pytest.approx(math.sqrt(np.mean(np.square(gaps))), rel=1e-6)
-    assert "3 runs" in rms.note
+    assert "3 runs near steady" in rms.note and "left out: none" in rms.note
+
+
+def test_a_run_still_accelerating_is_left_out_of_weinhart_et_al_s_rms(tmp_path):
+    """A window whose kinetic energy rises by 50 +- 3 % is not a steady F: the rms over the
+    near-steady runs leaves it out and says why; its gap to its twin is still reported."""
+    c = _campaign(tmp_path, _flows())
+    path = c.data / "steady" / "hot_t30_H4.nc"
+    with xr.open_dataset(path) as f:
+        ds = f.load()
+    ds.attrs.update(ke_drift=0.5, ke_drift_error=0.03)
+    path.unlink()
+    ds.to_netcdf(path)
+    e = FL.entries(Campaign(tmp_path))
+    rms = e["friction_long_by_weinhart_law_F_rms"]
+    assert "2 runs near steady (long_t30_H4, wlong_t30_H4" in rms.note
+    assert "left out: hot_t30_H4 (kinetic energy +50.0 %" in rms.note
+    assert "friction_long_hot_t30_H4" in e
 
 
 def test_the_figure_draws_each_run_s_froude_number_in_time(tmp_path):

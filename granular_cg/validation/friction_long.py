@@ -80,12 +80,17 @@ def entries(c: Campaign) -> dict[str, Entry]:
         return {}
     law = _law(c)
     ref = {**WEINHART_2012, "d": 1.0}
-    out, gaps, twin_gaps = {}, [], []
+    out, gaps, twin_gaps, kept, left = {}, [], [], [], []
     for prefix, run, twin in rows:
         (F, s, a), (Ft, st, at) = flow_F(run), flow_F(twin)
         w, wt = predict(ref, a.theta_deg, a.h)[0], predict(ref, at.theta_deg, at.h)[0]
-        gaps.append(w - F)
-        twin_gaps.append(wt - Ft)
+        why = _unsteady(a, law)
+        if why:
+            left.append(f"{run.name} ({'; '.join(why)})")
+        else:
+            kept.append(run.name)
+            gaps.append(w - F)
+            twin_gaps.append(wt - Ft)
         gap, unc = F - Ft, math.hypot(s, st)
         u = unc if math.isfinite(unc) else None
         fitted = (f"; the rough base's law {predict(law, a.theta_deg, a.h)[0]:.3f}"
@@ -99,15 +104,35 @@ def entries(c: Campaign) -> dict[str, Entry]:
             f"{'within' if verdict(0.0, gap, u) == 'agrees' else 'outside'} two "
             f"uncertainties (block averages); at the run's h Weinhart et al.'s law gives F "
             f"{w:.3f}{fitted}")
-    names = ", ".join(run.name for _, run, _ in rows)
-    out["friction_long_by_weinhart_law_F_rms"] = Entry(
-        "rms of Weinhart et al.'s F minus the flow's F over the campaign-XI runs (longer, "
-        "hot-started, 20 x 10)", None, float(np.sqrt(np.mean(np.square(gaps)))), None, "1",
-        c.tc,
-        f"{len(rows)} runs ({names}); mean {np.mean(gaps):+.3f} (positive: their law "
-        f"faster); on their twins (t = 500-800, 10 x 5) rms "
-        f"{np.sqrt(np.mean(np.square(twin_gaps))):.3f}, mean {np.mean(twin_gaps):+.3f}")
+    if gaps:
+        out["friction_long_by_weinhart_law_F_rms"] = Entry(
+            "rms of Weinhart et al.'s F minus the flow's F over the campaign-XI runs near "
+            "steady (longer, hot-started, 20 x 10)", None,
+            float(np.sqrt(np.mean(np.square(gaps)))), None, "1", c.tc,
+            f"{len(kept)} runs near steady ({', '.join(kept)}: {_rule(law)}); mean "
+            f"{np.mean(gaps):+.3f} (positive: their law faster); on their twins (t = 500-1200,"
+            f" 10 x 5) rms {np.sqrt(np.mean(np.square(twin_gaps))):.3f}, mean "
+            f"{np.mean(twin_gaps):+.3f}; left out: {'; '.join(left) or 'none'}")
     return out
+
+
+def _unsteady(avg: Any, law: dict[str, Any] | None) -> list[str]:
+    """Why a run's window is not near steady: its depth-averaged friction off tan theta by
+    more than ``NEAR_STEADY``, or its kinetic energy drifting beyond the law's limit."""
+    from granular_cg.closures.profiles import unsteady_reasons
+    from granular_cg.validation.friction_bases import NEAR_STEADY
+
+    limit = (law or {}).get("ke_drift_limit", 0.05)
+    return unsteady_reasons(avg.friction_ratio, avg.ke_drift, avg.ke_drift_error,
+                            NEAR_STEADY, limit)
+
+
+def _rule(law: dict[str, Any] | None) -> str:
+    from granular_cg.validation.friction_bases import NEAR_STEADY
+
+    limit = (law or {}).get("ke_drift_limit", 0.05)
+    return (f"depth-averaged friction within {100 * NEAR_STEADY:g} % of tan theta, no "
+            f"kinetic-energy drift beyond {100 * limit:g} % and its error")
 
 
 def _state(avg: Any) -> str:
@@ -152,7 +177,7 @@ def draw(c: Campaign, path: Path) -> bool:
         _panel(ax, rows, law, ref, flow_F, predict)
     for ax in flat[len(groups):]:
         ax.set_visible(False)
-    flat[0].legend(fontsize=6.5, loc="upper left", frameon=False)
+    flat[0].legend(fontsize=6.5, loc="upper right", frameon=False)
     _save(fig, path)
     return True
 
@@ -167,11 +192,12 @@ def _panel(ax: Any, rows: list, law: dict[str, Any] | None, ref: dict[str, Any],
         ax.plot(t, F, style, color=colour, lw=0.9, label=LONG_RUNS[prefix][1])
     window = _window(twin)
     if window is None:
-        ax.axhline(Ft, color="k", lw=0.9, label=f"{twin.name} (steady)")
+        ax.axhline(Ft, color="k", lw=0.9, label="the twin's steady F")
     else:
         tmin, tmax = window
         ax.errorbar([0.5 * (tmin + tmax)], [Ft], xerr=[0.5 * (tmax - tmin)], yerr=[2 * st],
-                    fmt="ks", ms=3.5, capsize=2, lw=0.9, label=f"{twin.name} (steady window)")
+                    fmt="ks", ms=3.5, capsize=2, lw=0.9,
+                    label="the twin's steady window (10 x 5)")
     ax.axhline(predict(ref, at.theta_deg, at.h)[0], color="k", ls="--", lw=0.9,
                label="Weinhart et al. 2012 at its h")
     if law:

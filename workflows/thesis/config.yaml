@@ -1546,7 +1546,7 @@ runs:
     np: 1
     minutes: 5.5                  # 1 rank, two at a time
   ml_t22_H16:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 22, H = 16"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 22, H = 16"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1562,7 +1562,7 @@ runs:
     np: 1
     minutes: 9.8                  # 1 rank, two at a time
   ml_t23_H12:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 23, H = 12"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 23, H = 12"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1578,7 +1578,7 @@ runs:
     np: 1
     minutes: 7.8                  # 1 rank, two at a time
   ml_t24_H8:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 24, H = 8"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 24, H = 8"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1594,7 +1594,7 @@ runs:
     np: 1
     minutes: 5.0                  # 1 rank, two at a time
   ml_t24_H12:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 24, H = 12"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 24, H = 12"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1610,7 +1610,7 @@ runs:
     np: 1
     minutes: 6.3                  # 1 rank, two at a time
   ml_t25_H6:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 25, H = 6"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 25, H = 6"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1626,7 +1626,7 @@ runs:
     np: 1
     minutes: 2.7                  # 1 rank, two at a time
   ml_t25_H10:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 25, H = 10"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 25, H = 10"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1642,7 +1642,7 @@ runs:
     np: 1
     minutes: 4.3                  # 1 rank, two at a time
   ml_t26_H4:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 26, H = 4"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 26, H = 4"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1658,7 +1658,7 @@ runs:
     np: 1
     minutes: 1.7                  # 1 rank, two at a time
   ml_t26_H8:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 26, H = 8"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 26, H = 8"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1674,7 +1674,7 @@ runs:
     np: 1
     minutes: 2.9                  # 1 rank, two at a time
   ml_t27_H4:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 27, H = 4"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 27, H = 4"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1690,7 +1690,7 @@ runs:
     np: 1
     minutes: 1.6                  # 1 rank, two at a time
   ml_t27_H8:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 27, H = 8"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 27, H = 8"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1706,7 +1706,7 @@ runs:
     np: 1
     minutes: 2.9                  # 1 rank, two at a time
   ml_t28_H3:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 28, H = 3"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 28, H = 3"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1722,7 +1722,7 @@ runs:
     np: 1
     minutes: 1.3                  # 1 rank, two at a time
   ml_t28_H6:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 28, H = 6"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 28, H = 6"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1738,7 +1738,7 @@ runs:
     np: 1
     minutes: 2.4                  # 1 rank, two at a time
   ml_t29_H3:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 29, H = 3"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 29, H = 3"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1754,7 +1754,7 @@ runs:
     np: 1
     minutes: 1.0                  # 1 rank, two at a time
   ml_t29_H6:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 29, H = 6"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 29, H = 6"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1770,7 +1770,7 @@ runs:
     np: 1
     minutes: 2.6                  # 1 rank, two at a time
   ml_t30_H2:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 30, H = 2"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 30, H = 2"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1786,7 +1786,7 @@ runs:
     np: 1
     minutes: 0.8                  # 1 rank, two at a time
   ml_t30_H4:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 30, H = 4"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 30, H = 4"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1802,7 +1802,7 @@ runs:
     np: 1
     minutes: 1.7                  # 1 rank, two at a time
   ml_t30_H6:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 30, H = 6"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 30, H = 6"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1818,7 +1818,7 @@ runs:
     np: 1
     minutes: 1.8                  # 1 rank, two at a time
   ml_t31_H3:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 31, H = 3"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 31, H = 3"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1834,7 +1834,7 @@ runs:
     np: 1
     minutes: 0.7                  # 1 rank, two at a time
   ml_t31_H5:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 31, H = 5"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 31, H = 5"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1850,7 +1850,7 @@ runs:
     np: 1
     minutes: 1.4                  # 1 rank, two at a time
   ml_t32_H3:
-    purpose: "the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, a disordered monolayer of frozen particles of the flow's size): flow at theta = 32, H = 3"
+    purpose: "the friction law on a second base (Eq. 2.5-2.7; friction campaign IX: a disordered monolayer of frozen particles of the flow's size, MercuryDPM's MONOLAYER_DISORDERED): flow at theta = 32, H = 3"
     friction: true
     base: monolayer
     size_ratio: 1.0
@@ -1866,7 +1866,7 @@ runs:
     np: 1
     minutes: 0.6                  # 1 rank, two at a time
   ml_hstop_H1:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 1 d, theta from 33.5 lowered by 0.5 deg every 100 time units to 25 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 1 d, theta from 33.5 lowered by 0.5 deg every 100 time units to 25 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1883,7 +1883,7 @@ runs:
     np: 1
     minutes: 1.1                  # 1 rank, two at a time
   ml_hstop_H1.5:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 1.5 d, theta from 33.5 lowered by 0.5 deg every 100 time units to 25 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 1.5 d, theta from 33.5 lowered by 0.5 deg every 100 time units to 25 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1900,7 +1900,7 @@ runs:
     np: 1
     minutes: 2.1                  # 1 rank, two at a time
   ml_hstop_H2:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 2 d, theta from 32.5 lowered by 0.5 deg every 100 time units to 24 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 2 d, theta from 32.5 lowered by 0.5 deg every 100 time units to 24 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1917,7 +1917,7 @@ runs:
     np: 1
     minutes: 2.9                  # 1 rank, two at a time
   ml_hstop_H3:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 3 d, theta from 31.5 lowered by 0.5 deg every 100 time units to 23 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 3 d, theta from 31.5 lowered by 0.5 deg every 100 time units to 23 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1934,7 +1934,7 @@ runs:
     np: 1
     minutes: 4.3                  # 1 rank, two at a time
   ml_hstop_H4:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 4 d, theta from 30.5 lowered by 0.5 deg every 100 time units to 22 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 4 d, theta from 30.5 lowered by 0.5 deg every 100 time units to 22 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1951,7 +1951,7 @@ runs:
     np: 1
     minutes: 6.3                  # 1 rank, two at a time
   ml_hstop_H6:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 6 d, theta from 28.5 lowered by 0.5 deg every 100 time units to 21 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 6 d, theta from 28.5 lowered by 0.5 deg every 100 time units to 21 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1968,7 +1968,7 @@ runs:
     np: 1
     minutes: 7.9                  # 1 rank, two at a time
   ml_hstop_H8:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 8 d, theta from 26.5 lowered by 0.5 deg every 100 time units to 20 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 8 d, theta from 26.5 lowered by 0.5 deg every 100 time units to 20 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -1985,7 +1985,7 @@ runs:
     np: 1
     minutes: 9.3                  # 1 rank, two at a time
   ml_hstop_H10:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 10 d, theta from 25.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 10 d, theta from 25.5 lowered by 0.5 deg every 100 time units to 19 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -2002,7 +2002,7 @@ runs:
     np: 1
     minutes: 16.1                  # 1 rank, two at a time
   ml_hstop_H14:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 14 d, theta from 23.5 lowered by 0.5 deg every 100 time units to 18.5 at fixed mass hold-up"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): arrest scan of a layer of H = 14 d, theta from 23.5 lowered by 0.5 deg every 100 time units to 18.5 at fixed mass hold-up"
     friction: true
     arrest: true
     base: monolayer
@@ -2019,7 +2019,7 @@ runs:
     np: 1
     minutes: 12.6                  # 1 rank, two at a time
   ml_check_t25_H8:
-    purpose: "held out of the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 25, H = 8, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law on the disordered monolayer (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 25, H = 8, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
     friction_check: true
     base: monolayer
     size_ratio: 1.0
@@ -2035,7 +2035,7 @@ runs:
     np: 1
     minutes: 4.6                  # 1 rank, two at a time
   ml_check_t27_H6:
-    purpose: "held out of the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 27, H = 6, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law on the disordered monolayer (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 27, H = 6, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
     friction_check: true
     base: monolayer
     size_ratio: 1.0
@@ -2051,7 +2051,7 @@ runs:
     np: 1
     minutes: 2.6                  # 1 rank, two at a time
   ml_check_t29_H4:
-    purpose: "held out of the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 29, H = 4, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law on the disordered monolayer (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 29, H = 4, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
     friction_check: true
     base: monolayer
     size_ratio: 1.0
@@ -2067,7 +2067,7 @@ runs:
     np: 1
     minutes: 1.1                  # 1 rank, two at a time
   ml_check_t31_H4:
-    purpose: "held out of the friction law on the base of Weinhart et al. 2012 (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 31, H = 4, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
+    purpose: "held out of the friction law on the disordered monolayer (Eq. 2.5-2.7; friction campaign IX, --base monolayer): a flow at theta = 31, H = 4, seed 2, that no fit reads, to check the law's prediction of F (friction check)"
     friction_check: true
     base: monolayer
     size_ratio: 1.0
@@ -2083,7 +2083,7 @@ runs:
     np: 1
     minutes: 1.0                  # 1 rank, two at a time
   ml_hstop_H1_seed2:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H1 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H1 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
     friction: true
     arrest: true
     base: monolayer
@@ -2100,7 +2100,7 @@ runs:
     np: 1
     minutes: 1.6                  # 1 rank, two at a time
   ml_hstop_H2_seed2:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H2 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H2 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
     friction: true
     arrest: true
     base: monolayer
@@ -2117,7 +2117,7 @@ runs:
     np: 1
     minutes: 3.3                  # 1 rank, two at a time
   ml_hstop_H3_seed2:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H3 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H3 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
     friction: true
     arrest: true
     base: monolayer
@@ -2134,7 +2134,7 @@ runs:
     np: 1
     minutes: 6.1                  # 1 rank, two at a time
   ml_hstop_H4_seed2:
-    purpose: "h_stop(theta) on the base of Weinhart et al. 2012 (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H4 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
+    purpose: "h_stop(theta) on the disordered monolayer (Eq. 2.6; friction campaign IX, --base monolayer): ml_hstop_H4 again with seed 2 (another monolayer and another layer): the scatter of one bracket over realisations"
     friction: true
     arrest: true
     base: monolayer
@@ -2212,6 +2212,180 @@ runs:
     cg_z: "-2 16"
     np: 1
     minutes: 10.0                  # 1 rank, two at a time
+  long_t30_H4:
+    purpose: "the run length (friction campaign XI): mono_t30_H4 to t = 2000, as Weinhart et al.'s flow-rule runs (MercuryDPM Drivers/Papers/FlowRulePaper: tmax 2000), same theta, H, box, base and seed; steady window [1500, 2000]"
+    long_of: mono_t30_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 11"
+    np: 1
+    minutes: 5.3                  # 1 rank, two at a time
+  long_t30_H3:
+    purpose: "the run length (friction campaign XI): mono_t30_H3 to t = 2000, as Weinhart et al.'s flow-rule runs (MercuryDPM Drivers/Papers/FlowRulePaper: tmax 2000), same theta, H, box, base and seed; steady window [1500, 2000]"
+    long_of: mono_t30_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 10"
+    np: 1
+    minutes: 4.0                  # 1 rank, two at a time
+  long_t29_H5:
+    purpose: "the run length (friction campaign XI): mono_t29_H5 to t = 2000, as Weinhart et al.'s flow-rule runs (MercuryDPM Drivers/Papers/FlowRulePaper: tmax 2000), same theta, H, box, base and seed; steady window [1500, 2000]"
+    long_of: mono_t29_H5
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.0
+    height: 5.0
+    length: 10.0
+    width: 5.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 12"
+    np: 1
+    minutes: 6.4                  # 1 rank, two at a time
+  long_t31_H4:
+    purpose: "the run length (friction campaign XI): mono_t31_H4 to t = 2000, as Weinhart et al.'s flow-rule runs (MercuryDPM Drivers/Papers/FlowRulePaper: tmax 2000), same theta, H, box, base and seed; steady window [1500, 2000]"
+    long_of: mono_t31_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 11"
+    np: 1
+    minutes: 4.6                  # 1 rank, two at a time
+  hot_t30_H4:
+    purpose: "the start (friction campaign XI): mono_t30_H4's layer first accelerated at theta = 33 for t = 200, then at 30 to t = 2000: one steady state or two at this theta and H"
+    long_of: mono_t30_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 33.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 200.0
+    theta_schedule: "30:1800"
+    seed: 1
+    steady: [1500, 2000]
+    transient: [226, 1974, 25]
+    cg_z: "-2 11"
+    np: 1
+    minutes: 4.8                  # 1 rank, two at a time
+  hot_t29_H5:
+    purpose: "the start (friction campaign XI): mono_t29_H5's layer first accelerated at theta = 33 for t = 200, then at 29 to t = 2000: one steady state or two at this theta and H"
+    long_of: mono_t29_H5
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 33.0
+    height: 5.0
+    length: 10.0
+    width: 5.0
+    t_end: 200.0
+    theta_schedule: "29:1800"
+    seed: 1
+    steady: [1500, 2000]
+    transient: [226, 1974, 25]
+    cg_z: "-2 12"
+    np: 1
+    minutes: 5.5                  # 1 rank, two at a time
+  wlong_t30_H4:
+    purpose: "Weinhart et al.'s box and run length together (friction campaign XI): mono_t30_H4 in a 20 x 10 box to t = 2000"
+    long_of: mono_t30_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 4.0
+    length: 20.0
+    width: 10.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 11"
+    np: 1
+    minutes: 17.2                  # 1 rank, two at a time
+  wlong_t29_H5:
+    purpose: "Weinhart et al.'s box and run length together (friction campaign XI): mono_t29_H5 in a 20 x 10 box to t = 2000"
+    long_of: mono_t29_H5
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.0
+    height: 5.0
+    length: 20.0
+    width: 10.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 12"
+    np: 1
+    minutes: 20.8                  # 1 rank, two at a time
+
+  mono_t30.5_H3:
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 30.5, H = 3 (friction campaign XI: between the steepest steady flows, 30 deg, and 31 deg, where none is steady; to t = 1000, window the last 200)"
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.5
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [800, 1000]
+    cg_z: "-2 10"
+    np: 1
+  mono_t30.5_H4:
+    purpose: "the friction law (Eq. 2.5-2.7), flow at theta = 30.5, H = 4 (friction campaign XI: between the steepest steady flows, 30 deg, and 31 deg, where none is steady; to t = 1000, window the last 200)"
+    friction: true
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.5
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 1000.0
+    seed: 1
+    steady: [800, 1000]
+    cg_z: "-2 11"
+    np: 1
+  long_t31_H3:
+    purpose: "the run length (friction campaign XI): mono_t31_H3, decelerating over [1000, 1200], to t = 2000: a slow steady state at 31 deg, or arrest, or neither"
+    long_of: mono_t31_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 2000.0
+    seed: 1
+    steady: [1500, 2000]
+    transient: [25, 1975, 25]
+    cg_z: "-2 10"
+    np: 1
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
