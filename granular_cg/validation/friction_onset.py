@@ -121,10 +121,11 @@ def _held(law: dict[str, Any], flow: list[Any], hstop: list[Any],
           moving: list[tuple[dict[str, Any], int]], d: float) -> str:
     """The law refitted at each ``HELD_DELTA2``: its chi^2 excess and contradictions."""
     from granular_cg.closures.friction_fit import chi2, chi2_scales, fit_friction_law
+    from granular_cg.errors import InputError
 
     try:
         free = fit_friction_law(flow, hstop, d=d, weighting=law.get("weighting", "groups"))
-    except Exception as exc:  # noqa: BLE001 - a refit that fails is reported, not raised
+    except InputError as exc:
         return f"(refits not made: {exc})"
     sc = chi2_scales(free)
     base = chi2(free, sc)
