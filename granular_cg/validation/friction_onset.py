@@ -21,7 +21,6 @@ Entries per base (``experiments.BASES``; the points and rejected flows of its la
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any
 
@@ -71,14 +70,9 @@ def _name(p: dict[str, Any]) -> str:
 
 def entries(c: Campaign) -> dict[str, Entry]:
     """Every fitted base's entries (module docstring)."""
-    from granular_cg.validation.experiments import BASES
+    from granular_cg.validation.friction_sequential import per_base
 
-    out = {}
-    for b in BASES.values():
-        path = c.data / "friction" / b.law
-        if path.is_file():
-            out.update(base_entries(c, json.loads(path.read_text()), b.friction, b.law))
-    return out
+    return per_base(c, base_entries)
 
 
 def base_entries(c: Campaign, law: dict[str, Any], prefix: str, name: str

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -40,13 +41,20 @@ def points(law: dict[str, Any]) -> tuple[list[Any], list[Any]]:
 
 def entries(c: Campaign) -> dict[str, Entry]:
     """Every fitted base's two-step law (module docstring)."""
+    return per_base(c, base_entries)
+
+
+def per_base(c: Campaign, make: Callable[[Campaign, dict[str, Any], str, str],
+                                         dict[str, Entry]]) -> dict[str, Entry]:
+    """``make(c, law, prefix, file)`` for every base whose law file is fitted
+    (``experiments.BASES``: its entry prefix and its file under validation/data/friction)."""
     from granular_cg.validation.experiments import BASES
 
     out = {}
     for b in BASES.values():
         path = c.data / "friction" / b.law
         if path.is_file():
-            out.update(base_entries(c, json.loads(path.read_text()), b.friction, b.law))
+            out.update(make(c, json.loads(path.read_text()), b.friction, b.law))
     return out
 
 
