@@ -74,8 +74,9 @@ def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_type
     emit(report, describe_intensity(report), as_json=as_json, quiet=quiet)
 
 
-@analyze.command("arrest", cls=Command, short_help="h_stop(theta) from a --theta-schedule run.")
-@click.argument("run", type=click.Path(exists=True, file_okay=False))
+@analyze.command("arrest", cls=Command,
+                 short_help="h_stop(theta) from a --theta-schedule run or fixed-angle runs.")
+@click.argument("runs", nargs=-1, required=True, type=click.Path(exists=True, file_okay=False))
 @opts.output("Report JSON: each stage's h and F, the arrest bracket (read by fit-closure "
              "friction --hstop).")
 @click.option("--average", type=opts.Number("a share of each stage", low=0, high=1),
@@ -90,29 +91,41 @@ def vibrated(fields, output, plot, dumps, shuffles, species_types, boundary_type
               help="Height range of the profiles [default: the particles' reach].")
 @json_flag
 @quiet_flag
-def arrest(run, output, average, arrest_froude, w, z_range, as_json, quiet):
+def arrest(runs, output, average, arrest_froude, w, z_range, as_json, quiet):
     """The arrest angle of one layer: a run of 'granflow run-chute --theta-schedule'
     lowers theta stage by stage at fixed mass hold-up; each stage's h and F are read at its
     end (as fit-closure friction reads them) and the first arrested stage after a flowing
     one brackets theta_stop(h), i.e. one point of h_stop(theta) (Eq. 2.6).
 
+    Several runs of one layer (the same height, box and base), each at its own fixed angle,
+    are read the same way, steepest first, each over the last --average of it: Weinhart et
+    al.'s (2012) protocol, a layer started at each angle.
+
     \b
-    Example:
+    Examples:
       granflow run-chute --out scan --length 10 --width 5 --height 4 --size-ratio 1 \\
           --tc 0.005 --theta 30 --t-end 200 --theta-schedule '29.5..26/0.5:80'
       granflow analyze arrest scan -o scan.json
       granflow fit-closure friction steady/*.nc --hstop scan.json -o law.json
+      granflow analyze arrest H2_t27 H2_t27.5 H2_t28 -o H2.json
     """
-    from granular_cg.closures.arrest import arrest_report, scan
+    from granular_cg.closures.arrest import arrest_report, fixed_angle_states, scan
 
-    check_outputs([output], [], runs=_run_files(run))
-    states = scan(run, average=average, arrest_froude=arrest_froude, w=w,
-                  z=tuple(z_range) if z_range else None)
-    report = arrest_report(run, states, average=average, arrest_froude=arrest_froude, w=w)
+    check_outputs([output], [], runs=[f for r in runs for f in _run_files(r)])
+    z = tuple(z_range) if z_range else None
+    if len(runs) == 1:
+        states = scan(runs[0], average=average, arrest_froude=arrest_froude, w=w, z=z)
+        where = runs[0]
+    else:
+        states = fixed_angle_states(runs, average=average, arrest_froude=arrest_froude, w=w,
+                                    z=z)
+        where = list(runs)
+    report = arrest_report(where, states, average=average, arrest_froude=arrest_froude, w=w)
     write_json(report, output)
     b = report["bracket"]
-    line = (f"{run}: theta_stop between {b['theta_arrested']:g} and {b['theta_flowing']:g} deg "
-            f"at h_stop = {b['h_stop']:.4g}" if b["found"] else f"{run}: no bracket: "
+    name = runs[0] if len(runs) == 1 else f"{len(runs)} runs"
+    line = (f"{name}: theta_stop between {b['theta_arrested']:g} and {b['theta_flowing']:g} "
+            f"deg at h_stop = {b['h_stop']:.4g}" if b["found"] else f"{name}: no bracket: "
             f"{b['reason']}")
     emit({"output": output, "bracket": b}, line, as_json=as_json, quiet=quiet)
 

@@ -7,6 +7,11 @@ coarse-grained over the last part of the stage (stattype Z), from which the flow
 theta h) follow as in ``fit-closure friction``. A stage is arrested when F is below the
 arrest Froude number (the same criterion and default as the friction fit).
 
+The same bracket comes from several runs of one layer, each at its own fixed angle (no
+schedule; Weinhart et al.'s 2012 protocol, MercuryDPM ``Drivers/Papers/FlowRulePaper``: a
+layer started at each angle): :func:`fixed_angle_states` reads each run over the last part
+of it, steepest first, as the stages of one scan.
+
 The first arrested stage after a flowing one brackets the arrest angle of that layer:
 theta_stop(h) lies between the inclination of the last flowing stage and that of the
 arrested one, so h_stop(theta) = h at the bracket's midpoint, with half the step as the
@@ -44,6 +49,8 @@ class StageState:
     u: float
     F_start: float
     flowing: bool
+    #: the run the state was read from (several runs at fixed angles; "" for one scan)
+    run: str = ""
 
 
 def stages_of(run: str | Path) -> tuple[list[dict], Path]:
@@ -57,7 +64,8 @@ def stages_of(run: str | Path) -> tuple[list[dict], Path]:
     man, _ = mf.load_manifest(str(path), beside=str(run))
     stages = (man or {}).get("stages")
     if not stages or len(stages) < 2:
-        raise InputError("the run has no --theta-schedule stages (manifest 'stages'): "
+        raise InputError("the run has no --theta-schedule stages (manifest 'stages'), one angle "
+                         "only (several runs of one layer at fixed angles bracket it too): "
                          "nothing to bracket", path=str(path))
     return stages, path
 
@@ -106,6 +114,71 @@ def scan(run: str | Path, *, average: float = DEFAULT_AVERAGE, arrest_froude: fl
     return out
 
 
+def fixed_angle_states(runs: Sequence[str | Path], *, average: float = DEFAULT_AVERAGE,
+                       arrest_froude: float = 0.02, w: float = 0.5,
+                       z: tuple[float, float] | None = None,
+                       progress: Callable[[int], None] | None = None) -> list[StageState]:
+    """Each of several runs of one layer at its own fixed angle (``run-chute`` without
+    ``--theta-schedule``), read over the last ``average`` of it, steepest first."""
+    if not 0.0 < average <= 1.0:
+        raise InputError(f"expected a share of each run in (0, 1], got {average:g}",
+                         where="--average")
+    plain = sorted((_plain_run(r) for r in runs), key=lambda x: -x[1])
+    _same_layer(plain)
+    out = []
+    for k, (run, theta, t_end, _) in enumerate(plain):
+        st = stage_state(run, {"theta_deg": theta, "t_start": 0.0, "t_end": t_end}, k,
+                         average=average, arrest_froude=arrest_froude, w=w, z=z)
+        st.run = str(run)
+        out.append(st)
+        if progress is not None:
+            progress(1)
+    return out
+
+
+def _plain_run(run: str | Path) -> tuple[str, float, float, tuple]:
+    """(run, theta, t_end, (height, length, width, base)) of a run at one fixed angle."""
+    from granular_cg.io import manifest as mf
+
+    path = Path(run) / "manifest.json"
+    if not path.is_file():
+        raise InputError("no manifest.json: a run of 'granflow run-chute' is needed (its "
+                         "angle and length)", path=str(run))
+    man, _ = mf.load_manifest(str(path), beside=str(run))
+    man = man or {}
+    if man.get("stages"):
+        raise InputError("a --theta-schedule scan brackets its own arrest: give it alone, "
+                         "not among runs at fixed angles", path=str(path))
+    par = man.get("parameters") or {}
+    try:
+        theta, t_end = float(par["theta"]), float(par["t_end"])
+    except (KeyError, TypeError, ValueError):
+        raise InputError("the manifest has no parameters.theta and parameters.t_end",
+                         path=str(path)) from None
+    layer = tuple(par.get(k) for k in ("height", "length", "width", "base"))
+    return str(run), theta, t_end, layer
+
+
+def _same_layer(plain: list[tuple[str, float, float, tuple]]) -> None:
+    """Runs at fixed angles bracket one layer's arrest only if they hold the same layer
+    (height, box, base) at different angles."""
+    if len(plain) < 2:
+        raise InputError("one run at a fixed angle brackets nothing: give a run-chute "
+                         "--theta-schedule scan, or several runs of one layer at different "
+                         "angles", path=plain[0][0] if plain else None)
+    layers = {p[3] for p in plain}
+    if len(layers) > 1:
+        each = "; ".join(f"{r}: H = {lay[0]}, {lay[1]} x {lay[2]}, base {lay[3]}"
+                         for r, _, _, lay in plain)
+        raise InputError(f"the runs hold different layers ({each}): an arrest bracket needs "
+                         "one layer (height, box, base) at several angles")
+    thetas = [p[1] for p in plain]
+    twice = sorted({t for t in thetas if thetas.count(t) > 1})
+    if twice:
+        raise InputError(f"several runs at theta = {', '.join(f'{t:g}' for t in twice)}: "
+                         "give one run per angle")
+
+
 def bracket(states: Sequence[StageState]) -> dict[str, Any]:
     """The arrest bracket: the first arrested stage after a flowing one, or why there is
     none (arrested from the start; never arrested; flowing again after an arrest)."""
@@ -130,12 +203,19 @@ def bracket(states: Sequence[StageState]) -> dict[str, Any]:
     return out
 
 
-def arrest_report(run: str | Path, states: Sequence[StageState], *, average: float,
-                  arrest_froude: float, w: float) -> dict[str, Any]:
-    """The JSON of ``granflow analyze arrest``."""
+def arrest_report(run: str | Path | Sequence[str | Path], states: Sequence[StageState], *,
+                  average: float, arrest_froude: float, w: float) -> dict[str, Any]:
+    """The JSON of ``granflow analyze arrest``: one scan (``run``) or several runs at fixed
+    angles (``runs``, each stage naming its run)."""
     from granular_cg.io.output import provenance
 
-    return {**provenance(), "run": str(run), "stages": [asdict(s) for s in states],
+    where = ({"run": str(run), "protocol": "one run lowering theta stage by stage "
+                                          "(--theta-schedule)"}
+             if isinstance(run, str | Path) else
+             {"runs": [str(r) for r in run],
+              "protocol": "one run per angle, each at its fixed angle from its start "
+                          "(Weinhart et al. 2012)"})
+    return {**provenance(), **where, "stages": [asdict(s) for s in states],
             "bracket": bracket(states),
             "criterion": f"a stage is arrested when F = u/sqrt(g cos(theta) h) < "
                          f"{arrest_froude:g} over the last {average:g} of it (coarse-grained "
