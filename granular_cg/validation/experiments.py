@@ -758,6 +758,13 @@ def friction_onset(c: Campaign) -> dict[str, Entry]:
     return entries(c)
 
 
+def friction_protocol(c: Campaign) -> dict[str, Entry]:
+    """h_stop by Weinhart et al.'s protocol beside the scans (validation/friction_protocol.py)."""
+    from granular_cg.validation.friction_protocol import entries
+
+    return entries(c)
+
+
 def friction_long(c: Campaign) -> dict[str, Entry]:
     """The steep thin flows run longer, hot-started and 20 x 10 (validation/friction_long.py)."""
     from granular_cg.validation.friction_long import entries
@@ -778,7 +785,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (tc_convergence, snapshot_error, balances,
                                        segregation_model, friction_regimes, vibrated_beds,
                                        side_walls, friction_checks, friction_bases,
                                        friction_long, friction_sequential,
-                                       friction_onset)
+                                       friction_onset, friction_protocol)
 
 
 def run_all(c: Campaign) -> dict[str, Entry]:

@@ -1,0 +1,69 @@
+"""h_stop by Weinhart et al.'s protocol beside the arrest scans
+(validation/friction_protocol.py), on brackets whose answers are known."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from test_friction_bases import _campaign
+
+from granular_cg.continuum.friction import FrictionLaw
+from granular_cg.validation import friction_protocol as FP
+from granular_cg.validation.experiments import WEINHART_2012
+
+REF = FrictionLaw(**WEINHART_2012)
+
+
+def _write(path, theta=None, h=None, reason=None) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    b = ({"found": False, "reason": reason} if theta is None else
+         {"found": True, "theta_deg": theta, "theta_halfwidth": 0.25, "h_stop": h,
+          "theta_arrested": theta - 0.25, "theta_flowing": theta + 0.25})
+    path.write_text(json.dumps({"bracket": b}))
+
+
+def test_each_layer_s_bracket_is_set_against_its_scan_and_the_curves(tmp_path):
+    """A layer that stops 1 deg steeper started at its angle than under a scan shifts by +1
+    with the half-widths' uncertainty; a layer without a bracket is named; Weinhart et
+    al.'s curve has no error on brackets taken from it, and Eq. 2.6 fitted to them alone
+    gives back its delta2."""
+    c = _campaign(tmp_path, {})
+    thetas = {"1": 29.0, "2": 28.0, "3": 27.0, "4": 26.0, "6": 24.5, "8": 23.5}
+    for H, theta in thetas.items():
+        _write(c.data / "arrest_fixed" / f"fixed_H{H}.json", theta,
+               float(REF.h_stop(theta)))
+        _write(c.data / "arrest" / f"hstop_H{H}.json", theta - 1.0, float(REF.h_stop(theta)))
+    _write(c.data / "arrest_fixed" / "fixed_H12.json", reason="still flowing at 24")
+    e = FP.entries(c)
+    one = e["friction_fixed_H2_minus_scan_deg"]
+    assert one.value == pytest.approx(1.0) and one.uncertainty == pytest.approx(
+        math.hypot(0.25, 0.25))
+    mean = e["friction_fixed_minus_scan_mean_deg"]
+    assert mean.value == pytest.approx(1.0) and "H = 12: still flowing at 24" in mean.note
+    assert e["friction_fixed_by_weinhart_law_ln_hstop_rms"].value < 1e-9
+    assert e["friction_fixed_curve_delta2"].value == pytest.approx(WEINHART_2012["delta2"],
+                                                                  abs=1e-3)
+    assert "friction_fixed_H12_minus_scan_deg" not in e
+
+
+def test_the_fitted_law_s_error_is_its_own_curve_s(tmp_path):
+    """With law.json present, its h_stop(theta) is put to the brackets too: brackets 20 %
+    above Weinhart et al.'s curve give a mean ln error of -ln 1.2 for it."""
+    c = _campaign(tmp_path, {})
+    (c.data / "friction").mkdir(parents=True, exist_ok=True)
+    (c.data / "friction" / "law.json").write_text(json.dumps(
+        {"delta1": 19.0, "delta2": 45.0, "A": 0.8}))
+    for H, theta in (("2", 28.0), ("4", 26.0)):
+        _write(c.data / "arrest_fixed" / f"fixed_H{H}.json", theta,
+               1.2 * float(REF.h_stop(theta)))
+    e = FP.entries(c)
+    ref = e["friction_fixed_by_weinhart_law_ln_hstop_rms"]
+    assert ref.value == pytest.approx(math.log(1.2)) and "mean -0.182" in ref.note
+    mine = FrictionLaw(19.0, 45.0, 0.8, 0.2, 0.1)
+    want = [math.log(float(mine.h_stop(t)) / (1.2 * float(REF.h_stop(t)))) for t in (28, 26)]
+    assert e["friction_fixed_by_fitted_law_ln_hstop_rms"].value == pytest.approx(
+        float(np.sqrt(np.mean(np.square(want)))))
+    assert "friction_fixed_curve_delta2" not in e  # two brackets cannot fit three parameters
