@@ -76,3 +76,22 @@ def test_runs_that_do_not_hold_one_layer_at_several_angles_are_refused(tmp_path,
     res = invoke("analyze", "arrest", a, b, "-o", str(out))
     assert res.exit_code == 2 and says in res.output, res.output
     assert not out.exists()
+
+
+def test_a_started_layer_flowing_below_its_arrest_keeps_the_bracket() -> None:
+    """Runs at fixed angles are independent: a layer that flows at 27 deg after one at 27.5
+    stopped keeps the bracket 27.5-28 (the steepest arrest, as Weinhart et al. take it) and
+    lists 27 as flowing below it; in one scan the same order voids the bracket."""
+    from granular_cg.closures.arrest import StageState, bracket
+
+    def state(k: int, theta: float, flowing: bool) -> StageState:
+        F = 0.3 if flowing else 0.0
+        return StageState(k, theta, 0.0, 500.0, 375.0, 500.0, 3.0, F, F, F, flowing)
+
+    states = [state(0, 28.5, True), state(1, 28.0, True), state(2, 27.5, False),
+              state(3, 27.0, True), state(4, 26.5, False)]
+    b = bracket(states, independent=True)
+    assert b["found"] and (b["theta_flowing"], b["theta_arrested"]) == (28.0, 27.5)
+    assert b["flowing_below"] == [27.0]
+    scan = bracket(states)
+    assert not scan["found"] and "not monotone" in scan["reason"]

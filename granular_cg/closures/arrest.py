@@ -179,9 +179,14 @@ def _same_layer(plain: list[tuple[str, float, float, tuple]]) -> None:
                          "give one run per angle")
 
 
-def bracket(states: Sequence[StageState]) -> dict[str, Any]:
+def bracket(states: Sequence[StageState], *, independent: bool = False) -> dict[str, Any]:
     """The arrest bracket: the first arrested stage after a flowing one, or why there is
-    none (arrested from the start; never arrested; flowing again after an arrest)."""
+    none (arrested from the start; never arrested; flowing again after an arrest).
+
+    ``independent``: the states are separate runs at fixed angles, where a layer started
+    near its arrest angle stops or flows at random; one flowing below the first arrest then
+    does not void the bracket (Weinhart et al.'s protocol takes the steepest angle at which
+    the layer comes to rest), and the bracket lists those angles (``flowing_below``)."""
     first = next((k for k, s in enumerate(states) if not s.flowing), None)
     if first is None:
         return {"found": False, "reason": f"still flowing at the last stage (theta = "
@@ -197,7 +202,9 @@ def bracket(states: Sequence[StageState]) -> dict[str, Any]:
            "h_stop": stop.h, "h_flowing": flow.h,
            "flowing_stage_duration": flow.t_end - flow.t_start,
            "decelerating": bool(flow.F < 0.5 * flow.F_start)}
-    if again:
+    if again and independent:
+        out["flowing_below"] = [s.theta_deg for s in states[first:] if s.flowing]
+    elif again:
         out.update(found=False, reason=f"flowing again in stage(s) {again} after the arrest "
                                        f"in stage {first}: the scan is not monotone")
     return out
@@ -216,7 +223,7 @@ def arrest_report(run: str | Path | Sequence[str | Path], states: Sequence[Stage
               "protocol": "one run per angle, each at its fixed angle from its start "
                           "(Weinhart et al. 2012)"})
     return {**provenance(), **where, "stages": [asdict(s) for s in states],
-            "bracket": bracket(states),
+            "bracket": bracket(states, independent=not isinstance(run, str | Path)),
             "criterion": f"a stage is arrested when F = u/sqrt(g cos(theta) h) < "
                          f"{arrest_froude:g} over the last {average:g} of it (coarse-grained "
                          f"depth profile, stattype Z, w = {w:g})",
