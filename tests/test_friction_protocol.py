@@ -28,8 +28,8 @@ def _write(path, theta=None, h=None, reason=None) -> None:
 def test_each_layer_s_bracket_is_set_against_its_scan_and_the_curves(tmp_path):
     """A layer that stops 1 deg steeper started at its angle than under a scan shifts by +1
     with the half-widths' uncertainty; a layer without a bracket is named; Weinhart et
-    al.'s curve has no error on brackets taken from it, and Eq. 2.6 fitted to them alone
-    gives back its delta2."""
+    al.'s curve has no error on brackets taken from it, and Eq. 2.6 fitted to them alone,
+    or with the scans of thicker layers (H = 18, 24), gives back its parameters."""
     c = _campaign(tmp_path, {})
     thetas = {"1": 29.0, "2": 28.0, "3": 27.0, "4": 26.0, "6": 24.5, "8": 23.5}
     for H, theta in thetas.items():
@@ -37,6 +37,8 @@ def test_each_layer_s_bracket_is_set_against_its_scan_and_the_curves(tmp_path):
                float(REF.h_stop(theta)))
         _write(c.data / "arrest" / f"hstop_H{H}.json", theta - 1.0, float(REF.h_stop(theta)))
     _write(c.data / "arrest_fixed" / "fixed_H12.json", reason="still flowing at 24")
+    for H, theta in (("18", 21.0), ("24", 20.5)):  # thicker than every fixed-angle layer
+        _write(c.data / "arrest" / f"hstop_H{H}.json", theta, float(REF.h_stop(theta)))
     e = FP.entries(c)
     one = e["friction_fixed_H2_minus_scan_deg"]
     assert one.value == pytest.approx(1.0) and one.uncertainty == pytest.approx(
@@ -47,6 +49,11 @@ def test_each_layer_s_bracket_is_set_against_its_scan_and_the_curves(tmp_path):
     assert e["friction_fixed_curve_delta2"].value == pytest.approx(WEINHART_2012["delta2"],
                                                                   abs=1e-3)
     assert "friction_fixed_H12_minus_scan_deg" not in e
+    thick = {k: e[f"friction_fixed_thick_curve_{k}"] for k in ("delta1", "delta2", "A")}
+    for k, entry in thick.items():
+        assert entry.value == pytest.approx(WEINHART_2012[k], rel=1e-4)
+    assert "6 fixed-angle brackets (H <= 12) and 2 scans of thicker layers" in \
+        thick["delta2"].note
 
 
 def test_the_fitted_law_s_error_is_its_own_curve_s(tmp_path):

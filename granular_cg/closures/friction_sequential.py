@@ -16,6 +16,7 @@ variance; step 2's is conditional on step 1's curve (its uncertainty is not carr
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,4 +106,6 @@ def held_angle_delta_chi2(hstop: list[HStopPoint], free_fit: StepFit, name: str,
     degree of freedom: its square root counts standard errors)."""
     held = fit_hstop_curve(hstop, d=d, fixed={name: value})
     s2 = free_fit.ssr / (len(hstop) - len(free_fit.names))
+    if s2 <= 1e-24:  # an exact fit: no scale; held at its own value or not
+        return 0.0 if held.ssr <= 1e-20 else math.inf
     return (held.ssr - free_fit.ssr) / s2

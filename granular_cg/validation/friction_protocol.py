@@ -75,7 +75,53 @@ def entries(c: Campaign) -> dict[str, Entry]:
             f"{len(shifts)} layers ({', '.join(f'{s:+g}' for s in shifts)} deg); "
             f"no bracket: {'; '.join(missing) or 'none'}; uncertainty: the standard error "
             "of the mean over the layers")
-    out.update(_curves(c, [f for _, f, _ in rows if f.get("found")]))
+    found = [f for _, f, _ in rows if f.get("found")]
+    out.update(_curves(c, found))
+    out.update(_with_thick_scans(c, found, max(float(H) for H, _, _ in rows)))
+    return out
+
+
+def _with_thick_scans(c: Campaign, found: list[dict[str, Any]], top: float
+                      ) -> dict[str, Entry]:
+    """Eq. 2.6 on the fixed-angle brackets with the scans of the thicker layers (the
+    protocols' shift falls with H), as Weinhart et al.'s curve spans thin and thick layers;
+    and Eq. 2.5 through the law's steady flows on that curve (Pouliquen's second step)."""
+    from granular_cg.closures import friction_sequential as S
+    from granular_cg.closures.friction_fit import HStopPoint
+    from granular_cg.validation.experiments import FRICTION_UNITS, WEINHART_2012
+    from granular_cg.validation.friction_sequential import _split, points
+
+    thick = []
+    for path in sorted((c.data / "arrest").glob(f"{SCAN_PREFIX}*.json")):
+        H = path.stem[len(SCAN_PREFIX):]
+        b = _bracket(path)
+        if H.replace(".", "", 1).isdigit() and float(H) > top and b.get("found"):
+            thick.append(HStopPoint(b["theta_deg"], b["h_stop"], str(path)))
+    pts = [HStopPoint(b["theta_deg"], b["h_stop"], b["source"]) for b in found] + thick
+    if not thick or len(pts) <= len(S.CURVE):
+        return {}
+    curve = S.fit_hstop_curve(pts)
+    sigma = math.sqrt(max(S.held_angle_delta_chi2(pts, curve, "delta2",
+                                                  WEINHART_2012["delta2"]), 0.0))
+    what = (f"{len(found)} fixed-angle brackets (H <= {top:g}) and {len(thick)} scans of "
+            f"thicker layers; rms ln h_stop {math.sqrt(np.mean(curve.residuals ** 2)):.3g}")
+    law_path = c.data / "friction" / "law.json"
+    if law_path.is_file():
+        flow, _ = points(json.loads(law_path.read_text()))
+        if len(flow) >= 3:
+            rule = S.fit_flow_rule(flow, curve.values)
+            what += (f"; the law's {len(flow)} steady flows on this curve: beta "
+                     f"{rule.values['beta']:.3f}, gamma {rule.values['gamma']:.3f}, "
+                     f"{_split(flow, rule.residuals)}")
+    out = {}
+    for key in S.CURVE:
+        note = what + (f"; Weinhart et al.'s delta2 is {sigma:.2f} standard errors from it"
+                       if key == "delta2" else "")
+        out[f"friction_fixed_thick_curve_{key}"] = Entry(
+            f"{key} of Eq. 2.6 on the brackets of Weinhart et al.'s protocol with the thick "
+            "layers' scans", None, curve.values[key], curve.uncertainty(key),
+            FRICTION_UNITS[key], c.tc, note,
+            f"{WEINHART_2012[key]:g}: Weinhart et al. 2012 (arXiv:1108.5033)")
     return out
 
 

@@ -2386,6 +2386,721 @@ runs:
     transient: [25, 1975, 25]
     cg_z: "-2 10"
     np: 1
+  fixed_H1_t26.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 26.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.8                  # 1 rank, two at a time
+  fixed_H1_t27:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 27 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.0                  # 1 rank, two at a time
+  fixed_H1_t27.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 27.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.8                  # 1 rank, two at a time
+  fixed_H1_t28:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 28 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.9                  # 1 rank, two at a time
+  fixed_H1_t28.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 28.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.1                  # 1 rank, two at a time
+  fixed_H1_t29:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 29 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.7                  # 1 rank, two at a time
+  fixed_H1_t29.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 29.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.3                  # 1 rank, two at a time
+  fixed_H1_t30:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 30 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.9                  # 1 rank, two at a time
+  fixed_H2_t26.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 26.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.4                  # 1 rank, two at a time
+  fixed_H2_t27:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 27 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.4                  # 1 rank, two at a time
+  fixed_H2_t27.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 27.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.4                  # 1 rank, two at a time
+  fixed_H2_t28:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 28 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.0                  # 1 rank, two at a time
+  fixed_H2_t28.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 28.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.0                  # 1 rank, two at a time
+  fixed_H2_t29:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 29 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.2                  # 1 rank, two at a time
+  fixed_H2_t29.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 29.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 29.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.0                  # 1 rank, two at a time
+  fixed_H2_t30:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 30 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.0                  # 1 rank, two at a time
+  fixed_H3_t25:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 25 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.6                  # 1 rank, two at a time
+  fixed_H3_t25.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 25.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.5
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.6                  # 1 rank, two at a time
+  fixed_H3_t26:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 26 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.1                  # 1 rank, two at a time
+  fixed_H3_t26.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 26.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.5
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.8                  # 1 rank, two at a time
+  fixed_H3_t27:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 27 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.6                  # 1 rank, two at a time
+  fixed_H3_t27.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 27.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.5
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.9                  # 1 rank, two at a time
+  fixed_H3_t28:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 28 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.0
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.4                  # 1 rank, two at a time
+  fixed_H3_t28.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 3 d started at theta = 28.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H3
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 28.5
+    height: 3.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.9                  # 1 rank, two at a time
+  fixed_H4_t24:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 24 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.8                  # 1 rank, two at a time
+  fixed_H4_t24.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 24.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.5
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.1                  # 1 rank, two at a time
+  fixed_H4_t25:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 25 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.3                  # 1 rank, two at a time
+  fixed_H4_t25.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 25.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.5
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.0                  # 1 rank, two at a time
+  fixed_H4_t26:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 26 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.7                  # 1 rank, two at a time
+  fixed_H4_t26.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 26.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 26.5
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.7                  # 1 rank, two at a time
+  fixed_H4_t27:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 27 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.0
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.6                  # 1 rank, two at a time
+  fixed_H4_t27.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 4 d started at theta = 27.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H4
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 27.5
+    height: 4.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 1.5                  # 1 rank, two at a time
+  fixed_H6_t22.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 22.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.5
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 5.0                  # 1 rank, two at a time
+  fixed_H6_t23:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 23 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 23.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.6                  # 1 rank, two at a time
+  fixed_H6_t23.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 23.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 23.5
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.4                  # 1 rank, two at a time
+  fixed_H6_t24:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 24 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.4                  # 1 rank, two at a time
+  fixed_H6_t24.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 24.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.5
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.8                  # 1 rank, two at a time
+  fixed_H6_t25:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 6 d started at theta = 25 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H6
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 6.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 3.8                  # 1 rank, two at a time
+  fixed_H8_t21.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 21.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 21.5
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 4.8                  # 1 rank, two at a time
+  fixed_H8_t22:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 22 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 5.1                  # 1 rank, two at a time
+  fixed_H8_t22.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 22.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 22.5
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 5.9                  # 1 rank, two at a time
+  fixed_H8_t23:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 23 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 23.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 5.1                  # 1 rank, two at a time
+  fixed_H8_t23.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 23.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 23.5
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 4.1                  # 1 rank, two at a time
+  fixed_H8_t24:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 24 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.8                  # 1 rank, two at a time
+  fixed_H1_t30.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 30.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.6                  # 1 rank, two at a time
+  fixed_H1_t31:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 31 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.6                  # 1 rank, two at a time
+  fixed_H1_t31.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 31.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.5
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.5                  # 1 rank, two at a time
+  fixed_H1_t32:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 32 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 32.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.6                  # 1 rank, two at a time
+  fixed_H1_t33:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 1 d started at theta = 33 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H1
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 33.0
+    height: 1.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.6                  # 1 rank, two at a time
+  fixed_H2_t30.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 30.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 30.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.8                  # 1 rank, two at a time
+  fixed_H2_t31:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 31 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.7                  # 1 rank, two at a time
+  fixed_H2_t31.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 31.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 31.5
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.8                  # 1 rank, two at a time
+  fixed_H2_t32:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 2 d started at theta = 32 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H2
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 32.0
+    height: 2.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 0.7                  # 1 rank, two at a time
+  fixed_H8_t24.5:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 24.5 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 24.5
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.4                  # 1 rank, two at a time
+  fixed_H8_t25:
+    purpose: "h_stop(theta) by Weinhart et al.'s protocol (friction campaign XII; MercuryDPM Drivers/Papers/FlowRulePaper/hstop_StudyHeightHmaxAngle.cpp): a layer of H = 8 d started at theta = 25 and run to t = 500 (their tmax), one run per angle, 10 x 5 box as the arrest scans; the set is bracketed by analyze arrest (added when the layer was still at rest at the first grid's steepest angle)"
+    arrest_set: fixed_H8
+    size_ratio: 1.0
+    density_ratio: 1.0
+    theta: 25.0
+    height: 8.0
+    length: 10.0
+    width: 5.0
+    t_end: 500.0
+    seed: 1
+    np: 1
+    minutes: 2.3                  # 1 rank, two at a time
 
 coarse_grain:                    # the steady depth profile of each run
   compress: true                 # the committed reduced data: deflated
