@@ -101,9 +101,7 @@ def scan(run: str | Path, *, average: float = DEFAULT_AVERAGE, arrest_froude: fl
          w: float = 0.5, z: tuple[float, float] | None = None,
          progress: Callable[[int], None] | None = None) -> list[StageState]:
     """Every stage's state at its end, in order."""
-    if not 0.0 < average <= 1.0:
-        raise InputError(f"expected a share of each stage in (0, 1], got {average:g}",
-                         where="--average")
+    _check_average(average)
     stages, _ = stages_of(run)
     out = []
     for k, st in enumerate(stages):
@@ -120,9 +118,7 @@ def fixed_angle_states(runs: Sequence[str | Path], *, average: float = DEFAULT_A
                        progress: Callable[[int], None] | None = None) -> list[StageState]:
     """Each of several runs of one layer at its own fixed angle (``run-chute`` without
     ``--theta-schedule``), read over the last ``average`` of it, steepest first."""
-    if not 0.0 < average <= 1.0:
-        raise InputError(f"expected a share of each run in (0, 1], got {average:g}",
-                         where="--average")
+    _check_average(average)
     plain = sorted((_plain_run(r) for r in runs), key=lambda x: -x[1])
     _same_layer(plain)
     out = []
@@ -177,6 +173,12 @@ def _same_layer(plain: list[tuple[str, float, float, tuple]]) -> None:
     if twice:
         raise InputError(f"several runs at theta = {', '.join(f'{t:g}' for t in twice)}: "
                          "give one run per angle")
+
+
+def _check_average(average: float) -> None:
+    if not 0.0 < average <= 1.0:
+        raise InputError(f"expected a share of each stage or run in (0, 1], got {average:g}",
+                         where="--average")
 
 
 def bracket(states: Sequence[StageState], *, independent: bool = False) -> dict[str, Any]:

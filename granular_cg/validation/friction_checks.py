@@ -58,7 +58,7 @@ def entries(c: Campaign) -> dict[str, Entry]:
 
     out: dict[str, Entry] = {}
     for base, b in BASES.items():
-        law = _law(c, b.law)
+        law = law_file(c, b.law)
         if law is None:
             continue
         out.update(held_out(c, law, b.friction, b.checks, b.law))
@@ -82,15 +82,15 @@ def other_laws(c: Campaign, law: dict[str, Any], prefix: str, name: str
     others = {"weinhart": (dict(WEINHART_2012), "Weinhart et al.'s published law "
                            "(Granular Matter 14:531, their base)")}
     for base, b in BASES.items():
-        fitted = _law(c, b.law)
+        fitted = law_file(c, b.law)
         if b.friction != prefix and fitted is not None:
             others[base] = ({k: float(fitted[k]) for k in PARAMETERS},
                             f"the law fitted on {b.label} ({b.law})")
     own = {k: float(law[k]) for k in PARAMETERS}
-    flow, hstop = _points(law)
+    flow, hstop = law_points(law)
     out = {}
     for key, (q, label) in others.items():
-        for kind, errors in (("F", _F_errors), ("ln_hstop", _ln_hstop_errors)):
+        for kind, errors in (("F", F_errors), ("ln_hstop", ln_hstop_errors)):
             points = flow if kind == "F" else hstop
             if len(points) < 3:
                 continue
@@ -114,18 +114,25 @@ STEEP = 28.0
 def _by_angle(q: dict[str, float], flow: list[Any], law: dict[str, Any]) -> str:
     """The rms F error of another law on the flows below and from ``STEEP`` degrees, and
     its mean (signed: the law minus the flows)."""
+    split = split_by_angle(flow, F_errors(q, flow, law))
+    return "; " + split if split else ""
+
+
+def split_by_angle(flow: list[Any], errors: Any) -> str:
+    """The rms and mean of F errors (a law minus the flows, one per flow) below and from
+    ``STEEP`` degrees."""
+    e = np.asarray(errors, dtype=float)
+    steep = np.array([p.theta_deg >= STEEP for p in flow], dtype=bool)
     parts = []
-    for label, pts in ((f"below {STEEP:g} deg", [p for p in flow if p.theta_deg < STEEP]),
-                       (f"at {STEEP:g} deg and above",
-                        [p for p in flow if p.theta_deg >= STEEP])):
-        if pts:
-            e = _F_errors(q, pts, law)
-            parts.append(f"{label}: rms {rms_worst(e)[0]:.3g}, mean {np.mean(e):+.3g} "
-                         f"({len(pts)} flows)")
-    return "; " + "; ".join(parts) if parts else ""
+    for label, sel in ((f"below {STEEP:g} deg", ~steep),
+                       (f"at {STEEP:g} deg and above", steep)):
+        if sel.any():
+            parts.append(f"{label}: rms {rms_worst(list(e[sel]))[0]:.3g}, mean "
+                         f"{np.mean(e[sel]):+.3g} ({int(sel.sum())} flows)")
+    return "; ".join(parts)
 
 
-def _F_errors(q: dict[str, float], flow: list[Any], law: dict[str, Any]) -> list[float]:
+def F_errors(q: dict[str, float], flow: list[Any], law: dict[str, Any]) -> list[float]:
     from granular_cg.closures.friction_fit import froude_model
 
     d = float(law.get("d", 1.0))
@@ -133,7 +140,7 @@ def _F_errors(q: dict[str, float], flow: list[Any], law: dict[str, Any]) -> list
             for p in flow]
 
 
-def _ln_hstop_errors(q: dict[str, float], hstop: list[Any], law: dict[str, Any]
+def ln_hstop_errors(q: dict[str, float], hstop: list[Any], law: dict[str, Any]
                      ) -> list[float]:
     """ln of the law's h_stop over the measured one (inf where the law has no h_stop)."""
     from granular_cg.closures.friction_fit import h_stop_model
@@ -146,7 +153,8 @@ def _ln_hstop_errors(q: dict[str, float], hstop: list[Any], law: dict[str, Any]
     return out
 
 
-def _law(c: Campaign, name: str = "law.json") -> dict[str, Any] | None:
+def law_file(c: Campaign, name: str = "law.json") -> dict[str, Any] | None:
+    """A law file of validation/data/friction, or None before it is fitted."""
     path = c.data / "friction" / name
     return json.loads(path.read_text()) if path.is_file() else None
 
@@ -282,7 +290,7 @@ def rheology_across_bases(c: Campaign) -> dict[str, Entry]:
     law): a local rheology is the grains', so it should carry over to another base."""
     from granular_cg.validation.experiments import BASES
 
-    law = _law(c, BASES["monolayer"].law)
+    law = law_file(c, BASES["monolayer"].law)
     if law is None:
         return {}
     flows = []
@@ -325,7 +333,7 @@ def leave_one_out(c: Campaign, law: dict[str, Any], prefix: str = "friction"
     from granular_cg.closures.friction_fit import fit_friction_law, froude_model
     from granular_cg.errors import InputError
 
-    flow, hstop = _points(law)
+    flow, hstop = law_points(law)
     if len(flow) < 8 or not hstop:
         return {}
     weighting = law.get("weighting", "uniform")
@@ -420,12 +428,15 @@ def delta_from_rheology(c: Campaign, law: dict[str, Any]) -> dict[str, Entry]:
     return out
 
 
-def _points(law: dict[str, Any]) -> tuple[list[Any], list[Any]]:
+def law_points(law: dict[str, Any]) -> tuple[list[Any], list[Any]]:
+    """(steady flows, h_stop points) of a law file, as its fit read them."""
     from granular_cg.closures.friction_fit import FlowPoint, HStopPoint
 
-    pts = law.get("points", [])
-    return ([FlowPoint(p["theta_deg"], p["h"], p["F"]) for p in pts if p["kind"] == "flowing"],
-            [HStopPoint(p["theta_deg"], p["h_stop"]) for p in pts if p["kind"] == "h_stop"])
+    pts = law.get("points") or []
+    return ([FlowPoint(p["theta_deg"], p["h"], p["F"], p.get("source", ""))
+             for p in pts if p.get("kind") == "flowing"],
+            [HStopPoint(p["theta_deg"], p["h_stop"], p.get("source", ""))
+             for p in pts if p.get("kind") == "h_stop"])
 
 
 def profiles(c: Campaign, law: dict[str, Any], prefix: str = "friction",
@@ -449,7 +460,7 @@ def profiles(c: Campaign, law: dict[str, Any], prefix: str = "friction",
             + f"; the linear standard error is {pi['linear_uncertainty']:.3g}; the entry's "
             f"uncertainty is the wider side (validation/data/friction/{name}, fit-closure "
             "friction --profile)")
-    flow, hstop = _points(law)
+    flow, hstop = law_points(law)
     if len(flow) >= 8 and hstop:
         ref = WEINHART_2012["delta2"]
         fit = fit_friction_law(flow, hstop, d=float(law.get("d", 1.0)),

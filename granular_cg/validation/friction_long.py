@@ -25,7 +25,6 @@ and the F that Weinhart et al.'s law and the rough base's fitted law give at the
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any
@@ -63,22 +62,17 @@ def pairs(c: Campaign) -> list[tuple[str, Any, Any]]:
     return out
 
 
-def _law(c: Campaign) -> dict[str, Any] | None:
-    path = c.data / "friction" / "law.json"
-    return json.loads(path.read_text()) if path.is_file() else None
-
-
 def entries(c: Campaign) -> dict[str, Entry]:
     """Each run's F against its twin's, and Weinhart et al.'s law on both (module
     docstring)."""
     from granular_cg.validation.experiments import WEINHART_2012
     from granular_cg.validation.friction_bases import flow_F
-    from granular_cg.validation.friction_checks import predict
+    from granular_cg.validation.friction_checks import law_file, predict
 
     rows = pairs(c)
     if not rows:
         return {}
-    law = _law(c)
+    law = law_file(c)
     ref = {**WEINHART_2012, "d": 1.0}
     out, gaps, twin_gaps, kept, left = {}, [], [], [], []
     for prefix, run, twin in rows:
@@ -160,7 +154,7 @@ def draw(c: Campaign, path: Path) -> bool:
     from granular_cg.validation.experiments import WEINHART_2012
     from granular_cg.validation.figures import _figure, _save
     from granular_cg.validation.friction_bases import flow_F
-    from granular_cg.validation.friction_checks import predict
+    from granular_cg.validation.friction_checks import law_file, predict
 
     groups: dict[str, list[tuple[str, Any, Any]]] = {}
     for prefix, run, twin in pairs(c):
@@ -168,7 +162,7 @@ def draw(c: Campaign, path: Path) -> bool:
             groups.setdefault(twin.name, []).append((prefix, run, twin))
     if not groups:
         return False
-    law, ref = _law(c), {**WEINHART_2012, "d": 1.0}
+    law, ref = law_file(c), {**WEINHART_2012, "d": 1.0}
     ncol = min(2, len(groups))
     nrow = math.ceil(len(groups) / ncol)
     fig, axes = _figure(ncol, nrow, width=3.6, height=2.7)

@@ -79,9 +79,9 @@ def base_entries(c: Campaign, law: dict[str, Any], prefix: str, name: str
                  ) -> dict[str, Entry]:
     """One base's entries."""
     from granular_cg.validation.experiments import WEINHART_2012
-    from granular_cg.validation.friction_sequential import points
+    from granular_cg.validation.friction_checks import law_points
 
-    flow, hstop = points(law)
+    flow, hstop = law_points(law)
     if not flow:
         return {}
     d = float(law.get("d", 1.0))

@@ -89,7 +89,7 @@ def _with_thick_scans(c: Campaign, found: list[dict[str, Any]], top: float
     from granular_cg.closures import friction_sequential as S
     from granular_cg.closures.friction_fit import HStopPoint
     from granular_cg.validation.experiments import FRICTION_UNITS, WEINHART_2012
-    from granular_cg.validation.friction_sequential import _split, points
+    from granular_cg.validation.friction_checks import law_file, law_points, split_by_angle
 
     thick = []
     for path in sorted((c.data / "arrest").glob(f"{SCAN_PREFIX}*.json")):
@@ -105,14 +105,14 @@ def _with_thick_scans(c: Campaign, found: list[dict[str, Any]], top: float
                                                   WEINHART_2012["delta2"]), 0.0))
     what = (f"{len(found)} fixed-angle brackets (H <= {top:g}) and {len(thick)} scans of "
             f"thicker layers; rms ln h_stop {math.sqrt(np.mean(curve.residuals ** 2)):.3g}")
-    law_path = c.data / "friction" / "law.json"
-    if law_path.is_file():
-        flow, _ = points(json.loads(law_path.read_text()))
+    law = law_file(c)
+    if law is not None:
+        flow, _ = law_points(law)
         if len(flow) >= 3:
             rule = S.fit_flow_rule(flow, curve.values)
             what += (f"; the law's {len(flow)} steady flows on this curve: beta "
                      f"{rule.values['beta']:.3f}, gamma {rule.values['gamma']:.3f}, "
-                     f"{_split(flow, rule.residuals)}")
+                     f"{split_by_angle(flow, rule.residuals)}")
     out = {}
     for key in S.CURVE:
         note = what + (f"; Weinhart et al.'s delta2 is {sigma:.2f} standard errors from it"
@@ -129,21 +129,20 @@ def _curves(c: Campaign, found: list[dict[str, Any]]) -> dict[str, Entry]:
     """Weinhart et al.'s curve and the fitted law on the fixed-angle brackets, and Eq. 2.6
     fitted to them alone."""
     from granular_cg.closures import friction_sequential as S
-    from granular_cg.closures.friction_fit import HStopPoint, h_stop_model
+    from granular_cg.closures.friction_fit import HStopPoint
     from granular_cg.validation.experiments import WEINHART_2012
+    from granular_cg.validation.friction_checks import law_file, ln_hstop_errors
 
     if len(found) < 2:
         return {}
     pts = [HStopPoint(b["theta_deg"], b["h_stop"], b["source"]) for b in found]
-    law_path = c.data / "friction" / "law.json"
     laws = {"weinhart": ("Weinhart et al.'s h_stop(theta)", WEINHART_2012)}
-    if law_path.is_file():
-        laws["fitted"] = ("the fitted law's h_stop(theta) (law.json)",
-                          json.loads(law_path.read_text()))
+    law = law_file(c)
+    if law is not None:
+        laws["fitted"] = ("the fitted law's h_stop(theta) (law.json)", law)
     out = {}
     for key, (label, q) in laws.items():
-        r = [math.log(float(h_stop_model(np.array([p.theta_deg]), q["delta1"], q["delta2"],
-                                         q["A"])[0]) / p.h_stop) for p in pts]
+        r = ln_hstop_errors(q, pts, q)
         out[f"friction_fixed_by_{key}_law_ln_hstop_rms"] = Entry(
             f"rms ln h_stop error of {label} on the fixed-angle brackets", None,
             float(np.sqrt(np.mean(np.square(r)))), None, "1", c.tc,

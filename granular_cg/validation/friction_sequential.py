@@ -27,18 +27,6 @@ from granular_cg.validation.results import Entry
 REFERENCE = "Weinhart et al. 2012, Granular Matter 14:531 (lambda = 1; arXiv:1108.5033)"
 
 
-def points(law: dict[str, Any]) -> tuple[list[Any], list[Any]]:
-    """(flows, brackets) of a law file, as the joint fit read them."""
-    from granular_cg.closures.friction_fit import FlowPoint, HStopPoint
-
-    pts = law.get("points") or []
-    flow = [FlowPoint(p["theta_deg"], p["h"], p["F"], p.get("source", ""))
-            for p in pts if p.get("kind") == "flowing"]
-    hstop = [HStopPoint(p["theta_deg"], p["h_stop"], p.get("source", ""))
-             for p in pts if p.get("kind") == "h_stop"]
-    return flow, hstop
-
-
 def entries(c: Campaign) -> dict[str, Entry]:
     """Every fitted base's two-step law (module docstring)."""
     return per_base(c, base_entries)
@@ -63,8 +51,9 @@ def base_entries(c: Campaign, law: dict[str, Any], prefix: str, name: str
     """One base's two-step law against its joint one and Weinhart et al.'s."""
     from granular_cg.closures import friction_sequential as S
     from granular_cg.validation.experiments import FRICTION_UNITS, WEINHART_2012
+    from granular_cg.validation.friction_checks import law_points, split_by_angle
 
-    flow, hstop = points(law)
+    flow, hstop = law_points(law)
     if len(hstop) < 4 or len(flow) < 3:
         return {}
     d = float(law.get("d", 1.0))
@@ -94,9 +83,9 @@ def base_entries(c: Campaign, law: dict[str, Any], prefix: str, name: str
     out[f"{prefix}_sequential_F_rms_steep"] = Entry(
         "rms F error of the two-step law on the flows at 28 deg and above", None,
         _rms(flow, rule.residuals, steep=True), None, "1", c.tc,
-        f"{src}; {_split(flow, rule.residuals)}; Weinhart et al.'s curve with beta "
+        f"{src}; {split_by_angle(flow, rule.residuals)}; Weinhart et al.'s curve with beta "
         f"{theirs.values['beta']:.3f} and gamma {theirs.values['gamma']:.3f} refitted on "
-        f"these flows: {_split(flow, theirs.residuals)}; the joint fit's F residual scale "
+        f"these flows: {split_by_angle(flow, theirs.residuals)}; the joint fit's F residual scale "
         f"{_joint_scale(law):.3g}")
     return out
 
@@ -106,19 +95,6 @@ def _rms(flow: list[Any], r: np.ndarray, steep: bool) -> float:
 
     sel = np.array([(p.theta_deg >= STEEP) == steep for p in flow])
     return float(np.sqrt(np.mean(r[sel] ** 2))) if sel.any() else math.nan
-
-
-def _split(flow: list[Any], r: np.ndarray) -> str:
-    """rms and mean (law minus flow) below and from 28 deg."""
-    from granular_cg.validation.friction_checks import STEEP
-
-    parts = []
-    for steep, label in ((False, f"below {STEEP:g} deg"), (True, f"from {STEEP:g} deg")):
-        sel = np.array([(p.theta_deg >= STEEP) == steep for p in flow])
-        if sel.any():
-            parts.append(f"{label} rms {_rms(flow, r, steep):.3g}, mean "
-                         f"{np.mean(r[sel]):+.3g} ({int(sel.sum())} flows)")
-    return ", ".join(parts)
 
 
 def _joint_scale(law: dict[str, Any]) -> float:
